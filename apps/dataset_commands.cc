@@ -1,0 +1,9 @@
+// org dataset: subcommands of this group (filled in by its issue).
+
+#include "apps/command_groups.h"
+
+namespace org::apps {
+
+void AddDatasetCommands(CLI::App& root) { (void)root; }
+
+}  // namespace org::apps

@@ -1,0 +1,9 @@
+// org sim: subcommands of this group (filled in by its issue).
+
+#include "apps/command_groups.h"
+
+namespace org::apps {
+
+void AddSimCommands(CLI::App& root) { (void)root; }
+
+}  // namespace org::apps

@@ -1,0 +1,13 @@
+# Tests mirror the source folders: tests/<folder>/<concept>_test.cc, one
+# binary each, registered with ctest as <folder>/<concept>_test.
+add_library(org_test_support STATIC support/test_dir.cc)
+target_include_directories(org_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(org_test_support PUBLIC org_core GTest::gtest GTest::gmock)
+
+org_add_tests(core LIBS org_core)
+org_add_tests(capture LIBS org_dataset org_capture)
+org_add_tests(sim LIBS org_sim)
+org_add_tests(detect LIBS org_detect org_sim)
+org_add_tests(calib LIBS org_calib org_sim)
+org_add_tests(annotate LIBS org_annotate org_sim)
+org_add_tests(apps LIBS org_core org_dataset org_sim)
