@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   org::apps::AddDatasetCommands(app);
   org::apps::AddSimCommands(app);
   org::apps::AddDetectCommands(app);
+  org::apps::AddEvalCommands(app);
   org::apps::AddCalibCommands(app);
   org::apps::AddCaptureCommands(app);
   org::apps::AddAnnotateCommands(app);
