@@ -13,6 +13,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# ccache (when installed) makes rebuilds and CI runs on a warm machine fast;
+# scripts/test sets CCACHE_BASEDIR so that clones in other folders share it.
+find_program(ORG_CCACHE ccache)
+if(ORG_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${ORG_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${ORG_CCACHE})
+endif()
+
 option(ORG_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(ORG_BUILD_BENCH "Build the benchmarks" ON)
 option(ORG_SANITIZE "Build with AddressSanitizer and UBSan" OFF)

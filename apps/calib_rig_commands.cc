@@ -1,9 +1,127 @@
-// org calib rig: subcommands of this group (filled in by its issue).
+// org calib odom-camera | ground: where the camera sits on the robot, the
+// wheel odometry, and the floor plane. Flags bind to calib/rig_calibration.h's
+// options; the callbacks hand off to its Run*Impl.
+
+#include <cstdio>
+#include <memory>
 
 #include "apps/command_groups.h"
+#include "calib/rig_calibration.h"
+#include "core/logging.h"
 
 namespace org::apps {
 
-void AddCalibRigCommands(CLI::App& calib) { (void)calib; }
+namespace {
+
+void AddOdomCameraCommand(CLI::App& calib) {
+  auto options = std::make_shared<calib::CalibOdomCameraOptions>();
+  auto height = std::make_shared<double>(0.0);
+  CLI::App* cmd = calib.add_subcommand(
+      "odom-camera",
+      "Calibrate T_base_camera (where the camera sits on the robot) from a recording of the robot\n"
+      "driving with turns in view of a fixed target (Kalibr target.yaml). Per frame: target detection\n"
+      "and PnP with the bundle's intrinsics; motion pairs with enough rotation or translation (the\n"
+      "summary says why pairs were dropped); closed-form planar hand-eye (roll and pitch from the\n"
+      "rotation axes of the camera motions, then yaw, x, y - and the wheel radii and base when the\n"
+      "recording has odometry/<split>/<scene>/<scene>_<seq>_wheels.txt - by linear least squares with\n"
+      "trimming of outliers); then a joint Ceres refinement over all frames with a robust loss.\n"
+      "The camera height is NOT observable from planar motion: it is --camera-height, else the\n"
+      "bundle's ground.distance (measure it with `org calib ground`). Reports residuals and 1-sigma\n"
+      "of every parameter, warns when the motion cannot determine the answer. Writes T_base_camera\n"
+      "(and odometry) into calibration.yaml with a provenance entry, other sections kept; a drive\n"
+      "top view in odom_camera_report/. Nothing is written on an error.");
+  cmd->add_option("sequence", options->sequence,
+                  "The recording: ORG dataset root with one sequence, or ROOT/image/<split>/<scene>/<seq>")
+      ->required();
+  cmd->add_option("-c,--calib", options->calibration, "calibration.yaml to read (intrinsics) and update")->required();
+  cmd->add_option("-t,--target", options->target, "Kalibr target.yaml of the fixed target")->required();
+  cmd->add_option("--camera-height", *height,
+                  "Camera height above the floor (m); default: the bundle's ground.distance");
+  cmd->add_option("--report", options->report_dir,
+                  "Folder for the report (default: odom_camera_report/ next to calibration.yaml)");
+  cmd->add_option("--min-corners", options->min_corners, "Ignore frames with fewer target corners")
+      ->capture_default_str();
+  cmd->add_option("--max-pnp-rms", options->max_pnp_rms_px, "Ignore frames whose PnP RMS exceeds this (px)")
+      ->capture_default_str();
+  cmd->add_option("--pair-min-rotation", options->pairs.min_rotation_deg,
+                  "A motion pair ends once the base turned this much (deg)")
+      ->capture_default_str();
+  cmd->add_option("--pair-min-translation", options->pairs.min_translation_m,
+                  "... or moved this far (m)")
+      ->capture_default_str();
+  cmd->add_option("--pair-max-gap", options->pairs.max_frame_gap, "Longest motion pair (frames)")
+      ->capture_default_str();
+  cmd->add_option("--trim-k", options->init.trim_k, "Closed form: trim pairs beyond k robust sigmas")
+      ->capture_default_str();
+  cmd->add_flag("!--no-wheels", options->init.estimate_wheels,
+                "Do not estimate wheel radii and base even when the recording has wheel angles");
+  cmd->add_option("--pixel-sigma", options->refine.pixel_sigma, "Refinement: corner noise (px)")
+      ->capture_default_str();
+  cmd->add_option("--odom-sigma-translation", options->refine.odom_sigma_translation_rel,
+                  "Refinement: odometry translation noise, fraction of the step")
+      ->capture_default_str();
+  cmd->add_option("--odom-sigma-rotation", options->refine.odom_sigma_rotation_rad,
+                  "Refinement: odometry rotation noise per step (rad)")
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", options->refine.max_iterations, "Refinement: Ceres iterations")
+      ->capture_default_str();
+  cmd->add_option("--decimate", options->aprilgrid.quad_decimate, "AprilGrid: quad detection decimation")
+      ->capture_default_str();
+  cmd->add_flag("--dry-run", options->dry_run, "Compute and report, write nothing");
+  cmd->callback([options, height, cmd] {
+    options->refine.estimate_wheels = options->init.estimate_wheels;
+    if (cmd->count("--camera-height") > 0) options->camera_height = *height;
+    options->quiet = GetVerbosity() == Verbosity::kQuiet;
+    const calib::CalibOdomCameraResult result = calib::RunCalibOdomCameraImpl(*options);
+    std::printf("%s", result.summary.c_str());
+    for (const auto& f : result.files_written) std::printf("wrote %s\n", f.string().c_str());
+  });
+}
+
+void AddGroundCommand(CLI::App& calib) {
+  auto options = std::make_shared<calib::CalibGroundOptions>();
+  auto height = std::make_shared<double>(0.0);
+  CLI::App* cmd = calib.add_subcommand(
+      "ground",
+      "Calibrate the floor plane in the camera frame (n . X + d = 0) from >= 4 floor points marked in\n"
+      "two images at two robot poses (ground_pairs.yaml, `org annotate ground-pairs`): homography\n"
+      "(RANSAC when more than 4 pairs), decomposition (Malis & Vargas), choice by visibility and by\n"
+      "agreement with the odometry (pose_a, pose_b and the bundle's T_base_camera), the camera height\n"
+      "d from the odometry's translation, and a Ceres refinement of n and d by transfer error.\n"
+      "Refuses collinear points, identical poses and near-pure rotation. Without poses the normal is\n"
+      "chosen by the stated assumption (closest to the camera's -y) and d must be --camera-height.\n"
+      "Reports the residual per pair (px), n and d with 1 sigma, and cross-checks against\n"
+      "T_base_camera (warns above 0.5 deg or 1 cm). Writes the ground section of calibration.yaml\n"
+      "with a provenance entry, other sections kept, and ground_report/ground_pairs.png.");
+  cmd->add_option("pairs", options->pairs, "ground_pairs.yaml (formats.md s.6)")->required();
+  cmd->add_option("-c,--calib", options->calibration, "calibration.yaml to read and update")->required();
+  cmd->add_option("--camera-height", *height, "Camera height (m), used only when the pairs have no poses");
+  cmd->add_option("--report", options->report_dir,
+                  "Folder for the report picture (default: ground_report/ next to calibration.yaml)");
+  cmd->add_option("--ransac-threshold", options->solver.ransac_threshold_px, "RANSAC inlier threshold (px)")
+      ->capture_default_str();
+  cmd->add_option("--max-angle", options->cross_check.max_angle_deg,
+                  "Cross-check: warn above this angle between the normals (deg)")
+      ->capture_default_str();
+  cmd->add_option("--max-distance", options->cross_check.max_distance_m,
+                  "Cross-check: warn above this distance difference (m)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-refine", options->solver.refine, "Keep the decomposition's n (no transfer-error refinement)");
+  cmd->add_flag("--dry-run", options->dry_run, "Compute and report, write nothing");
+  cmd->callback([options, height, cmd] {
+    if (cmd->count("--camera-height") > 0) options->camera_height = *height;
+    options->quiet = GetVerbosity() == Verbosity::kQuiet;
+    const calib::CalibGroundResult result = calib::RunCalibGroundImpl(*options);
+    std::printf("%s", result.summary.c_str());
+    for (const auto& f : result.files_written) std::printf("wrote %s\n", f.string().c_str());
+  });
+}
+
+}  // namespace
+
+void AddCalibRigCommands(CLI::App& calib) {
+  AddOdomCameraCommand(calib);
+  AddGroundCommand(calib);
+}
 
 }  // namespace org::apps

@@ -1,9 +1,182 @@
-// org detect: subcommands of this group (filled in by its issue).
+// org train, org detect, org bench: the detector's commands
+// (detect/trainer.h, detect/detect_runner.h).
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/command_groups.h"
+#include "capture/dataset/sequence.h"
+#include "core/error.h"
+#include "core/logging.h"
+#include "detect/detect_runner.h"
+#include "detect/trainer.h"
+#include "sim/sim_sequence.h"
 
 namespace org::apps {
+namespace {
 
-void AddDetectCommands(CLI::App& root) { (void)root; }
+constexpr const char* kInputsHelp =
+    "Dataset roots (ORG layout, formats.md s.2) or sequence image folders ROOT/image/<split>/<scene>/<seq>";
+
+void AddTrainCommand(CLI::App& root) {
+  struct Args {
+    std::vector<std::string> roots;
+    std::string output;
+    detect::TrainOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  detect::TrainOptions& o = args->options;
+  CLI::App* cmd = root.add_subcommand(
+      "train",
+      "Train the obstacle model (the paper's AGR and AR regression forests) on labelled frames.\n"
+      "For every labelled frame with a partner frame at least --min-travel metres away: box\n"
+      "proposals, their 19 features (appearance + parallax against the odometry ground\n"
+      "homography), training samples and IoU targets as the authors select them; then AR (17\n"
+      "features, all samples) and AGR (19 features, samples with tracked edge points), 50 trees\n"
+      "each. Prints samples, out-of-bag errors and a feature importance table.\n"
+      "Example: org train data/sim-train -o model.orgmodel --variants");
+  cmd->add_option("roots", args->roots, kInputsHelp)->required()->check(CLI::ExistingPath);
+  cmd->add_option("-o,--output", args->output, "Model file to write (*.orgmodel)")->required();
+  cmd->add_option("--split", o.split, "Split to train on ('' = all)")->capture_default_str();
+  cmd->add_flag("--variants", o.variants,
+                "Also train the ablation forests AGR-no-homography-error and AGR-no-deviation-angle");
+  cmd->add_option("--working-width", o.detector.working_width, "Working width in px (images are resized to it)")
+      ->capture_default_str();
+  cmd->add_option("--min-travel", o.detector.pairing.min_travel_m,
+                  "Pairing: the partner is the most recent earlier frame at least this far away (m)")
+      ->capture_default_str();
+  cmd->add_option("--trees", o.forest.num_trees, "Trees per forest")->capture_default_str();
+  cmd->add_option("--min-node-size", o.forest.min_node_size, "Nodes with at most this many samples are leaves")
+      ->capture_default_str();
+  cmd->add_option("--max-proposals", o.detector.max_proposals, "Strongest proposals per frame (0 = all)")
+      ->capture_default_str();
+  cmd->add_option("--max-frames", o.max_frames, "Stop after this many training frames (0 = all)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of the sample selection and the forests")->capture_default_str();
+  cmd->callback([args] {
+    args->options.quiet = GetVerbosity() == Verbosity::kQuiet;
+    const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());
+    detect::RunTrainImpl(roots, args->output, args->options, std::cout);
+  });
+}
+
+void AddDetectCommand(CLI::App& root) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string model = "data/models/default.orgmodel", calib, output;
+    detect::DetectRunOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  detect::DetectRunOptions& o = args->options;
+  CLI::App* cmd = root.add_subcommand(
+      "detect",
+      "Detect obstacles in every frame of sequences. Writes, under OUT/<split>/<scene>/<seq>/,\n"
+      "<frame>_prob.png (16-bit probability, p * 65535), <frame>_mask.png and <frame>_overlay.png\n"
+      "(where a label exists: true positives green, false positives red, false negatives blue;\n"
+      "otherwise obstacles outlined), and OUT/detections.jsonl with one JSON line per frame: each\n"
+      "obstacle's box (px), score and floor footprint in the robot base frame (m).\n"
+      "Example: org detect data/sample --model data/models/default.orgmodel -o out/");
+  cmd->add_option("inputs", args->inputs, kInputsHelp)->required()->check(CLI::ExistingPath);
+  cmd->add_option("--model", args->model, "Trained model (*.orgmodel)")->capture_default_str();
+  cmd->add_option("--calib", args->calib, "Calibration bundle (default: ROOT/calibration.yaml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", args->output, "Output folder")->required();
+  cmd->add_option("--split", o.split, "Only this split ('' = all)")->capture_default_str();
+  cmd->add_option("--variant", o.variant, "Scoring: AR, AGR, AGR-no-homography-error, AGR-no-deviation-angle, AGR+AR")
+      ->capture_default_str();
+  cmd->add_option("--working-width", o.working_width, "Working width in px (0 = the model's)")->capture_default_str();
+  cmd->add_option("--mask-threshold", o.mask_threshold, "Mask = probability > this")->capture_default_str();
+  cmd->add_option("--min-travel", o.min_travel_m, "Pairing distance in m (0 = the model's)")->capture_default_str();
+  cmd->add_option("--max-frames", o.max_frames, "At most this many frames per sequence (0 = all)")
+      ->capture_default_str();
+  cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
+  cmd->callback([args] {
+    detect::DetectRunOptions options = args->options;
+    options.model_path = args->model;
+    options.calib_path = args->calib;
+    options.output_dir = args->output;
+    options.quiet = GetVerbosity() == Verbosity::kQuiet;
+    const std::vector<std::filesystem::path> inputs(args->inputs.begin(), args->inputs.end());
+    const detect::DetectRunSummary summary = detect::RunDetectImpl(inputs, options);
+    summary.Print(std::cout);
+    std::cout << "wrote " << (options.output_dir / "detections.jsonl").string() << "\n";
+  });
+}
+
+void AddBenchCommand(CLI::App& root) {
+  struct Args {
+    std::string model = "data/models/default.orgmodel", root;
+    int width = 1920, height = 1080, repeats = 5, working_width = 0, max_proposals = -1;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = root.add_subcommand(
+      "bench",
+      "Time the detector on one frame pair: per-stage milliseconds (median of --repeats runs after\n"
+      "a warm-up), the total, and the peak resident memory. The pair is the first frame with a\n"
+      "partner of the first sequence of --root, or, without --root, two frames rendered by the\n"
+      "simulator at --width x --height (default 1920x1080).");
+  cmd->add_option("--model", args->model, "Trained model (*.orgmodel)")->capture_default_str();
+  cmd->add_option("--root", args->root, "Take the pair from this dataset root")->check(CLI::ExistingDirectory);
+  cmd->add_option("--width", args->width, "Rendered width (px)")->capture_default_str();
+  cmd->add_option("--height", args->height, "Rendered height (px)")->capture_default_str();
+  cmd->add_option("--repeats", args->repeats, "Timed runs")->capture_default_str();
+  cmd->add_option("--working-width", args->working_width, "Working width in px (0 = the model's)")
+      ->capture_default_str();
+  cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
+      ->capture_default_str();
+  cmd->callback([args] {
+    const detect::ObstacleModel model = detect::ObstacleModel::Load(args->model);
+    detect::DetectorOptions options = detect::DetectorOptions::FromModel(model);
+    if (args->working_width > 0) options.working_width = args->working_width;
+    if (args->max_proposals >= 0) options.max_proposals = args->max_proposals;
+    cv::Mat image_s, image_t;
+    Rigid3 pose_s, pose_t;
+    CalibrationBundle calibration;
+    if (!args->root.empty()) {
+      const DatasetSelection selection = ResolveDatasetPath(args->root);
+      if (selection.sequences.empty()) throw Error("no sequences under " + args->root);
+      const Sequence sequence = Sequence::Open(selection.root, selection.sequences.front());
+      std::vector<Rigid3> poses;
+      for (const Frame& f : sequence.frames()) poses.push_back(f.odometry.odom_from_base);
+      const auto pairs = detect::PairSequence(poses, options.pairing);
+      size_t t = 0;
+      while (t < pairs.size() && !pairs[t]) ++t;
+      if (t == pairs.size()) throw Error("no frame of " + sequence.id().ToString() + " has a partner frame");
+      image_s = sequence.ReadImage(*pairs[t]);
+      image_t = sequence.ReadImage(t);
+      pose_s = poses[*pairs[t]];
+      pose_t = poses[t];
+      calibration = CalibrationBundle::Read(selection.root / "calibration.yaml");
+    } else {
+      sim::SimSequenceSpec spec;
+      spec.width = args->width;
+      spec.height = args->height;
+      spec.frames = 2;
+      spec.step = std::max(0.06, options.pairing.min_travel_m * 1.2);
+      Log().info("bench: rendering a {}x{} frame pair", spec.width, spec.height);
+      const sim::SimSequence seq = sim::RenderSimSequence(spec);
+      image_s = seq.images[0];
+      image_t = seq.images[1];
+      pose_s = seq.odom_from_base[0];
+      pose_t = seq.odom_from_base[1];
+      calibration = seq.calibration;
+    }
+    const detect::Detector detector(options, calibration, model);
+    const detect::BenchResult result =
+        detect::RunBenchImpl(detector, image_s, pose_s, image_t, pose_t, args->repeats);
+    result.Print(std::cout);
+  });
+}
+
+}  // namespace
+
+void AddDetectCommands(CLI::App& root) {
+  AddTrainCommand(root);
+  AddDetectCommand(root);
+  AddBenchCommand(root);
+}
 
 }  // namespace org::apps

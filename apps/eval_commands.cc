@@ -1,9 +1,106 @@
-// org eval: subcommands of this group (filled in by its issue).
+// org eval: the paper's evaluation of a trained model on a labelled split
+// (detect/eval_runner.h): ROC curve, operating point at FPR ~ 2%, ablation
+// variants, the feature-homography baseline, robustness perturbations.
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/command_groups.h"
+#include "core/error.h"
+#include "core/logging.h"
+#include "detect/eval_runner.h"
 
 namespace org::apps {
+namespace {
 
-void AddEvalCommands(CLI::App& root) { (void)root; }
+struct EvalCommand {
+  std::vector<std::string> roots;
+  detect::EvalOptions options;
+  std::string mifp_rule = "paper";
+  std::string features = "sift";
+};
+
+int RunEval(const EvalCommand& cmd) {
+  detect::EvalOptions options = cmd.options;
+  options.metrics.mifp_rule = detect::MifpRuleFromString(cmd.mifp_rule);
+  if (cmd.features == "orb") {
+    options.feature_homography.features = detect::FeatureType::kOrb;
+  } else if (cmd.features != "sift") {
+    throw UsageError("--features: expected 'sift' or 'orb', got '" + cmd.features + "'");
+  }
+  options.quiet = options.quiet || GetVerbosity() == Verbosity::kQuiet;
+  std::vector<std::filesystem::path> roots(cmd.roots.begin(), cmd.roots.end());
+  const detect::EvalReport report = detect::RunEvalImpl(roots, options);
+  std::fputs(report.Table().c_str(), stdout);
+  std::printf("wrote %s, %s and roc_<variant>.csv\n", (options.output_dir / "report.json").string().c_str(),
+              (options.output_dir / "roc.png").string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+void AddEvalCommands(CLI::App& root) {
+  auto cmd = std::make_shared<EvalCommand>();
+  detect::EvalOptions& o = cmd->options;
+  CLI::App* eval = root.add_subcommand(
+      "eval",
+      "Evaluate a trained model on the labelled frames of a dataset split, as the paper does.\n"
+      "Metrics (pooled over all frames, thresholds 0, 0.005, ..., 1 on the probability map):\n"
+      "pixel TPR/FPR (label 0 ignored), ITPR (share of GT obstacles, 8-connected components of\n"
+      "label > 1, more than 50% covered) and MIFP (predicted blobs less than 50% on obstacles,\n"
+      "per frame), reported at the threshold whose FPR is nearest 2%.\n"
+      "Writes OUTDIR/report.json, OUTDIR/roc.png and OUTDIR/roc_<variant>.csv (the authors'\n"
+      "CSV columns) and prints a table like the paper's.\n"
+      "Example: org eval data/sim-test --model model.orgmodel -o eval/ --variants");
+  eval->add_option("roots", cmd->roots, "Dataset roots (ORG layout, formats.md s.2)")->required()->check(CLI::ExistingPath);
+  eval->add_option("--split", o.split, "Split to evaluate")->capture_default_str();
+  eval->add_option("--model", o.model_path, "Trained model (*.orgmodel, from org train)")->required()->check(CLI::ExistingFile);
+  eval->add_option("--calib", o.calib_path, "Calibration bundle for every root (default: ROOT/calibration.yaml)")
+      ->check(CLI::ExistingFile);
+  eval->add_option("-o,--output", o.output_dir, "Output folder (created)")->required();
+  eval->add_flag("--variants", o.variants,
+                 "Run the paper's ablation side by side: AR, AGR w/o homography error, AGR w/o deviation\n"
+                 "angle, AGR, AGR+AR, plus the baseline AGR+AR with H from feature matches (RANSAC)");
+  eval->add_option("--variant", o.variant, "Single variant without --variants: AR, AGR, AGR-no-homography-error, "
+                                           "AGR-no-deviation-angle, AGR+AR")
+      ->capture_default_str();
+  eval->add_option("--odom-noise-translation", o.perturbation.odom_noise_translation,
+                   "Odometry noise: max relative error of each frame pair's translation (0.05 = 5%)")
+      ->capture_default_str();
+  eval->add_option("--odom-noise-translation-min", o.perturbation.odom_noise_translation_min,
+                   "Lower bound of that error's magnitude (the paper's [5%,10%] band: min 0.05, max 0.10)")
+      ->capture_default_str();
+  eval->add_option("--odom-noise-rotation", o.perturbation.odom_noise_rotation,
+                   "Odometry noise: max yaw error per frame pair (rad)")
+      ->capture_default_str();
+  eval->add_option("--odom-noise-rotation-min", o.perturbation.odom_noise_rotation_min,
+                   "Lower bound of the yaw error's magnitude (rad)")
+      ->capture_default_str();
+  eval->add_option("--motion-blur", o.perturbation.motion_blur_kernel,
+                   "Motion blur: k x k line kernel at a random direction per frame (0 = off)")
+      ->capture_default_str();
+  eval->add_option("--seed", o.perturbation.seed, "Seed of the perturbations")->capture_default_str();
+  eval->add_option("--mifp-compat", cmd->mifp_rule,
+                   "MIFP rule: 'paper' (a blob is false when < 50% of it is on obstacles) or 'authors'\n"
+                   "(the released MATLAB code's behaviour, which counts nearly every blob as false)")
+      ->capture_default_str();
+  eval->add_option("--target-fpr", o.metrics.target_fpr, "FPR of the operating point")->capture_default_str();
+  eval->add_option("--reference-roc", o.reference_roc,
+                   "A ROC CSV (thresh,TPR,FPR,ITPR_IDR,MIFP_IFP) to overlay, e.g. the authors' released curve")
+      ->check(CLI::ExistingFile);
+  eval->add_option("--max-frames", o.max_frames, "Evaluate at most N labelled frames, evenly spread (0 = all)")
+      ->capture_default_str();
+  eval->add_option("--working-width", o.working_width, "Detector working width in px (0 = the model's)")
+      ->capture_default_str();
+  eval->add_option("--features", cmd->features, "Feature type of the feature-homography baseline: sift or orb")
+      ->capture_default_str();
+  eval->add_option("--feature-ransac-px", o.feature_homography.ransac_threshold_px,
+                   "RANSAC reprojection threshold of the baseline (px)")
+      ->capture_default_str();
+  eval->callback([cmd] { RunEval(*cmd); });
+}
 
 }  // namespace org::apps

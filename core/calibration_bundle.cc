@@ -63,6 +63,20 @@ GroundPlane ReadGround(const YamlFields& f) {
   return g;
 }
 
+// True when `node` holds 9 numbers equal to `r` to 1e-14 (matrix -> quaternion
+// -> matrix round-off).
+bool SameRotationAsWritten(const YAML::Node& node, const Eigen::Matrix3d& r) {
+  if (!node.IsDefined() || !node.IsSequence() || node.size() != 9) return false;
+  try {
+    for (int i = 0; i < 9; ++i) {
+      if (std::abs(node[i].as<double>() - r(i / 3, i % 3)) > 1e-14) return false;
+    }
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CalibrationBundle CalibrationBundle::Read(const std::filesystem::path& path) {
@@ -119,7 +133,11 @@ std::string CalibrationBundle::ToYaml() const {
 
   YAML::Node ext = doc["T_base_camera"].IsMap() ? doc["T_base_camera"] : YAML::Node(YAML::NodeType::Map);
   const Eigen::Matrix3d r = base_from_camera.RotationMatrix();
-  ext["rotation"] = DoublesNode({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
+  // Keep the rotation as read when it still is the same rotation: the
+  // quaternion inside Rigid3 would change its last bits on every rewrite.
+  if (!SameRotationAsWritten(ext["rotation"], r)) {
+    ext["rotation"] = DoublesNode({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
+  }
   const Eigen::Vector3d& t = base_from_camera.translation;
   ext["translation"] = DoublesNode({t.x(), t.y(), t.z()});
   doc["T_base_camera"] = ext;

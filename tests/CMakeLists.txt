@@ -4,7 +4,7 @@ add_library(org_test_support STATIC support/test_dir.cc)
 target_include_directories(org_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(org_test_support PUBLIC org_core GTest::gtest GTest::gmock)
 
-org_add_tests(core LIBS org_core)
+org_add_tests(core LIBS org_core opencv_calib3d)  # calib3d: camera models checked against cv::projectPoints
 org_add_tests(capture LIBS org_dataset org_capture)
 org_add_tests(sim LIBS org_sim)
 org_add_tests(detect LIBS org_detect org_sim)

@@ -80,6 +80,22 @@ void WriteOdometryFile(const std::filesystem::path& path, const std::vector<Odom
 std::vector<TimestampRecord> ReadTimestampFile(const std::filesystem::path& path);
 void WriteTimestampFile(const std::filesystem::path& path, const std::vector<TimestampRecord>& records);
 
+// As the two readers above, but every problem goes to *problems (one
+// "<file>:<line>: <what>" message each) instead of throwing at the first;
+// rows with a problem are left out; `lines` (optional) receives the line
+// number of each returned row. What `org dataset check` uses.
+std::vector<OdometryRecord> ReadOdometryFile(const std::filesystem::path& path, std::vector<std::string>* problems,
+                                             std::vector<int>* lines = nullptr);
+std::vector<TimestampRecord> ReadTimestampFile(const std::filesystem::path& path, std::vector<std::string>* problems,
+                                               std::vector<int>* lines = nullptr);
+
+// Parses "<scene>_<seq>_<frame:07>" back into its frame number; nullopt if
+// `name` is not a frame name of that scene and sequence.
+std::optional<int> ParseFrameName(const std::string& name, const std::string& scene, const std::string& seq);
+
+// Largest allowed | |q| - 1 | of a quaternion read from a file.
+inline constexpr double kQuaternionNormTolerance = 1e-3;
+
 struct Frame {
   int number = 0;           // 1-based, from the file name
   std::string name;         // "<scene>_<seq>_<frame>"
@@ -109,6 +125,10 @@ class Sequence {
   std::optional<cv::Mat> ReadLabel(size_t index) const;
   // Distance travelled by the base over the whole sequence (m).
   double TravelledDistance() const;
+  // Time from the first to the last odometry stamp (s); 0 for < 2 frames.
+  double Duration() const;
+  // Number of frames with a label file.
+  size_t NumLabelled() const;
 
  private:
   SequencePaths paths_;
@@ -143,8 +163,20 @@ DatasetSelection ResolveDatasetPath(const std::filesystem::path& path, const std
 // periodically, so an interrupted recording stays readable).
 class SequenceWriter {
  public:
+  // Refuses (org::Error) to write into a sequence that already has images or
+  // an odometry file, so that nothing recorded earlier is overwritten.
   SequenceWriter(const std::filesystem::path& root, const SequenceId& id);
+  // Writes the text files if frames were added since the last write (errors
+  // are logged, not thrown), so an interrupted run stays readable.
+  ~SequenceWriter();
+  SequenceWriter(const SequenceWriter&) = delete;
+  SequenceWriter& operator=(const SequenceWriter&) = delete;
+  SequenceWriter(SequenceWriter&&) = default;
   // Appends the next frame (numbered from 1). `label` may be empty.
+  // `bgr` is 8-bit, 3 (or 1) channels, every frame the same size; `label`
+  // 8-bit single channel of that size. Empty frame names in the records are
+  // filled in; given ones must equal FrameName(scene, seq, number). Times
+  // must not go backwards and the quaternion must be unit (throws org::Error).
   void AddFrame(const cv::Mat& bgr, const OdometryRecord& odometry, const TimestampRecord& timestamp,
                 const cv::Mat& label = cv::Mat());
   // Writes the text files; idempotent.
@@ -156,6 +188,11 @@ class SequenceWriter {
   SequencePaths paths_;
   std::vector<OdometryRecord> odometry_;
   std::vector<TimestampRecord> timestamps_;
+  cv::Size image_size_;
+  size_t frames_written_to_text_ = 0;  // frames in the text files on disk
 };
+
+// Every this many frames the writer rewrites the odometry and timestamp files.
+inline constexpr int kSequenceWriterFlushEvery = 50;
 
 }  // namespace org

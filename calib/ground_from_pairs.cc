@@ -1,0 +1,402 @@
+#include "calib/ground_from_pairs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <ceres/ceres.h>
+#include <ceres/sphere_manifold.h>
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+
+#include "core/error.h"
+
+namespace org::calib {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string Fmt(double v, int precision = 3) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+// Spread of 2D points across their principal line relative to along it.
+double SpreadRatio(const std::vector<Eigen::Vector2d>& points) {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& p : points) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const double big = std::max(eig.eigenvalues()(1), 1e-300);
+  return std::sqrt(std::max(eig.eigenvalues()(0), 0.0) / big);
+}
+
+void CheckNotCollinear(const std::vector<Eigen::Vector2d>& points, const std::string& image,
+                       const GroundFromPairsOptions& options) {
+  const double ratio = SpreadRatio(points);
+  if (ratio < options.min_spread_ratio) {
+    throw Error("ground pairs: the points in " + image + " are collinear (spread across their line " +
+                Fmt(ratio, 4) + " of the spread along it, need >= " + Fmt(options.min_spread_ratio, 4) +
+                "): mark floor points that span an area, not a line");
+  }
+  if (points.size() != 4) return;
+  // With exactly 4 points no three may be collinear either.
+  for (int i = 0; i < 4; ++i) {
+    for (int j = i + 1; j < 4; ++j) {
+      for (int k = j + 1; k < 4; ++k) {
+        const Eigen::Vector2d u = points[j] - points[i], v = points[k] - points[i];
+        const double area2 = std::abs(u.x() * v.y() - u.y() * v.x());
+        const double scale = std::max({u.squaredNorm(), v.squaredNorm(), (points[k] - points[j]).squaredNorm()});
+        if (area2 < options.min_spread_ratio * scale) {
+          throw Error("ground pairs: pairs " + std::to_string(i + 1) + ", " + std::to_string(j + 1) + " and " +
+                      std::to_string(k + 1) + " are collinear in " + image +
+                      "; with exactly 4 pairs no three may lie on a line");
+        }
+      }
+    }
+  }
+}
+
+double RotationAngleDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const Eigen::Matrix3d d = a * b.transpose();
+  const double c = std::clamp((d.trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c) * kRadToDeg;
+}
+
+double VectorAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const double c = std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0);
+  return std::acos(c) * kRadToDeg;
+}
+
+Eigen::Matrix3d PlaneHomographyNormalized(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                          const Eigen::Vector3d& n, double d) {
+  return R - t * n.transpose() / d;
+}
+
+// Symmetric transfer residual of one pair for fixed motion, over (n, d).
+struct TransferResidual {
+  TransferResidual(const Eigen::Vector3d& ray_a, const Eigen::Vector3d& ray_b, const Eigen::Matrix3d& R,
+                   const Eigen::Vector3d& t, double fx, double fy)
+      : ray_a(ray_a), ray_b(ray_b), R(R), t(t), fx(fx), fy(fy) {}
+
+  template <typename T>
+  bool operator()(const T* n_ptr, const T* d_ptr, T* residual) const {
+    using Vec3 = Eigen::Matrix<T, 3, 1>;
+    using Mat3 = Eigen::Matrix<T, 3, 3>;
+    const Eigen::Map<const Vec3> n(n_ptr);
+    const T d = d_ptr[0];
+    const Mat3 Rt = R.cast<T>();
+    const Vec3 tt = t.cast<T>();
+    // Forward: a -> b.
+    const Mat3 G = Rt - tt * n.transpose() / d;
+    const Vec3 fb = G * ray_a.cast<T>();
+    residual[0] = T(fx) * (fb.x() / fb.z() - T(ray_b.x()));
+    residual[1] = T(fy) * (fb.y() / fb.z() - T(ray_b.y()));
+    // Backward by Sherman-Morrison: G^-1 = (I + u n^T / (d - n.u)) R^T, u = R^T t.
+    const Vec3 u = Rt.transpose() * tt;
+    const Mat3 Ginv = (Mat3::Identity() + u * n.transpose() / (d - n.dot(u))) * Rt.transpose();
+    const Vec3 ba = Ginv * ray_b.cast<T>();
+    residual[2] = T(fx) * (ba.x() / ba.z() - T(ray_a.x()));
+    residual[3] = T(fy) * (ba.y() / ba.z() - T(ray_a.y()));
+    return true;
+  }
+
+  Eigen::Vector3d ray_a, ray_b;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  double fx, fy;
+};
+
+std::vector<HomographyDecomposition> Decompose(const Eigen::Matrix3d& H_px, const Eigen::Matrix3d& K,
+                                               const std::vector<Eigen::Vector2d>& norm_a,
+                                               const std::vector<Eigen::Vector2d>& norm_b) {
+  cv::Mat Hcv, Kcv;
+  cv::eigen2cv(H_px, Hcv);
+  cv::eigen2cv(K, Kcv);
+  std::vector<cv::Mat> Rs, ts, ns;
+  cv::decomposeHomographyMat(Hcv, Kcv, Rs, ts, ns);
+  // The visibility filter wants normalised, undistorted CV_32FC2 points.
+  cv::Mat before(static_cast<int>(norm_a.size()), 1, CV_32FC2), after(static_cast<int>(norm_b.size()), 1, CV_32FC2);
+  for (size_t i = 0; i < norm_a.size(); ++i) {
+    before.at<cv::Vec2f>(static_cast<int>(i)) = cv::Vec2f(static_cast<float>(norm_a[i].x()), static_cast<float>(norm_a[i].y()));
+    after.at<cv::Vec2f>(static_cast<int>(i)) = cv::Vec2f(static_cast<float>(norm_b[i].x()), static_cast<float>(norm_b[i].y()));
+  }
+  std::vector<int> visible;
+  if (!Rs.empty()) cv::filterHomographyDecompByVisibleRefpoints(Rs, ns, before, after, visible);
+  std::vector<HomographyDecomposition> out;
+  for (size_t i = 0; i < Rs.size(); ++i) {
+    HomographyDecomposition dec;
+    cv::cv2eigen(Rs[i], dec.rotation);
+    Eigen::Vector3d t, n;
+    cv::cv2eigen(ts[i], t);
+    cv::cv2eigen(ns[i], n);
+    // OpenCV: H = R + t n_cv^T with n_cv . X = d (pointing away from the
+    // camera, to the floor). Ours: G = R - (t/d) n^T with n = -n_cv (up).
+    dec.translation_over_distance = t;
+    dec.normal = -n.normalized();
+    dec.visible = std::find(visible.begin(), visible.end(), static_cast<int>(i)) != visible.end();
+    out.push_back(dec);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool GroundFromPairsOptions::Check(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(ransac_threshold_px > 0)) return fail("ransac_threshold_px must be > 0");
+  if (ransac_iterations < 1) return fail("ransac_iterations must be >= 1");
+  if (!(min_translation_m >= 0)) return fail("min_translation_m must be >= 0");
+  if (!(min_translation_over_distance >= 0)) return fail("min_translation_over_distance must be >= 0");
+  if (!(max_rotation_disagreement_deg > 0) || !(max_translation_angle_deg > 0)) {
+    return fail("max_rotation_disagreement_deg and max_translation_angle_deg must be > 0");
+  }
+  if (!(min_spread_ratio >= 0 && min_spread_ratio < 1)) return fail("min_spread_ratio must be in [0, 1)");
+  if (!(huber_px > 0)) return fail("huber_px must be > 0");
+  if (!(prior_normal.norm() > 0.5)) return fail("prior_normal must be a non-zero direction");
+  return true;
+}
+
+double SymmetricTransferError(const Eigen::Matrix3d& H, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d fa = (H * a.homogeneous()).hnormalized();
+  const Eigen::Vector2d bb = (H.inverse() * b.homogeneous()).hnormalized();
+  return std::sqrt(((fa - b).squaredNorm() + (bb - a).squaredNorm()) / 2.0);
+}
+
+GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input, const GroundFromPairsOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("ground from pairs: " + why);
+  const std::string cam_problem = input.camera.Validate();
+  if (!cam_problem.empty()) throw Error("ground from pairs: camera: " + cam_problem);
+  const size_t n = input.pairs.size();
+  if (n < 4) {
+    throw Error("ground pairs: need at least 4 floor point pairs for a homography, got " + std::to_string(n));
+  }
+  if (input.cam_b_from_cam_a && input.cam_b_from_cam_a->translation.norm() < options.min_translation_m) {
+    throw Error("ground pairs: the two robot poses are the same (camera moved " +
+                Fmt(input.cam_b_from_cam_a->translation.norm() * 1000, 1) + " mm, need >= " +
+                Fmt(options.min_translation_m * 1000, 1) +
+                " mm): the floor cannot be recovered from pairs at identical poses; drive the robot between the two images");
+  }
+
+  const Eigen::Matrix3d K = input.camera.K();
+  std::vector<Eigen::Vector2d> norm_a, norm_b;
+  std::vector<cv::Point2d> px_a, px_b;
+  for (const GroundPointPair& p : input.pairs) {
+    const Eigen::Vector3d ra = input.camera.Unproject(p.pixel_a), rb = input.camera.Unproject(p.pixel_b);
+    norm_a.emplace_back(ra.x(), ra.y());
+    norm_b.emplace_back(rb.x(), rb.y());
+    const Eigen::Vector3d ua = K * ra, ub = K * rb;
+    px_a.emplace_back(ua.x(), ua.y());
+    px_b.emplace_back(ub.x(), ub.y());
+  }
+  CheckNotCollinear(norm_a, "image a", options);
+  CheckNotCollinear(norm_b, "image b", options);
+
+  GroundFromPairsResult result;
+  result.inlier.assign(n, true);
+  // 2. Homography (undistorted pixels a -> b).
+  cv::Mat H;
+  if (n > 4) {
+    cv::Mat mask;
+    H = cv::findHomography(px_a, px_b, cv::RANSAC, options.ransac_threshold_px, mask, options.ransac_iterations, 0.999);
+    if (H.empty()) throw Error("ground pairs: RANSAC found no homography consistent with 4 or more pairs");
+    std::vector<cv::Point2d> in_a, in_b;
+    for (size_t i = 0; i < n; ++i) {
+      result.inlier[i] = mask.at<uchar>(static_cast<int>(i)) != 0;
+      if (result.inlier[i]) {
+        in_a.push_back(px_a[i]);
+        in_b.push_back(px_b[i]);
+      }
+    }
+    if (in_a.size() < 4) throw Error("ground pairs: fewer than 4 pairs agree with one homography");
+    const cv::Mat refit = cv::findHomography(in_a, in_b, 0);
+    if (!refit.empty()) H = refit;
+  } else {
+    H = cv::findHomography(px_a, px_b, 0);
+    if (H.empty()) throw Error("ground pairs: the 4 pairs do not define a homography (degenerate configuration)");
+  }
+  Eigen::Matrix3d H_px;
+  cv::cv2eigen(H, H_px);
+  result.num_inliers = static_cast<int>(std::count(result.inlier.begin(), result.inlier.end(), true));
+  if (result.num_inliers < static_cast<int>(n)) {
+    result.warnings.push_back(std::to_string(n - result.num_inliers) + " of " + std::to_string(n) +
+                              " pairs are RANSAC outliers (transfer error > " + Fmt(options.ransac_threshold_px, 1) +
+                              " px) and were left out");
+  }
+
+  // 3. Decompositions, visibility.
+  std::vector<Eigen::Vector2d> in_norm_a, in_norm_b;
+  for (size_t i = 0; i < n; ++i) {
+    if (!result.inlier[i]) continue;
+    in_norm_a.push_back(norm_a[i]);
+    in_norm_b.push_back(norm_b[i]);
+  }
+  result.decompositions = Decompose(H_px, K, in_norm_a, in_norm_b);
+  double max_t = 0;
+  for (const auto& dec : result.decompositions) max_t = std::max(max_t, dec.translation_over_distance.norm());
+  if (result.decompositions.empty() || max_t < options.min_translation_over_distance) {
+    throw Error("ground pairs: the homography is a near-pure rotation (|t|/d = " + Fmt(max_t, 5) +
+                "): the floor normal cannot be recovered; the robot must translate between the two images");
+  }
+  std::vector<int> candidates;
+  for (size_t i = 0; i < result.decompositions.size(); ++i) {
+    if (result.decompositions[i].visible) candidates.push_back(static_cast<int>(i));
+  }
+  if (candidates.empty()) {
+    result.warnings.push_back("no decomposition keeps every point in front of both cameras; choosing among all");
+    for (size_t i = 0; i < result.decompositions.size(); ++i) candidates.push_back(static_cast<int>(i));
+  }
+
+  // 4. Selection.
+  const size_t num_visible = candidates.size();
+  if (input.cam_b_from_cam_a) {
+    const Eigen::Matrix3d R_known = input.cam_b_from_cam_a->RotationMatrix();
+    const Eigen::Vector3d t_known = input.cam_b_from_cam_a->translation;
+    double best = 1e300;
+    for (int c : candidates) {
+      HomographyDecomposition& dec = result.decompositions[c];
+      dec.rotation_error_deg = RotationAngleDeg(dec.rotation, R_known);
+      dec.translation_angle_deg = VectorAngleDeg(dec.translation_over_distance, t_known);
+      const double score = dec.rotation_error_deg / options.max_rotation_disagreement_deg +
+                           dec.translation_angle_deg / options.max_translation_angle_deg;
+      if (score < best) {
+        best = score;
+        result.chosen = c;
+      }
+    }
+    const HomographyDecomposition& dec = result.decompositions[result.chosen];
+    if (dec.rotation_error_deg > options.max_rotation_disagreement_deg ||
+        dec.translation_angle_deg > options.max_translation_angle_deg) {
+      throw Error("ground pairs: no decomposition of the homography agrees with the odometry (best: rotation off by " +
+                  Fmt(dec.rotation_error_deg, 2) + " deg, translation direction off by " +
+                  Fmt(dec.translation_angle_deg, 1) + " deg); check pose_a/pose_b, T_base_camera and the pairs");
+    }
+    result.selection = std::to_string(result.decompositions.size()) + " decompositions, " +
+                       std::to_string(num_visible) + " with the points in front of both cameras; chose the one agreeing with odometry (rotation " +
+                       Fmt(dec.rotation_error_deg, 2) + " deg, translation direction " +
+                       Fmt(dec.translation_angle_deg, 1) + " deg off)";
+    // Planar robot: the camera's rotation axis is the floor normal.
+    const Eigen::AngleAxisd aa{Eigen::Matrix3d(R_known)};
+    if (aa.angle() > 2.0 / kRadToDeg) {
+      const double axis_deg = std::min(VectorAngleDeg(aa.axis(), dec.normal), VectorAngleDeg(-aa.axis(), dec.normal));
+      if (axis_deg > 10.0) {
+        result.warnings.push_back("the rotation axis of the odometry motion is " + Fmt(axis_deg, 1) +
+                                  " deg from the estimated floor normal (a planar robot has them parallel)");
+      }
+    }
+  } else {
+    double best = -2;
+    const Eigen::Vector3d prior = options.prior_normal.normalized();
+    for (int c : candidates) {
+      const double cosine = result.decompositions[c].normal.dot(prior);
+      if (cosine > best) {
+        best = cosine;
+        result.chosen = c;
+      }
+    }
+    result.selection = std::to_string(result.decompositions.size()) + " decompositions, " +
+                       std::to_string(num_visible) +
+                       " with the points in front of both cameras; no robot poses given, so chose by the stated "
+                       "assumption that the floor normal is the one closest to (" +
+                       Fmt(prior.x(), 2) + ", " + Fmt(prior.y(), 2) + ", " + Fmt(prior.z(), 2) +
+                       ") in the camera frame (camera looking ahead, image y down)";
+  }
+  const HomographyDecomposition& chosen = result.decompositions[result.chosen];
+
+  // 5. Distance.
+  GroundPlane plane;
+  plane.normal = chosen.normal;
+  if (input.cam_b_from_cam_a) {
+    const Eigen::Vector3d t_known = input.cam_b_from_cam_a->translation;
+    const double proj = t_known.dot(chosen.translation_over_distance);
+    if (!(proj > 0)) throw Error("ground pairs: the homography's translation points against the odometry's");
+    plane.distance = t_known.squaredNorm() / proj;
+    result.distance_from_motion = true;
+  } else if (input.known_distance) {
+    plane.distance = *input.known_distance;
+    result.warnings.push_back("no robot poses in the pairs file: d (camera height) is the given " +
+                              Fmt(plane.distance, 4) + " m, not measured");
+  } else {
+    throw Error("ground pairs: the camera height d cannot be recovered without the two robot poses (pose_a, pose_b); "
+                "give them in the pairs file or pass the measured height (--camera-height)");
+  }
+
+  // 6. Refinement of n and d with the motion fixed.
+  Eigen::Matrix3d G_final;
+  if (input.cam_b_from_cam_a && options.refine) {
+    const Eigen::Matrix3d R = input.cam_b_from_cam_a->RotationMatrix();
+    const Eigen::Vector3d t = input.cam_b_from_cam_a->translation;
+    double n_param[3] = {plane.normal.x(), plane.normal.y(), plane.normal.z()};
+    double d_param[1] = {plane.distance};
+    ceres::Problem problem;
+    for (size_t i = 0; i < n; ++i) {
+      if (!result.inlier[i]) continue;
+      auto* cost = new ceres::AutoDiffCostFunction<TransferResidual, 4, 3, 1>(new TransferResidual(
+          norm_a[i].homogeneous(), norm_b[i].homogeneous(), R, t, input.camera.fx, input.camera.fy));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_px), n_param, d_param);
+    }
+    problem.SetManifold(n_param, new ceres::SphereManifold<3>());
+    problem.SetParameterLowerBound(d_param, 0, 1e-6);
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+    solver_options.max_num_iterations = 100;
+    solver_options.function_tolerance = 1e-14;
+    solver_options.parameter_tolerance = 1e-14;
+    solver_options.gradient_tolerance = 1e-16;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    if (summary.IsSolutionUsable()) {
+      plane.normal = Eigen::Vector3d(n_param[0], n_param[1], n_param[2]).normalized();
+      plane.distance = d_param[0];
+      result.refined = true;
+      ceres::Covariance::Options cov_options;
+      cov_options.algorithm_type = ceres::DENSE_SVD;
+      cov_options.null_space_rank = -1;
+      ceres::Covariance covariance(cov_options);
+      std::vector<std::pair<const double*, const double*>> blocks = {{n_param, n_param}, {d_param, d_param}};
+      if (result.num_inliers > 4 && covariance.Compute(blocks, &problem)) {
+        double cn[9], cd[1];
+        covariance.GetCovarianceBlock(n_param, n_param, cn);
+        covariance.GetCovarianceBlock(d_param, d_param, cd);
+        // Scale by the residual variance (unit weights): sigma^2 = cost / dof.
+        const int dof = 4 * result.num_inliers - 3;
+        const double s2 = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
+        result.normal_sigma_deg = std::sqrt(std::max(0.0, (cn[0] + cn[4] + cn[8]) * s2)) * kRadToDeg;
+        result.distance_sigma_m = std::sqrt(std::max(0.0, cd[0] * s2));
+      }
+    } else {
+      result.warnings.push_back("refinement of n and d failed (" + summary.message + "); kept the decomposition");
+    }
+    G_final = PlaneHomographyNormalized(R, t, plane.normal, plane.distance);
+  } else {
+    G_final = K.inverse() * H_px * K;
+  }
+  result.ground = plane;
+  result.homography = K * G_final * K.inverse();
+  result.homography /= result.homography(2, 2);
+
+  // Residuals per pair (undistorted pixels) and RMS over inliers.
+  double sum = 0;
+  result.residual_px.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    result.residual_px[i] = SymmetricTransferError(result.homography, Eigen::Vector2d(px_a[i].x, px_a[i].y),
+                                                   Eigen::Vector2d(px_b[i].x, px_b[i].y));
+    if (result.inlier[i]) sum += result.residual_px[i] * result.residual_px[i];
+  }
+  result.rms_px = std::sqrt(sum / std::max(1, result.num_inliers));
+  const std::string problem = result.ground.Validate();
+  if (!problem.empty()) throw Error("ground pairs: the estimated plane is invalid: " + problem);
+  return result;
+}
+
+}  // namespace org::calib

@@ -1,0 +1,319 @@
+#include "calib/odom_camera_refinement.h"
+
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include "calib/reprojection_cost.h"
+#include "calib/wheel_odometry.h"
+#include "core/error.h"
+#include "core/progress.h"
+
+namespace org::calib {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+template <typename T>
+T WrapAngle(const T& a) {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  return atan2(sin(a), cos(a));
+}
+
+// Corner reprojection through the whole chain odom_from_target -> base -> camera.
+struct ChainCornerCost {
+  ChainCornerCost(const CameraModel& camera, const Eigen::Vector3d& p_in_target, const Eigen::Vector2d& pixel,
+                  double sigma)
+      : type(camera.type), p(p_in_target), observed(pixel), inv_sigma(1.0 / sigma) {
+    num_distortion = static_cast<int>(camera.distortion.size());
+    intrinsics = PackIntrinsics(camera, num_distortion);
+  }
+
+  template <typename T>
+  bool operator()(const T* xq, const T* xt, const T* tq, const T* tt, const T* base, T* residual) const {
+    using Vec3 = Eigen::Matrix<T, 3, 1>;
+    using std::cos;
+    using std::sin;
+    const Eigen::Map<const Eigen::Quaternion<T>> q_x(xq), q_t(tq);
+    const Eigen::Map<const Vec3> t_x(xt), t_t(tt);
+    const Vec3 p_odom = q_t * p.cast<T>() + t_t;
+    const T c = cos(base[2]), s = sin(base[2]);
+    const T dx = p_odom.x() - base[0], dy = p_odom.y() - base[1];
+    const Vec3 p_base(c * dx + s * dy, -s * dx + c * dy, p_odom.z());
+    const Vec3 p_cam = q_x.conjugate() * (p_base - t_x);
+    T intr[9];
+    for (size_t i = 0; i < intrinsics.size() && i < 9; ++i) intr[i] = T(intrinsics[i]);
+    T pixel[2];
+    ProjectWithIntrinsics(type, intr, num_distortion, p_cam.data(), pixel);
+    residual[0] = (pixel[0] - T(observed.x())) * T(inv_sigma);
+    residual[1] = (pixel[1] - T(observed.y())) * T(inv_sigma);
+    return true;
+  }
+
+  CameraModelType type;
+  Eigen::Vector3d p;
+  Eigen::Vector2d observed;
+  double inv_sigma;
+  int num_distortion = 0;
+  std::vector<double> intrinsics;
+};
+
+// The predicted planar motion inv(B_i) B_j.
+template <typename T>
+void RelativePlanar(const T* bi, const T* bj, T* out) {
+  using std::cos;
+  using std::sin;
+  const T c = cos(bi[2]), s = sin(bi[2]);
+  const T dx = bj[0] - bi[0], dy = bj[1] - bi[1];
+  out[0] = c * dx + s * dy;
+  out[1] = -s * dx + c * dy;
+  out[2] = WrapAngle(bj[2] - bi[2]);
+}
+
+struct OdometryCost {
+  OdometryCost(const Eigen::Vector3d& measured, const Eigen::Vector3d& sigma)
+      : m(measured), inv_x(1.0 / sigma.x()), inv_y(1.0 / sigma.y()), inv_r(1.0 / sigma.z()) {}
+  template <typename T>
+  bool operator()(const T* bi, const T* bj, T* residual) const {
+    T rel[3];
+    RelativePlanar(bi, bj, rel);
+    residual[0] = (rel[0] - T(m.x())) * T(inv_x);
+    residual[1] = (rel[1] - T(m.y())) * T(inv_y);
+    residual[2] = WrapAngle(rel[2] - T(m.z())) * T(inv_r);
+    return true;
+  }
+  Eigen::Vector3d m;
+  double inv_x, inv_y, inv_r;
+};
+
+struct WheelOdometryCost {
+  WheelOdometryCost(std::vector<Eigen::Vector2d> steps, const Eigen::Vector3d& sigma)
+      : steps(std::move(steps)), inv_x(1.0 / sigma.x()), inv_y(1.0 / sigma.y()), inv_r(1.0 / sigma.z()) {}
+  template <typename T>
+  bool operator()(const T* bi, const T* bj, const T* wheels, T* residual) const {
+    T rel[3], x, y, th;
+    RelativePlanar(bi, bj, rel);
+    IntegrateDiffDrive(wheels[0], wheels[1], wheels[2], steps, &x, &y, &th);
+    residual[0] = (rel[0] - x) * T(inv_x);
+    residual[1] = (rel[1] - y) * T(inv_y);
+    residual[2] = WrapAngle(rel[2] - th) * T(inv_r);
+    return true;
+  }
+  std::vector<Eigen::Vector2d> steps;
+  double inv_x, inv_y, inv_r;
+};
+
+Eigen::Vector3d Planar(const Rigid3& pose) {
+  return Eigen::Vector3d(pose.translation.x(), pose.translation.y(), PlanarAngle(pose.rotation));
+}
+
+// Jacobian of the mount angles w.r.t. Ceres' quaternion tangent (left
+// perturbation q' = [cos|d|, sin|d| d/|d|] * q), numerically.
+Eigen::Matrix3d MountAngleJacobian(const Eigen::Quaterniond& q) {
+  Eigen::Matrix3d J;
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d(k) = h;
+    const Eigen::Quaterniond dq(std::cos(h), std::sin(h) * d.x() / h, std::sin(h) * d.y() / h, std::sin(h) * d.z() / h);
+    const MountAngles plus = MountAnglesOf((dq * q).toRotationMatrix());
+    const Eigen::Quaterniond dqm(std::cos(h), -std::sin(h) * d.x() / h, -std::sin(h) * d.y() / h, -std::sin(h) * d.z() / h);
+    const MountAngles minus = MountAnglesOf((dqm * q).toRotationMatrix());
+    J(0, k) = WrapAngle(plus.yaw - minus.yaw) / (2 * h);
+    J(1, k) = WrapAngle(plus.pitch - minus.pitch) / (2 * h);
+    J(2, k) = WrapAngle(plus.roll - minus.roll) / (2 * h);
+  }
+  return J;
+}
+
+}  // namespace
+
+bool OdomCameraRefinementOptions::Check(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(pixel_sigma > 0)) return fail("pixel_sigma must be > 0");
+  if (!(huber_corners > 0) || !(huber_odometry > 0)) return fail("huber scales must be > 0");
+  if (!(odom_sigma_translation_m > 0) || !(odom_sigma_lateral_m > 0) || !(odom_sigma_rotation_rad > 0)) {
+    return fail("odometry sigma floors must be > 0");
+  }
+  if (!(odom_sigma_translation_rel >= 0) || !(odom_sigma_lateral_rel >= 0) || !(odom_sigma_rotation_rel >= 0)) {
+    return fail("relative odometry sigmas must be >= 0");
+  }
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  return true;
+}
+
+OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std::vector<RigFrame>& frames,
+                                            const PlanarHandEyeResult& initial,
+                                            const std::optional<WheelOdometryParams>& nominal_wheels,
+                                            const OdomCameraRefinementOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("odom-camera refinement: " + why);
+  OdomCameraRefinementResult result;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].cam_from_target && frames[i].view.size() >= 4) result.frames_used.push_back(i);
+  }
+  const size_t n = result.frames_used.size();
+  if (n < 3) throw Error("odom-camera refinement: fewer than 3 frames saw the target");
+
+  bool all_wheels = true;
+  for (const RigFrame& f : frames) all_wheels = all_wheels && f.wheel_angles.has_value();
+  const bool use_wheels = options.estimate_wheels && all_wheels;
+  WheelOdometryParams w0 = initial.wheels ? *initial.wheels : nominal_wheels.value_or(WheelOdometryParams{});
+
+  // Parameters.
+  const Rigid3& X0 = initial.base_from_camera;
+  const RigFrame& first = frames[result.frames_used[0]];
+  const Rigid3 T0 = first.odom_from_base * X0 * *first.cam_from_target;
+  double xq[4] = {X0.rotation.x(), X0.rotation.y(), X0.rotation.z(), X0.rotation.w()};
+  double xt[3] = {X0.translation.x(), X0.translation.y(), X0.translation.z()};
+  double tq[4] = {T0.rotation.x(), T0.rotation.y(), T0.rotation.z(), T0.rotation.w()};
+  double tt[3] = {T0.translation.x(), T0.translation.y(), T0.translation.z()};
+  double wheels[3] = {w0.wheel_radius_left, w0.wheel_radius_right, w0.wheel_base};
+  std::vector<std::array<double, 3>> bases(n);
+  for (size_t k = 0; k < n; ++k) {
+    const RigFrame& f = frames[result.frames_used[k]];
+    const Eigen::Vector3d b = k == 0 ? Planar(f.odom_from_base)
+                                     : Planar(T0 * f.cam_from_target->Inverse() * X0.Inverse());
+    bases[k] = {b.x(), b.y(), b.z()};
+  }
+
+  ceres::Problem problem;
+  for (size_t k = 0; k < n; ++k) {
+    const RigFrame& f = frames[result.frames_used[k]];
+    for (const CornerObservation& c : f.view.corners) {
+      auto* cost = new ceres::AutoDiffCostFunction<ChainCornerCost, 2, 4, 3, 4, 3, 3>(
+          new ChainCornerCost(camera, c.p_in_target, c.pixel, options.pixel_sigma));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_corners), xq, xt, tq, tt, bases[k].data());
+      ++result.num_corners;
+    }
+  }
+  std::vector<Eigen::Vector3d> measured(n);
+  for (size_t k = 0; k + 1 < n; ++k) {
+    const size_t i = result.frames_used[k], j = result.frames_used[k + 1];
+    std::vector<Eigen::Vector2d> steps;
+    if (use_wheels) {
+      for (size_t s = i; s < j; ++s) steps.push_back(*frames[s + 1].wheel_angles - *frames[s].wheel_angles);
+      measured[k] = Planar(IntegrateDiffDrive(w0, steps));
+    } else {
+      measured[k] = Planar(frames[i].odom_from_base.Inverse() * frames[j].odom_from_base);
+    }
+    const double gap = std::sqrt(static_cast<double>(j - i));
+    const double length = measured[k].head<2>().norm();
+    const Eigen::Vector3d sigma(gap * options.odom_sigma_translation_m + options.odom_sigma_translation_rel * length,
+                                gap * options.odom_sigma_lateral_m + options.odom_sigma_lateral_rel * length,
+                                gap * options.odom_sigma_rotation_rad + options.odom_sigma_rotation_rel * std::abs(measured[k].z()));
+    if (use_wheels) {
+      auto* cost = new ceres::AutoDiffCostFunction<WheelOdometryCost, 3, 3, 3, 3>(
+          new WheelOdometryCost(std::move(steps), sigma));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_odometry), bases[k].data(), bases[k + 1].data(), wheels);
+    } else {
+      auto* cost = new ceres::AutoDiffCostFunction<OdometryCost, 3, 3, 3>(new OdometryCost(measured[k], sigma));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_odometry), bases[k].data(), bases[k + 1].data());
+    }
+  }
+  problem.SetManifold(xq, new ceres::EigenQuaternionManifold());
+  problem.SetManifold(tq, new ceres::EigenQuaternionManifold());
+  problem.SetManifold(xt, new ceres::SubsetManifold(3, {2}));  // z: the given height
+  problem.SetParameterBlockConstant(bases[0].data());           // gauge
+  if (use_wheels) {
+    for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(wheels, i, 1e-4);
+  }
+
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.num_threads = 2;
+  solver_options.function_tolerance = 1e-10;
+  solver_options.parameter_tolerance = 1e-10;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  result.iterations = static_cast<int>(summary.iterations.size());
+  result.solver_report = summary.BriefReport();
+  if (!summary.IsSolutionUsable()) throw Error("odom-camera refinement failed: " + summary.message);
+  if (summary.termination_type == ceres::NO_CONVERGENCE) {
+    result.warnings.push_back("refinement stopped at max_iterations before converging");
+  }
+
+  result.base_from_camera = Rigid3(Eigen::Quaterniond(xq[3], xq[0], xq[1], xq[2]), Eigen::Vector3d(xt[0], xt[1], xt[2]));
+  result.angles = MountAnglesOf(result.base_from_camera.RotationMatrix());
+  result.odom_from_target = Rigid3(Eigen::Quaterniond(tq[3], tq[0], tq[1], tq[2]), Eigen::Vector3d(tt[0], tt[1], tt[2]));
+  if (use_wheels) {
+    WheelOdometryParams w;
+    w.wheel_radius_left = wheels[0];
+    w.wheel_radius_right = wheels[1];
+    w.wheel_base = wheels[2];
+    result.wheels = w;
+  }
+  for (size_t k = 0; k < n; ++k) result.odom_from_base.push_back(PlanarPose(bases[k][0], bases[k][1], bases[k][2]));
+
+  // Unwhitened residuals.
+  double sum_px = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const RigFrame& f = frames[result.frames_used[k]];
+    const Rigid3 cam_from_target = result.base_from_camera.Inverse() * result.odom_from_base[k].Inverse() * result.odom_from_target;
+    for (const CornerObservation& c : f.view.corners) {
+      sum_px += (camera.Project(cam_from_target * c.p_in_target) - c.pixel).squaredNorm();
+    }
+  }
+  result.reprojection_rms_px = std::sqrt(sum_px / std::max(1, result.num_corners));
+  double sum_t = 0, sum_r = 0;
+  for (size_t k = 0; k + 1 < n; ++k) {
+    Eigen::Vector3d m = measured[k];
+    if (use_wheels) {
+      std::vector<Eigen::Vector2d> steps;
+      for (size_t s = result.frames_used[k]; s < result.frames_used[k + 1]; ++s) {
+        steps.push_back(*frames[s + 1].wheel_angles - *frames[s].wheel_angles);
+      }
+      m = Planar(IntegrateDiffDrive(*result.wheels, steps));
+    }
+    double rel[3];
+    RelativePlanar(bases[k].data(), bases[k + 1].data(), rel);
+    sum_t += (Eigen::Vector2d(rel[0], rel[1]) - m.head<2>()).squaredNorm();
+    sum_r += std::pow(WrapAngle(rel[2] - m.z()), 2);
+  }
+  const double steps = std::max<size_t>(1, n - 1);
+  result.odometry_rms_translation_m = std::sqrt(sum_t / steps);
+  result.odometry_rms_rotation_deg = std::sqrt(sum_r / steps) * kRadToDeg;
+
+  if (options.compute_covariance) {
+    ceres::Covariance::Options cov_options;
+    cov_options.algorithm_type = ceres::SPARSE_QR;
+    cov_options.num_threads = 2;
+    ceres::Covariance covariance(cov_options);
+    std::vector<std::pair<const double*, const double*>> blocks = {{xq, xq}, {xt, xt}};
+    if (use_wheels) blocks.push_back({wheels, wheels});
+    if (covariance.Compute(blocks, &problem)) {
+      const int dof = summary.num_residuals_reduced - summary.num_effective_parameters_reduced;
+      const double s2 = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
+      Eigen::Matrix3d cq;
+      covariance.GetCovarianceBlockInTangentSpace(xq, xq, cq.data());
+      const Eigen::Matrix3d J = MountAngleJacobian(result.base_from_camera.rotation);
+      const Eigen::Matrix3d ca = J * cq * J.transpose() * s2;
+      result.sigma_angles_deg = ca.diagonal().cwiseMax(0.0).cwiseSqrt() * kRadToDeg;
+      double ct[9];
+      covariance.GetCovarianceBlock(xt, xt, ct);
+      result.sigma_xy_m = Eigen::Vector2d(std::sqrt(std::max(0.0, ct[0] * s2)), std::sqrt(std::max(0.0, ct[4] * s2)));
+      if (use_wheels) {
+        double cw[9];
+        covariance.GetCovarianceBlock(wheels, wheels, cw);
+        result.sigma_wheels_m = Eigen::Vector3d(std::sqrt(std::max(0.0, cw[0] * s2)), std::sqrt(std::max(0.0, cw[4] * s2)),
+                                                std::sqrt(std::max(0.0, cw[8] * s2)));
+      }
+      result.covariance_ok = true;
+    } else {
+      result.warnings.push_back("the covariance is rank deficient: the motion does not determine every parameter");
+    }
+  }
+  return result;
+}
+
+}  // namespace org::calib

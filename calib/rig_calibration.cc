@@ -1,0 +1,380 @@
+#include "calib/rig_calibration.h"
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "calib/rig_report.h"
+#include "calib/target_view_pose.h"
+#include "calib/wheel_odometry.h"
+#include "capture/dataset/calibration_target.h"
+#include "capture/dataset/ground_pairs.h"
+#include "core/atomic_file.h"
+#include "core/calibration_bundle.h"
+#include "core/error.h"
+#include "core/ground_homography.h"
+#include "core/logging.h"
+#include "core/progress.h"
+#include "core/version.h"
+#include "core/yaml_fields.h"
+
+namespace org::calib {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+std::string Fmt(double v, int precision) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+YAML::Node StringList(const std::vector<std::string>& items) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (const std::string& s : items) n.push_back(s);
+  return n;
+}
+
+// True when `org calib ground` wrote the bundle's ground section (its
+// provenance entry is there). Every step checks IsDefined() first: yaml-cpp
+// throws on the type of a missing key's node.
+bool GroundWasMeasured(const CalibrationBundle& bundle) {
+  const YAML::Node& doc = bundle.document;
+  if (!doc.IsDefined() || !doc.IsMap()) return false;
+  const YAML::Node prov = doc["provenance"];
+  if (!prov.IsDefined() || !prov.IsMap()) return false;
+  const YAML::Node ground = prov["ground"];
+  return ground.IsDefined() && !ground.IsNull();
+}
+
+TargetViewSource MakeDetectorSource(const CalibrationTarget& target, const CalibOdomCameraOptions& options) {
+  if (target.type == TargetType::kAprilgrid) {
+    auto detector = std::make_shared<AprilgridDetector>(target, options.aprilgrid);
+    return [detector](size_t i, const Sequence& s) { return detector->Detect(s.ReadImage(i), s.frames()[i].name).view; };
+  }
+  return [target, cb = options.checkerboard](size_t i, const Sequence& s) {
+    return DetectCheckerboard(s.ReadImage(i), target, cb, s.frames()[i].name);
+  };
+}
+
+Sequence OpenOneSequence(const fs::path& path) {
+  const DatasetSelection sel = ResolveDatasetPath(path);
+  if (sel.sequences.size() != 1) {
+    std::string list;
+    for (const SequenceId& id : sel.sequences) list += " " + id.ToString();
+    throw UsageError(path.string() + ": expected one recording, found " + std::to_string(sel.sequences.size()) +
+                     " sequences (" + (list.empty() ? " none" : list) +
+                     " ); pass the sequence's folder ROOT/image/<split>/<scene>/<seq>");
+  }
+  return Sequence::Open(sel.root, sel.sequences[0]);
+}
+
+// Wheel angles per frame, when the recording has the optional file.
+std::vector<std::optional<Eigen::Vector2d>> ReadWheelAngles(const Sequence& seq) {
+  std::vector<std::optional<Eigen::Vector2d>> out(seq.size());
+  const fs::path path = WheelAnglesPath(seq.paths());
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return out;
+  const std::vector<WheelAngleRecord> records = ReadWheelAnglesFile(path);
+  if (records.size() != seq.size()) {
+    throw FormatError(path.string(), 0, "expected one row per image (" + std::to_string(seq.size()) + "), got " +
+                                            std::to_string(records.size()));
+  }
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (records[i].frame_name != seq.frames()[i].name) {
+      throw FormatError(path.string(), 0, "row " + std::to_string(i + 1) + " is frame '" + records[i].frame_name +
+                                              "', expected '" + seq.frames()[i].name + "' (same order as the images)");
+    }
+    out[i] = Eigen::Vector2d(records[i].left_rad, records[i].right_rad);
+  }
+  return out;
+}
+
+YAML::Node OdomCameraProvenance(const CalibOdomCameraOptions& options, const CalibOdomCameraResult& r) {
+  YAML::Node e(YAML::NodeType::Map);
+  e["tool"] = std::string("org ") + kVersion + " calib odom-camera";
+  e["date"] = IsoTimestampUtc();
+  YAML::Node in(YAML::NodeType::Map);
+  in["sequence"] = options.sequence.string();
+  in["target"] = options.target.string();
+  in["frames"] = static_cast<int>(r.frames);
+  in["frames_with_target"] = static_cast<int>(r.frames_with_target);
+  in["motion_pairs"] = static_cast<int>(r.selection.pairs.size());
+  in["motion_pairs_inliers"] = r.initial.num_inliers;
+  e["inputs"] = in;
+  e["camera_height_source"] = r.height_source;
+  const OdomCameraRefinementResult& f = r.refined;
+  YAML::Node res(YAML::NodeType::Map);
+  res["yaw_deg"] = DoubleNode(f.angles.yaw * kRadToDeg);
+  res["pitch_deg"] = DoubleNode(f.angles.pitch * kRadToDeg);
+  res["roll_deg"] = DoubleNode(f.angles.roll * kRadToDeg);
+  res["sigma_yaw_pitch_roll_deg"] = DoublesNode({f.sigma_angles_deg(0), f.sigma_angles_deg(1), f.sigma_angles_deg(2)});
+  res["sigma_xy_m"] = DoublesNode({f.sigma_xy_m(0), f.sigma_xy_m(1)});
+  if (f.wheels) res["sigma_wheels_m"] = DoublesNode({f.sigma_wheels_m(0), f.sigma_wheels_m(1), f.sigma_wheels_m(2)});
+  res["reprojection_rms_px"] = DoubleNode(f.reprojection_rms_px);
+  res["corners"] = f.num_corners;
+  res["odometry_rms_translation_m"] = DoubleNode(f.odometry_rms_translation_m);
+  res["odometry_rms_rotation_deg"] = DoubleNode(f.odometry_rms_rotation_deg);
+  res["closed_form_rms_axis_deg"] = DoubleNode(r.initial.rms_axis_deg);
+  res["closed_form_rms_translation_m"] = DoubleNode(r.initial.rms_translation_m);
+  e["results"] = res;
+  if (!r.warnings.empty()) e["warnings"] = StringList(r.warnings);
+  return e;
+}
+
+std::string OdomCameraSummary(const CalibOdomCameraResult& r) {
+  const OdomCameraRefinementResult& f = r.refined;
+  const Eigen::Vector3d& t = f.base_from_camera.translation;
+  std::ostringstream s;
+  s << "odom-camera: " << r.frames << " frames, " << r.frames_with_target << " with the target; "
+    << r.selection.Summary(r.frames) << "\n";
+  s << "  closed form (" << r.initial.num_inliers << " inlier pairs): rotation-axis rms " << Fmt(r.initial.rms_axis_deg, 3)
+    << " deg, translation rms " << Fmt(r.initial.rms_translation_m * 1000, 2) << " mm\n";
+  s << "  refined over " << f.frames_used.size() << " frames, " << f.num_corners << " corners: reprojection rms "
+    << Fmt(f.reprojection_rms_px, 3) << " px; odometry residual per step " << Fmt(f.odometry_rms_translation_m * 1000, 2)
+    << " mm, " << Fmt(f.odometry_rms_rotation_deg, 3) << " deg\n";
+  s << "  T_base_camera: yaw " << Fmt(f.angles.yaw * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(0), 3)
+    << " deg, pitch " << Fmt(f.angles.pitch * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(1), 3) << " deg, roll "
+    << Fmt(f.angles.roll * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(2), 3) << " deg\n";
+  s << "                 x " << Fmt(t.x(), 4) << " +- " << Fmt(f.sigma_xy_m(0), 4) << " m, y " << Fmt(t.y(), 4) << " +- "
+    << Fmt(f.sigma_xy_m(1), 4) << " m, z " << Fmt(t.z(), 4) << " m (not observable from planar motion: "
+    << r.height_source << ")\n";
+  if (f.wheels) {
+    s << "  wheels: radius left " << Fmt(f.wheels->wheel_radius_left * 1000, 3) << " +- " << Fmt(f.sigma_wheels_m(0) * 1000, 3)
+      << " mm, right " << Fmt(f.wheels->wheel_radius_right * 1000, 3) << " +- " << Fmt(f.sigma_wheels_m(1) * 1000, 3)
+      << " mm, base " << Fmt(f.wheels->wheel_base * 1000, 2) << " +- " << Fmt(f.sigma_wheels_m(2) * 1000, 2) << " mm\n";
+  }
+  if (r.cross_check) s << "  " << r.cross_check->message << "\n";
+  for (const std::string& w : r.warnings) s << "  warning: " << w << "\n";
+  return s.str();
+}
+
+fs::path DefaultReportDir(const fs::path& calibration, const fs::path& given, const std::string& name) {
+  if (!given.empty()) return given;
+  const fs::path parent = calibration.parent_path();
+  return (parent.empty() ? fs::path(".") : parent) / name;
+}
+
+}  // namespace
+
+bool CalibOdomCameraOptions::Check(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (sequence.empty()) return fail("the recording (SEQUENCE) is required");
+  if (calibration.empty()) return fail("--calib calibration.yaml is required");
+  if (target.empty()) return fail("--target target.yaml is required");
+  if (camera_height && !(*camera_height > 0 && *camera_height < 10)) return fail("--camera-height must be in (0, 10) m");
+  if (min_corners < 4) return fail("min_corners must be >= 4");
+  if (!(max_pnp_rms_px > 0)) return fail("max_pnp_rms_px must be > 0");
+  return pairs.Check(why) && init.Check(why) && refine.Check(why) && aprilgrid.Check(why) && checkerboard.Check(why) &&
+         cross_check.Check(why);
+}
+
+bool CalibGroundOptions::Check(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (pairs.empty()) return fail("the pairs file (PAIRS.yaml) is required");
+  if (calibration.empty()) return fail("--calib calibration.yaml is required");
+  if (camera_height && !(*camera_height > 0 && *camera_height < 10)) return fail("--camera-height must be in (0, 10) m");
+  return solver.Check(why) && cross_check.Check(why);
+}
+
+CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& options, const TargetViewSource& given_source) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("calib odom-camera: " + why);
+  CalibrationBundle bundle = CalibrationBundle::Read(options.calibration);
+  const Sequence seq = OpenOneSequence(options.sequence);
+  CalibOdomCameraResult result;
+  result.frames = seq.size();
+
+  // Camera height: not observable from planar motion.
+  double height = bundle.ground.distance;
+  if (options.camera_height) {
+    height = *options.camera_height;
+    result.height_source = "from --camera-height";
+  } else if (GroundWasMeasured(bundle)) {
+    result.height_source = "from the bundle's ground.distance, measured by org calib ground";
+  } else {
+    result.height_source = "from the bundle's ground.distance, NOT measured by org calib ground";
+    result.warnings.push_back("the camera height " + Fmt(height, 3) +
+                              " m is the bundle's ground.distance, which org calib ground did not measure; run it or pass --camera-height");
+  }
+
+  TargetViewSource source = given_source;
+  if (!source) source = MakeDetectorSource(CalibrationTarget::Read(options.target), options);
+  const auto wheel_angles = ReadWheelAngles(seq);
+
+  // Per-frame target poses.
+  std::vector<RigFrame> frames(seq.size());
+  std::map<std::string, int> frame_drops;
+  {
+    ProgressOptions po;
+    po.quiet = options.quiet;
+    Progress progress("odom-camera: detecting the target", seq.size(), po);
+    for (size_t i = 0; i < seq.size(); ++i) {
+      RigFrame& f = frames[i];
+      f.name = seq.frames()[i].name;
+      f.odom_from_base = seq.frames()[i].odometry.odom_from_base;
+      f.wheel_angles = wheel_angles[i];
+      TargetView view = source(i, seq);
+      progress.Add(1);
+      if (static_cast<int>(view.size()) < options.min_corners) {
+        ++frame_drops["frames with fewer than " + std::to_string(options.min_corners) + " target corners"];
+        continue;
+      }
+      const std::optional<Rigid3> pose = EstimateCameraFromTarget(bundle.camera, view);
+      if (!pose) {
+        ++frame_drops["frames where PnP failed"];
+        continue;
+      }
+      const double rms = ViewReprojectionRms(bundle.camera, view, *pose);
+      if (rms > options.max_pnp_rms_px) {
+        ++frame_drops["frames with PnP rms above " + Fmt(options.max_pnp_rms_px, 1) + " px"];
+        continue;
+      }
+      f.cam_from_target = pose;
+      f.pnp_rms_px = rms;
+      f.view = std::move(view);
+      ++result.frames_with_target;
+    }
+  }
+  for (const auto& [what, count] : frame_drops) Log().info("odom-camera: {} {}", count, what);
+  if (result.frames_with_target < 10) {
+    throw Error("calib odom-camera: the target was found in only " + std::to_string(result.frames_with_target) + " of " +
+                std::to_string(seq.size()) + " frames of " + seq.id().ToString() + " (need >= 10); check target.yaml and the recording");
+  }
+
+  result.selection = SelectMotionPairs(frames, options.pairs);
+  for (const auto& [what, count] : frame_drops) result.selection.dropped[what] += count;
+  result.selection.dropped.erase("frames without a target pose");
+  Log().info("odom-camera: {}", result.selection.Summary(frames.size()));
+  result.initial = SolvePlanarHandEye(result.selection.pairs, height, options.init);
+  result.refined = RefineOdomCamera(bundle.camera, frames, result.initial, bundle.odometry, options.refine);
+  for (const std::string& w : result.initial.warnings) result.warnings.push_back(w);
+  for (const std::string& w : result.refined.warnings) result.warnings.push_back(w);
+  if (result.refined.covariance_ok && (result.refined.sigma_angles_deg.maxCoeff() > 0.5 || result.refined.sigma_xy_m.maxCoeff() > 0.02)) {
+    result.warnings.push_back("the motion determines the extrinsic poorly (sigma up to " +
+                              Fmt(result.refined.sigma_angles_deg.maxCoeff(), 2) + " deg, " +
+                              Fmt(result.refined.sigma_xy_m.maxCoeff() * 1000, 1) + " mm): drive longer, turn both ways");
+  }
+
+  // The bundle.
+  bundle.base_from_camera = result.refined.base_from_camera;
+  if (result.refined.wheels) bundle.odometry = result.refined.wheels;
+  if (GroundWasMeasured(bundle)) {
+    result.cross_check = CrossCheckGround(bundle.ground, bundle.base_from_camera, options.cross_check);
+    if (!result.cross_check->ok) result.warnings.push_back(result.cross_check->message);
+  } else {
+    bundle.ground = GroundPlaneFromExtrinsics(bundle.base_from_camera);
+  }
+  bundle.AddProvenance("odom_camera", OdomCameraProvenance(options, result));
+  result.summary = OdomCameraSummary(result);
+
+  if (!options.dry_run) {
+    bundle.Write(options.calibration);
+    result.files_written.push_back(options.calibration);
+    const fs::path report = DefaultReportDir(options.calibration, options.report_dir, "odom_camera_report");
+    std::vector<Rigid3> odometry;
+    for (size_t i : result.refined.frames_used) odometry.push_back(frames[i].odom_from_base);
+    const cv::Mat plot = DrawDrivePlot(odometry, result.refined.odom_from_base, result.refined.base_from_camera,
+                                       result.refined.odom_from_target);
+    WriteImageAtomic(report / "drive_top_view.png", plot);
+    result.files_written.push_back(report / "drive_top_view.png");
+    WriteFileAtomic(report / "summary.txt", result.summary);
+    result.files_written.push_back(report / "summary.txt");
+  }
+  return result;
+}
+
+CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("calib ground: " + why);
+  CalibrationBundle bundle = CalibrationBundle::Read(options.calibration);
+  const GroundPairs pairs = GroundPairs::Read(options.pairs);
+
+  GroundFromPairsInput input;
+  input.camera = bundle.camera;
+  input.pairs = pairs.pairs;
+  if (pairs.pose_a && pairs.pose_b) {
+    // RelativeCameraMotion(t, s, X) = cam_s_from_cam_t: here t = a, s = b.
+    input.cam_b_from_cam_a = RelativeCameraMotion(*pairs.pose_a, *pairs.pose_b, bundle.base_from_camera);
+  }
+  if (options.camera_height) input.known_distance = options.camera_height;
+  CalibGroundResult result;
+  try {
+    result.estimate = EstimateGroundFromPairs(input, options.solver);
+  } catch (const UsageError&) {
+    throw;
+  } catch (const Error& e) {
+    throw Error(options.pairs.string() + ": " + e.what());
+  }
+  const GroundFromPairsResult& g = result.estimate;
+  result.cross_check = CrossCheckGround(g.ground, bundle.base_from_camera, options.cross_check);
+
+  std::ostringstream s;
+  s << "ground: " << g.inlier.size() << " pairs (" << g.num_inliers << " inliers), " << g.selection << "\n";
+  s << "  normal (" << Fmt(g.ground.normal.x(), 5) << ", " << Fmt(g.ground.normal.y(), 5) << ", " << Fmt(g.ground.normal.z(), 5)
+    << ") +- " << (g.normal_sigma_deg >= 0 ? Fmt(g.normal_sigma_deg, 3) + " deg" : std::string("n/a")) << ", d "
+    << Fmt(g.ground.distance, 4) << " m +- "
+    << (g.distance_sigma_m >= 0 ? Fmt(g.distance_sigma_m * 1000, 2) + " mm" : std::string("n/a"))
+    << (g.distance_from_motion ? " (from the odometry's translation)" : " (given, not measured)") << "\n";
+  s << "  transfer error rms " << Fmt(g.rms_px, 3) << " px; per pair:";
+  for (size_t i = 0; i < g.residual_px.size(); ++i) s << " " << Fmt(g.residual_px[i], 2) << (g.inlier[i] ? "" : "(out)");
+  s << "\n  " << result.cross_check.message << "\n";
+  for (const std::string& w : g.warnings) s << "  warning: " << w << "\n";
+  result.summary = s.str();
+
+  YAML::Node e(YAML::NodeType::Map);
+  e["tool"] = std::string("org ") + kVersion + " calib ground";
+  e["date"] = IsoTimestampUtc();
+  YAML::Node in(YAML::NodeType::Map);
+  in["pairs_file"] = options.pairs.string();
+  in["image_a"] = pairs.image_a.string();
+  in["image_b"] = pairs.image_b.string();
+  in["pairs"] = static_cast<int>(pairs.pairs.size());
+  in["poses"] = pairs.pose_a.has_value();
+  e["inputs"] = in;
+  YAML::Node res(YAML::NodeType::Map);
+  std::vector<double> residuals(g.residual_px.begin(), g.residual_px.end());
+  res["residual_px"] = DoublesNode(residuals);
+  res["rms_px"] = DoubleNode(g.rms_px);
+  res["inliers"] = g.num_inliers;
+  res["normal_sigma_deg"] = DoubleNode(g.normal_sigma_deg);
+  res["distance_sigma_m"] = DoubleNode(g.distance_sigma_m);
+  res["distance_from_motion"] = g.distance_from_motion;
+  res["selection"] = g.selection;
+  res["cross_check_angle_deg"] = DoubleNode(result.cross_check.angle_deg);
+  res["cross_check_distance_m"] = DoubleNode(result.cross_check.distance_diff_m);
+  e["results"] = res;
+  std::vector<std::string> warnings = g.warnings;
+  if (!result.cross_check.ok) warnings.push_back(result.cross_check.message);
+  if (!warnings.empty()) e["warnings"] = StringList(warnings);
+  bundle.ground = g.ground;
+  bundle.AddProvenance("ground", e);
+
+  if (!options.dry_run) {
+    bundle.Write(options.calibration);
+    result.files_written.push_back(options.calibration);
+    const fs::path report = DefaultReportDir(options.calibration, options.report_dir, "ground_report");
+    auto read = [](const fs::path& p) {
+      std::error_code ec;
+      return fs::exists(p, ec) ? cv::imread(p.string(), cv::IMREAD_COLOR) : cv::Mat();
+    };
+    const cv::Mat picture = DrawGroundPairs(read(pairs.image_a), read(pairs.image_b), bundle.camera, pairs.pairs,
+                                            g.homography, g.inlier, g.residual_px);
+    WriteImageAtomic(report / "ground_pairs.png", picture);
+    result.files_written.push_back(report / "ground_pairs.png");
+  }
+  return result;
+}
+
+}  // namespace org::calib

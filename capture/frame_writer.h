@@ -1,0 +1,120 @@
+#pragma once
+
+// Writes the frames of one sequence as they are recorded, in the ORG layout
+// (formats.md s.2), without ever blocking the capture loop.
+//
+//   capture loop --TryPush--> bounded queue --> N encoder threads (PNG)
+//        |                                         |  write ".pending" file
+//   (full: frame dropped, counted)                 v
+//                                   commit, strictly in push order: rename the
+//                                   image to its final name, then append its
+//                                   odometry and timestamp rows
+//
+// Frame numbers are given at commit, so a frame that fails to encode leaves
+// no hole. The text files are appended one whole line per write() and
+// fsync'd every `text_sync_interval_s`, so a killed recorder leaves files
+// that read back: every committed image has its rows; only frames still in
+// the queue or in an encoder are lost (their .pending files sit in a hidden
+// folder outside the image tree).
+
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "capture/dataset/sequence.h"
+#include "capture/diff_drive_odometry.h"
+
+namespace org {
+
+struct FrameWriterOptions {
+  // PNG encoder threads.
+  int threads = 2;
+  // Frames waiting for an encoder; beyond this a new frame is dropped.
+  int queue_capacity = 8;
+  // cv::IMWRITE_PNG_COMPRESSION, 0..9 (1: fast, about 2x the size of 9).
+  int png_compression = 1;
+  // fsync each image before its rename (safe against power loss; costs I/O).
+  bool fsync_images = true;
+  // Seconds between fsyncs of the odometry and timestamp files.
+  double text_sync_interval_s = 1.0;
+  bool Check(std::string* why) const;
+};
+
+// One frame to write: the image and the base pose at its capture time.
+struct FrameJob {
+  cv::Mat bgr;
+  double image_time = 0.0;     // s, as written
+  double odometry_time = 0.0;  // s, as written
+  PlanarState pose;            // odom_from_base (planar)
+};
+
+struct FrameWriterCounters {
+  uint64_t pushed = 0;
+  uint64_t written = 0;
+  uint64_t dropped_queue_full = 0;
+  uint64_t failed = 0;
+  uint64_t bytes = 0;
+  int queue_depth = 0;
+  int queue_capacity = 0;
+  std::string last_error;
+};
+
+// One odometry row (formats.md s.2) for a planar pose; velocities in the base frame.
+OdometryRecord PlanarOdometryRecord(const std::string& frame_name, double time, const PlanarState& pose);
+
+class FrameWriter {
+ public:
+  // Creates the sequence's folders and opens its text files for appending.
+  FrameWriter(const SequencePaths& paths, FrameWriterOptions options);
+  ~FrameWriter();
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+
+  // Queues a frame; false (and counted) when the queue is full.
+  bool TryPush(FrameJob job);
+  // Writes everything queued, syncs and closes; idempotent.
+  void Finish();
+  FrameWriterCounters counters() const;
+  const SequencePaths& paths() const { return paths_; }
+  std::filesystem::path pending_dir() const { return pending_dir_; }
+
+ private:
+  struct Done {
+    std::filesystem::path pending;  // empty: failed
+    FrameJob meta;                  // bgr released
+  };
+  void Worker();
+  void CommitReady();  // with commit_mutex_ held
+  void AppendLine(int fd, const std::string& line);
+  void SyncText(bool force);
+
+  SequencePaths paths_;
+  FrameWriterOptions options_;
+  std::filesystem::path pending_dir_;
+  int odometry_fd_ = -1;
+  int timestamp_fd_ = -1;
+
+  mutable std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<std::pair<uint64_t, FrameJob>> queue_;
+  bool stopping_ = false;
+  bool finished_ = false;
+  uint64_t next_id_ = 0;
+  std::vector<std::thread> workers_;
+
+  mutable std::mutex commit_mutex_;
+  std::map<uint64_t, Done> done_;
+  uint64_t next_commit_ = 0;
+  int next_frame_number_ = 1;
+  double last_sync_ = 0.0;
+  FrameWriterCounters counters_;
+};
+
+}  // namespace org

@@ -1,0 +1,411 @@
+#include "detect/box_proposals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "detect/edge_groups.h"
+
+namespace org::detect {
+
+bool ProposalOptions::Check(std::string* why) const {
+  std::ostringstream out;
+  if (!(alpha > 0.f && alpha < 1.f)) out << "proposals.alpha must be in (0, 1), got " << alpha << "; ";
+  if (!(beta > 0.f && beta <= 1.f)) out << "proposals.beta must be in (0, 1], got " << beta << "; ";
+  if (!(eta > 0.f && eta <= 1.f)) out << "proposals.eta must be in (0, 1], got " << eta << "; ";
+  if (!(min_score >= 0.f)) out << "proposals.min_score must be >= 0, got " << min_score << "; ";
+  if (max_boxes < 1) out << "proposals.max_boxes must be >= 1, got " << max_boxes << "; ";
+  if (refine_top < 0) out << "proposals.refine_top must be >= 0, got " << refine_top << "; ";
+  if (!(edge_min_mag >= 0.f && edge_min_mag < 1.f)) out << "proposals.edge_min_mag must be in [0, 1), got " << edge_min_mag << "; ";
+  if (!(edge_merge_thr > 0.f)) out << "proposals.edge_merge_thr must be > 0, got " << edge_merge_thr << "; ";
+  if (!(cluster_min_mag >= 0.f)) out << "proposals.cluster_min_mag must be >= 0, got " << cluster_min_mag << "; ";
+  if (!(max_aspect_ratio >= 1.f)) out << "proposals.max_aspect_ratio must be >= 1, got " << max_aspect_ratio << "; ";
+  if (!(min_box_area_1080p >= 1.f)) out << "proposals.min_box_area_1080p must be >= 1, got " << min_box_area_1080p << "; ";
+  if (!(gamma > 0.f)) out << "proposals.gamma must be > 0, got " << gamma << "; ";
+  if (!(kappa > 0.f)) out << "proposals.kappa must be > 0, got " << kappa << "; ";
+  if (why) *why = out.str();
+  return out.str().empty();
+}
+
+float MinBoxArea(const ProposalOptions& options, cv::Size image_size) {
+  return options.min_box_area_1080p * static_cast<float>(image_size.area()) / (1920.f * 1080.f);
+}
+
+namespace {
+
+// Inclusive pixel box: columns c0..c1, rows r0..r1.
+struct Box {
+  int c0 = 0, r0 = 0, c1 = 0, r1 = 0;
+  float score = 0.f;
+  int Width() const { return c1 - c0 + 1; }
+  int Height() const { return r1 - r0 + 1; }
+};
+
+double RectSum(const cv::Mat& iimg, int c0, int r0, int c1, int r1) {
+  return iimg.at<double>(r1 + 1, c1 + 1) - iimg.at<double>(r0, c1 + 1) - iimg.at<double>(r1 + 1, c0) +
+         iimg.at<double>(r0, c0);
+}
+
+float IoU(const Box& a, const Box& b) {
+  const int w = std::min(a.c1, b.c1) - std::max(a.c0, b.c0) + 1;
+  const int h = std::min(a.r1, b.r1) - std::max(a.r0, b.r0) + 1;
+  if (w <= 0 || h <= 0) return 0.f;
+  const float inter = static_cast<float>(w) * h;
+  return inter / (static_cast<float>(a.Width()) * a.Height() + static_cast<float>(b.Width()) * b.Height() - inter);
+}
+
+// Deterministic order: score, then position and size.
+bool Better(const Box& a, const Box& b) {
+  if (a.score != b.score) return a.score > b.score;
+  if (a.r0 != b.r0) return a.r0 < b.r0;
+  if (a.c0 != b.c0) return a.c0 < b.c0;
+  if (a.r1 != b.r1) return a.r1 < b.r1;
+  return a.c1 < b.c1;
+}
+
+}  // namespace
+
+// The scorer's precomputed state (EdgeBoxes section 3.2): integral images of
+// group magnitudes at their representative pixels and of all edge
+// magnitudes, and for each row and column the runs of group ids, so that
+// the groups a box side crosses are read off in O(number of runs).
+struct EdgeBoxScorer::State {
+  int rows = 0, cols = 0;
+  EdgeGroups groups;
+  cv::Mat group_iimg, edge_iimg;              // CV_64F, (rows+1) x (cols+1)
+  std::vector<int> row_run_offset, row_runs;  // runs of row r: row_runs[row_run_offset[r] ..]
+  std::vector<int> col_run_offset, col_runs;
+  cv::Mat row_run_index, col_run_index;       // CV_32S: index of the pixel's run within its row / column
+  std::vector<float> scale_norm;              // (half width + half height)^-kappa
+};
+
+struct EdgeBoxScorer::Scratch {
+  explicit Scratch(int n) : stamp(n + 1, -1), slot(n + 1, 0) {}
+  std::vector<int> stamp, slot;
+  std::vector<int> ids;
+  std::vector<float> weight;
+  std::vector<std::pair<float, int>> heap;
+  int token = 0;
+};
+
+EdgeBoxScorer::EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& options)
+    : options_(options), state_(std::make_shared<State>()) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("proposal options: " + why);
+  ORG_CHECK(edges.strength.type() == CV_32FC1 && edges.orientation.type() == CV_32FC1)
+      << "edge map must be CV_32F";
+  ORG_CHECK(edges.strength.size() == edges.orientation.size()) << "edge strength/orientation sizes differ";
+  State& s = *state_;
+  s.rows = edges.strength.rows;
+  s.cols = edges.strength.cols;
+  EdgeGroupOptions group_options;
+  group_options.edge_min_mag = options.edge_min_mag;
+  group_options.edge_merge_thr = options.edge_merge_thr;
+  group_options.cluster_min_mag = options.cluster_min_mag;
+  group_options.gamma = options.gamma;
+  s.groups = GroupEdges(edges, group_options);
+  const EdgeGroups& g = s.groups;
+
+  cv::Mat group_mag = cv::Mat::zeros(s.rows, s.cols, CV_64F);
+  for (int j = 1; j <= g.count(); ++j) group_mag.at<double>(g.rep_y[j], g.rep_x[j]) += g.magnitude[j];
+  cv::integral(group_mag, s.group_iimg, CV_64F);
+  cv::Mat edge_mag;
+  cv::threshold(edges.strength, edge_mag, options.edge_min_mag, 0.0, cv::THRESH_TOZERO);
+  cv::integral(edge_mag, s.edge_iimg, CV_64F);
+
+  s.row_run_index.create(s.rows, s.cols, CV_32S);
+  s.row_run_offset.assign(s.rows + 1, 0);
+  for (int r = 0; r < s.rows; ++r) {
+    s.row_run_offset[r] = static_cast<int>(s.row_runs.size());
+    const int* id = g.ids.ptr<int>(r);
+    int* index = s.row_run_index.ptr<int>(r);
+    int current = 0;
+    s.row_runs.push_back(0);
+    for (int c = 0; c < s.cols; ++c) {
+      if (id[c] != current) {
+        current = id[c];
+        s.row_runs.push_back(current);
+      }
+      index[c] = static_cast<int>(s.row_runs.size()) - 1 - s.row_run_offset[r];
+    }
+  }
+  s.row_run_offset[s.rows] = static_cast<int>(s.row_runs.size());
+  s.col_run_index.create(s.rows, s.cols, CV_32S);
+  s.col_run_offset.assign(s.cols + 1, 0);
+  std::vector<int> current(s.cols, 0);
+  // Column runs, built column by column for contiguous storage.
+  for (int c = 0; c < s.cols; ++c) {
+    s.col_run_offset[c] = static_cast<int>(s.col_runs.size());
+    int cur = 0;
+    s.col_runs.push_back(0);
+    for (int r = 0; r < s.rows; ++r) {
+      const int id = g.ids.at<int>(r, c);
+      if (id != cur) {
+        cur = id;
+        s.col_runs.push_back(cur);
+      }
+      s.col_run_index.at<int>(r, c) = static_cast<int>(s.col_runs.size()) - 1 - s.col_run_offset[c];
+    }
+  }
+  s.col_run_offset[s.cols] = static_cast<int>(s.col_runs.size());
+  s.scale_norm.resize(s.rows + s.cols + 2);
+  s.scale_norm[0] = 0.f;
+  for (size_t i = 1; i < s.scale_norm.size(); ++i) {
+    s.scale_norm[i] = std::pow(1.f / static_cast<float>(i), options.kappa);
+  }
+}
+
+EdgeBoxScorer::~EdgeBoxScorer() = default;
+
+int EdgeBoxScorer::GroupCount() const { return state_->groups.count(); }
+
+// Objectness of the inclusive box, clamped to the image (EdgeBoxes eq. 2-4):
+// h = (sum_i w_i m_i - sum of edge magnitude in the centre half box) / (bw/2 + bh/2)^kappa,
+// w_i = 1 - max over affinity paths from the groups on the box's sides
+// (product of affinities), for the groups whose representative is inside.
+static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, Box* box,
+                      EdgeBoxScorer::Scratch* scratch) {
+  box->c0 = std::clamp(box->c0, 0, s.cols - 1);
+  box->c1 = std::clamp(box->c1, 0, s.cols - 1);
+  box->r0 = std::clamp(box->r0, 0, s.rows - 1);
+  box->r1 = std::clamp(box->r1, 0, s.rows - 1);
+  const int c0 = box->c0, c1 = box->c1, r0 = box->r0, r1 = box->r1;
+  const int bw = (c1 - c0) / 2, bh = (r1 - r0) / 2;
+  box->score = 0.f;
+  if (bw + bh < 1) return 0.f;
+  double v = RectSum(s.group_iimg, c0, r0, c1, r1);
+  const int r0m = r0 + bh / 2, c0m = c0 + bw / 2;
+  v -= RectSum(s.edge_iimg, c0m, r0m, c0m + bw, r0m + bh);
+  const float norm = s.scale_norm[bw + bh];
+  if (v * norm < o.min_score) return 0.f;
+
+  const EdgeGroups& g = s.groups;
+  EdgeBoxScorer::Scratch& sc = *scratch;
+  const int token = ++sc.token;
+  sc.ids.clear();
+  sc.weight.clear();
+  sc.heap.clear();
+  auto add = [&](int j, float w) {
+    sc.stamp[j] = token;
+    sc.slot[j] = static_cast<int>(sc.ids.size());
+    sc.ids.push_back(j);
+    sc.weight.push_back(w);
+    sc.heap.emplace_back(w, sc.slot[j]);
+  };
+  auto add_runs = [&](const std::vector<int>& runs, int offset, int first, int last) {
+    for (int i = first; i <= last; ++i) {
+      const int j = runs[offset + i];
+      if (j > 0 && sc.stamp[j] != token) add(j, 1.f);
+    }
+  };
+  add_runs(s.row_runs, s.row_run_offset[r0], s.row_run_index.at<int>(r0, c0), s.row_run_index.at<int>(r0, c1));
+  add_runs(s.row_runs, s.row_run_offset[r1], s.row_run_index.at<int>(r1, c0), s.row_run_index.at<int>(r1, c1));
+  add_runs(s.col_runs, s.col_run_offset[c0], s.col_run_index.at<int>(r0, c0), s.col_run_index.at<int>(r1, c0));
+  add_runs(s.col_runs, s.col_run_offset[c1], s.col_run_index.at<int>(r0, c1), s.col_run_index.at<int>(r1, c1));
+  if (sc.ids.empty()) {
+    box->score = static_cast<float>(v * norm);
+    return box->score;
+  }
+  auto inside = [&](int j) { return g.rep_x[j] >= c0 && g.rep_x[j] <= c1 && g.rep_y[j] >= r0 && g.rep_y[j] <= r1; };
+  // Strongest connection first (Dijkstra on -log affinity): each weight is final when popped.
+  std::make_heap(sc.heap.begin(), sc.heap.end());
+  while (!sc.heap.empty()) {
+    std::pop_heap(sc.heap.begin(), sc.heap.end());
+    const auto [w, slot] = sc.heap.back();
+    sc.heap.pop_back();
+    if (w < sc.weight[slot]) continue;
+    const int j = sc.ids[slot];
+    for (int k = g.offset[j]; k < g.offset[j + 1]; ++k) {
+      const float wq = w * g.affinity[k];
+      if (wq < 0.05f) continue;
+      const int q = g.neighbour[k];
+      if (sc.stamp[q] == token) {
+        const int qs = sc.slot[q];
+        if (wq > sc.weight[qs]) {
+          sc.weight[qs] = wq;
+          sc.heap.emplace_back(wq, qs);
+          std::push_heap(sc.heap.begin(), sc.heap.end());
+        }
+      } else if (inside(q)) {
+        add(q, wq);
+        std::push_heap(sc.heap.begin(), sc.heap.end());
+      }
+    }
+  }
+  for (size_t i = 0; i < sc.ids.size(); ++i) {
+    if (inside(sc.ids[i])) v -= sc.weight[i] * g.magnitude[sc.ids[i]];
+  }
+  const float score = static_cast<float>(v * norm);
+  box->score = score < o.min_score ? 0.f : score;
+  return box->score;
+}
+
+// Coordinate descent on the four sides with halving steps (EdgeBoxes' refinement).
+static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, float step_ratio, Box* box,
+                      EdgeBoxScorer::Scratch* scratch) {
+  int r_step = static_cast<int>((box->r1 - box->r0) * step_ratio);
+  int c_step = static_cast<int>((box->c1 - box->c0) * step_ratio);
+  auto try_side = [&](int Box::*side, int step) {
+    Box b = *box;
+    b.*side -= step;
+    ScoreBox(s, o, &b, scratch);
+    if (b.score <= box->score) {
+      b = *box;
+      b.*side += step;
+      ScoreBox(s, o, &b, scratch);
+    }
+    if (b.score > box->score) *box = b;
+  };
+  while (true) {
+    r_step /= 2;
+    c_step /= 2;
+    if (o.fine_refinement ? (r_step < 1 && c_step < 1) : (r_step <= 2 && c_step <= 2)) break;
+    r_step = std::max(1, r_step);
+    c_step = std::max(1, c_step);
+    try_side(&Box::r0, r_step);
+    try_side(&Box::r1, r_step);
+    try_side(&Box::c0, c_step);
+    try_side(&Box::c1, c_step);
+  }
+}
+
+float EdgeBoxScorer::Score(const cv::Rect2f& rect) const {
+  Scratch scratch(state_->groups.count());
+  Box b;
+  b.c0 = static_cast<int>(std::lround(rect.x));
+  b.r0 = static_cast<int>(std::lround(rect.y));
+  b.c1 = static_cast<int>(std::lround(rect.x + rect.width)) - 1;
+  b.r1 = static_cast<int>(std::lround(rect.y + rect.height)) - 1;
+  if (b.c1 < b.c0 || b.r1 < b.r0) return 0.f;
+  return ScoreBox(*state_, options_, &b, &scratch);
+}
+
+std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
+  const State& s = *state_;
+  const ProposalOptions& o = options_;
+  const float alpha = o.alpha;
+  const float scale_step = std::sqrt(1.f / alpha);
+  const float ar_step = (1.f + alpha) / (2.f * alpha);
+  const float step_ratio = (1.f - alpha) / (1.f + alpha);
+  const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
+  const float min_size = std::sqrt(std::max(min_area, 4.f));
+  const int ar_radius = static_cast<int>(std::log(o.max_aspect_ratio) / std::log(ar_step * ar_step));
+  const int scale_count =
+      static_cast<int>(std::ceil(std::log(std::max(s.cols, s.rows) / min_size) / std::log(scale_step)));
+
+  // The sliding-window grid: one task per (scale, aspect ratio, column).
+  struct Task {
+    int bw, bh, kr, c;
+  };
+  std::vector<Task> tasks;
+  for (int si = 0; si < scale_count; ++si) {
+    for (int a = 0; a <= 2 * ar_radius; ++a) {
+      const float ar = std::pow(ar_step, static_cast<float>(a - ar_radius));
+      const float size = min_size * std::pow(scale_step, static_cast<float>(si));
+      const int bh = static_cast<int>(size / ar), bw = static_cast<int>(size * ar);
+      const int kr = std::max(2, static_cast<int>(bh * step_ratio));
+      const int kc = std::max(2, static_cast<int>(bw * step_ratio));
+      for (int c = 0; c < s.cols - bw + kc; c += kc) tasks.push_back({bw, bh, kr, c});
+    }
+  }
+  std::vector<Box> boxes;
+  std::mutex mutex;
+  size_t candidates = 0;
+  const int n = s.groups.count();
+  cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
+    Scratch scratch(n);
+    std::vector<Box> local;
+    size_t local_candidates = 0;
+    for (int t = range.start; t < range.end; ++t) {
+      const Task& task = tasks[t];
+      for (int r = 0; r < s.rows - task.bh + task.kr; r += task.kr) {
+        Box b;
+        b.c0 = task.c;
+        b.r0 = r;
+        b.c1 = task.c + task.bw;
+        b.r1 = r + task.bh;
+        ++local_candidates;
+        if (ScoreBox(s, o, &b, &scratch) <= 0.f) continue;
+        local.push_back(b);
+      }
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    boxes.insert(boxes.end(), local.begin(), local.end());
+    candidates += local_candidates;
+  }, 64);
+  const size_t scored = boxes.size();
+  // Refinement of the best windows (all of them when refine_top is 0).
+  std::sort(boxes.begin(), boxes.end(), Better);
+  const int refine = o.refine_top > 0 ? std::min<int>(o.refine_top, static_cast<int>(boxes.size()))
+                                      : static_cast<int>(boxes.size());
+  cv::parallel_for_(cv::Range(0, refine), [&](const cv::Range& range) {
+    Scratch scratch(n);
+    for (int i = range.start; i < range.end; ++i) RefineBox(s, o, step_ratio, &boxes[i], &scratch);
+  }, 16);
+  // Size limits of the options, then NMS.
+  boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
+                             [&](const Box& b) {
+                               const float w = static_cast<float>(b.Width()), h = static_cast<float>(b.Height());
+                               return w * h < min_area || std::max(w / h, h / w) > o.max_aspect_ratio;
+                             }),
+              boxes.end());
+  std::sort(boxes.begin(), boxes.end(), Better);
+
+  // Greedy NMS (adaptive when eta < 1). Boxes whose areas differ by more than
+  // 1/threshold cannot overlap more than it, so kept boxes are binned by log area.
+  std::vector<Box> kept;
+  float threshold = o.beta;
+  if (threshold < 0.999f) {
+    const float log_step = std::log(1.f / o.beta);
+    std::vector<std::vector<int>> bins;
+    auto bin_of = [&](const Box& b) {
+      return static_cast<int>(std::log(static_cast<float>(b.Width()) * b.Height()) / log_step);
+    };
+    for (const Box& b : boxes) {
+      if (static_cast<int>(kept.size()) >= o.max_boxes) break;
+      const int bin = bin_of(b);
+      const int reach = static_cast<int>(std::ceil(std::log(1.f / threshold) / log_step));
+      bool keep = true;
+      for (int k = std::max(0, bin - reach); keep && k <= bin + reach; ++k) {
+        if (k >= static_cast<int>(bins.size())) break;
+        for (int idx : bins[k]) {
+          if (IoU(b, kept[idx]) > threshold) {
+            keep = false;
+            break;
+          }
+        }
+      }
+      if (!keep) continue;
+      if (bin >= static_cast<int>(bins.size())) bins.resize(bin + 1);
+      bins[bin].push_back(static_cast<int>(kept.size()));
+      kept.push_back(b);
+      if (o.eta < 1.f && threshold > 0.5f) threshold *= o.eta;
+    }
+  } else {
+    kept.assign(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.max_boxes));
+  }
+  if (stats) {
+    stats->candidates = candidates;
+    stats->scored = scored;
+    stats->kept = kept.size();
+    stats->groups = n;
+  }
+  std::vector<BoxProposal> out;
+  out.reserve(kept.size());
+  for (const Box& b : kept) {
+    out.push_back({cv::Rect2f(static_cast<float>(b.c0), static_cast<float>(b.r0), static_cast<float>(b.Width()),
+                              static_cast<float>(b.Height())),
+                   b.score});
+  }
+  return out;
+}
+
+std::vector<BoxProposal> ProposeBoxes(const EdgeMap& edges, const ProposalOptions& options) {
+  return EdgeBoxScorer(edges, options).Propose();
+}
+
+}  // namespace org::detect

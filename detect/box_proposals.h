@@ -1,0 +1,92 @@
+#pragma once
+
+// Stage 3: box proposals scored by an EdgeBoxes-style objectness (Zitnick and
+// Dollar 2014): edge pixels are grouped, each group's affinity to its
+// neighbours computed from orientations, and a box scores the edge magnitude
+// wholly inside it, minus groups straddling its boundary, normalised by its
+// perimeter^kappa. Parameters of reference_notes, pipeline item 2, with
+// areas given at 1920x1080 and scaled to the working image size.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "detect/edge_map.h"
+
+namespace org::detect {
+
+struct BoxProposal {
+  cv::Rect2f box;          // working-resolution pixels, x, y, width, height
+  float objectness = 0.f;  // the EdgeBoxes score
+};
+
+struct ProposalOptions {
+  float alpha = 0.65f;     // step size of the sliding window search
+  float beta = 0.75f;      // NMS threshold
+  float eta = 1.0f;        // adaptation rate for NMS threshold
+  float min_score = 0.01f;
+  int max_boxes = 10000;
+  float edge_min_mag = 0.1f;
+  float edge_merge_thr = 0.5f;
+  float cluster_min_mag = 0.5f;
+  float max_aspect_ratio = 6.f;
+  float min_box_area_1080p = 600.f;  // px at 1920x1080, scaled by the image area
+  float gamma = 2.f;       // affinity sensitivity
+  float kappa = 1.7f;      // box size normalisation
+  // Refinement: the original stops when both steps are <= 2 px (about +-4 px
+  // at the end); true goes on down to 1 px steps, for tighter boxes.
+  bool fine_refinement = true;
+  // Only the refine_top best windows are refined (0 = all, as the original;
+  // refining tens of thousands of windows is what makes it slow).
+  int refine_top = 2000;
+  bool Check(std::string* why) const;
+};
+
+// Proposals in decreasing objectness.
+std::vector<BoxProposal> ProposeBoxes(const EdgeMap& edges, const ProposalOptions& options = {});
+
+// min_box_area_1080p scaled to an image of `image_size` (px).
+float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
+
+struct ProposalStats {
+  size_t candidates = 0;  // sliding-window boxes looked at
+  size_t scored = 0;      // of them with objectness >= min_score (then refined)
+  size_t kept = 0;        // after size limits and NMS
+  int groups = 0;         // edge groups
+};
+
+// The scorer behind ProposeBoxes, for callers that also need the objectness
+// of boxes of their own (e.g. an obstacle's bounding box as a training
+// sample). Building it groups the edges and prepares the integral images
+// (a few ms); Score() and Propose() are const and thread safe.
+//
+// Search (EdgeBoxes section 3.3): box sizes from sqrt(min area) up in steps
+// of sqrt(1/alpha), aspect ratios (1+alpha)/(2 alpha) apart up to
+// max_aspect_ratio, positions (1-alpha)/(1+alpha) of the box size apart, so
+// that neighbouring windows overlap by IoU ~ alpha; every window scoring at
+// least min_score (or the refine_top best of them) is refined by coordinate
+// descent on its sides, then
+// greedy NMS at IoU beta keeps at most max_boxes. Parallel over windows.
+// Rectangles: x, y = first column and row covered, width, height = pixels
+// covered (cv::Rect's convention).
+class EdgeBoxScorer {
+ public:
+  EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& options = {});
+  ~EdgeBoxScorer();
+  // Objectness of one box (rounded to whole pixels, clamped to the image);
+  // 0 below min_score.
+  float Score(const cv::Rect2f& box) const;
+  std::vector<BoxProposal> Propose(ProposalStats* stats = nullptr) const;
+  int GroupCount() const;
+
+  struct State;    // implementation detail
+  struct Scratch;  // implementation detail
+
+ private:
+  ProposalOptions options_;
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace org::detect

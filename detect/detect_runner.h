@@ -1,0 +1,77 @@
+#pragma once
+
+// `org detect` and `org bench`: running the detector over datasets and
+// writing what people and robots read.
+//
+// org detect, per frame under OUT/<split>/<scene>/<seq>/:
+//   <frame>_prob.png     16-bit probability map (value = p * 65535)
+//   <frame>_mask.png     8-bit mask (255 = obstacle)
+//   <frame>_overlay.png  the image with, where a label exists, true positives
+//                        green, false positives red, false negatives blue (as
+//                        the paper's figures); otherwise obstacles outlined
+// and OUT/detections.jsonl: one JSON object per frame
+//   {"root", "sequence", "frame", "index", "has_pair", "timings_ms": {...},
+//    "obstacles": [{"box": [x, y, w, h], "score", "mean_probability", "area_px",
+//                   "footprint_valid", "centre_base_m": [x, y], "distance_m",
+//                   "bottom_edge_base_m": [[x, y], [x, y]],
+//                   "footprint_base_m": [[x, y], ...]}]}
+// (boxes in full-image pixels; footprints on the floor in the robot base
+// frame, metres).
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "detect/detector.h"
+
+namespace org::detect {
+
+struct DetectRunOptions {
+  std::filesystem::path model_path;   // *.orgmodel
+  std::filesystem::path calib_path;   // empty: ROOT/calibration.yaml
+  std::filesystem::path output_dir;
+  std::string split;                  // "" = every split
+  std::string variant = "AGR+AR";
+  int working_width = 0;              // 0 = the model's
+  float mask_threshold = 0.515f;
+  double min_travel_m = 0;            // 0 = the model's
+  bool write_images = true;           // prob/mask/overlay PNGs
+  int max_frames = 0;                 // per sequence, 0 = all
+  bool quiet = false;
+  bool Check(std::string* why) const;
+};
+
+struct DetectRunSummary {
+  size_t sequences = 0, frames = 0, frames_with_pair = 0, instances = 0;
+  size_t labelled_frames = 0;
+  long long tp = 0, fp = 0, fn = 0, floor_pixels = 0, obstacle_pixels = 0;  // at the mask threshold
+  double mean_ms = 0, max_ms = 0;
+  void Print(std::ostream& out) const;
+};
+
+DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs, const DetectRunOptions& options);
+
+// Overlay of a result on the image (see the file comment). `label` may be empty.
+cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat& label);
+
+// JSON line of one frame's result.
+std::string FrameResultJson(const FrameResult& result, const std::string& root, const std::string& sequence,
+                            const std::string& frame, size_t index);
+
+// org bench: times the detector on one frame pair (s earlier, t current),
+// `repeats` times after one warm-up, and prints the median per stage, the
+// total and the peak resident memory (getrusage ru_maxrss).
+struct BenchResult {
+  StageTimings median;
+  double peak_rss_mb = 0;
+  int repeats = 0;
+  cv::Size image_size;
+  cv::Size work_size;
+  size_t proposals = 0, edge_points = 0;
+  void Print(std::ostream& out) const;
+};
+BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const Rigid3& odom_from_base_s,
+                         const cv::Mat& bgr_t, const Rigid3& odom_from_base_t, int repeats);
+
+}  // namespace org::detect

@@ -1,0 +1,305 @@
+#include "detect/detector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
+
+#include "core/error.h"
+#include "core/ground_homography.h"
+#include "core/logging.h"
+#include "core/progress.h"
+
+namespace org::detect {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Maps full-size pixels to working pixels: u' + 0.5 = f (u + 0.5).
+Eigen::Matrix3d PixelScaling(double f) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 0) = S(1, 1) = f;
+  S(0, 2) = S(1, 2) = 0.5 * f - 0.5;
+  return S;
+}
+
+}  // namespace
+
+std::string ScoringVariantToString(ScoringVariant v) {
+  switch (v) {
+    case ScoringVariant::kAR: return "AR";
+    case ScoringVariant::kAGR: return "AGR";
+    case ScoringVariant::kAGRNoHomographyError: return "AGR-no-homography-error";
+    case ScoringVariant::kAGRNoDeviationAngle: return "AGR-no-deviation-angle";
+    case ScoringVariant::kAGRPlusAR: return "AGR+AR";
+  }
+  return "?";
+}
+
+ScoringVariant ScoringVariantFromString(const std::string& name) {
+  for (ScoringVariant v : {ScoringVariant::kAR, ScoringVariant::kAGR, ScoringVariant::kAGRNoHomographyError,
+                           ScoringVariant::kAGRNoDeviationAngle, ScoringVariant::kAGRPlusAR}) {
+    if (ScoringVariantToString(v) == name) return v;
+  }
+  throw UsageError("unknown scoring variant '" + name +
+                   "' (expected AR, AGR, AGR-no-homography-error, AGR-no-deviation-angle or AGR+AR)");
+}
+
+std::string GeometryForestOf(ScoringVariant v) {
+  switch (v) {
+    case ScoringVariant::kAR: return kForestAR;
+    case ScoringVariant::kAGRNoHomographyError: return kForestAGRNoHomographyError;
+    case ScoringVariant::kAGRNoDeviationAngle: return kForestAGRNoDeviationAngle;
+    default: return kForestAGR;
+  }
+}
+
+ScoredBy RouteBox(const BoxGeometry& geometry, bool has_pair, ScoringVariant variant, double tau_gc) {
+  if (variant == ScoringVariant::kAR || !has_pair || !geometry.valid()) return ScoredBy::kAR;
+  if (variant == ScoringVariant::kAGRPlusAR && geometry.confidence < tau_gc) return ScoredBy::kAR;
+  return ScoredBy::kAGR;
+}
+
+bool DetectorOptions::Check(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (working_width < 0) return fail("working_width must be >= 0 (0 = full size)");
+  if (working_width > 0 && working_width < 32) return fail("working_width must be >= 32 px");
+  if (max_proposals < 0) return fail("max_proposals must be >= 0 (0 = all)");
+  if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
+  return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
+         tracker.Check(why) && parallax.Check(why) && map.Check(why) && instances.Check(why);
+}
+
+DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
+  DetectorOptions options;
+  options.working_width = model.info.working_width;
+  options.pairing.min_travel_m = model.info.min_travel_m;
+  return options;
+}
+
+Detector::Detector(DetectorOptions options, CalibrationBundle calibration, ObstacleModel model)
+    : options_(std::move(options)), calibration_(std::move(calibration)), model_(std::move(model)) {
+  std::string why;
+  if (!options_.Check(&why)) throw UsageError("detector options: " + why);
+  calibration_.Validate("detector calibration");
+  const bool analysis_only = model_.ForestNames().empty();
+  if (!analysis_only) {
+    model_.Forest(kForestAR);
+    if (options_.variant != ScoringVariant::kAR) model_.Forest(GeometryForestOf(options_.variant));
+  }
+  if (!analysis_only && model_.info.working_width != options_.working_width) {
+    Log().warn("detector: working width {} differs from the model's {} (features are resolution dependent)",
+               options_.working_width, model_.info.working_width);
+  }
+  edge_detector_ = CreateEdgeDetector(options_.edges);
+}
+
+double Detector::WorkingScale(cv::Size full_size) const {
+  if (options_.working_width <= 0 || options_.working_width >= full_size.width) return 1.0;
+  return static_cast<double>(options_.working_width) / full_size.width;
+}
+
+CameraModel Detector::WorkingCamera(cv::Size full_size) const {
+  const double to_image = static_cast<double>(full_size.width) / calibration_.camera.width;
+  return calibration_.camera.Scaled(to_image * WorkingScale(full_size));
+}
+
+FrameContext Detector::Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base) const {
+  ORG_CHECK(!bgr.empty() && bgr.type() == CV_8UC3) << "detector input must be 8-bit BGR";
+  FrameContext context;
+  context.full_size = bgr.size();
+  context.odom_from_base = odom_from_base;
+  const double f = WorkingScale(bgr.size());
+  if (f < 1.0) {
+    const cv::Size work(static_cast<int>(std::lround(bgr.cols * f)), static_cast<int>(std::lround(bgr.rows * f)));
+    cv::resize(bgr, context.bgr, work, 0, 0, cv::INTER_AREA);
+  } else {
+    context.bgr = bgr;
+  }
+  cv::cvtColor(context.bgr, context.gray, cv::COLOR_BGR2GRAY);
+  context.tracking = BuildTrackingImage(context.gray, options_.tracker);
+  return context;
+}
+
+FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext* previous,
+                                const Eigen::Matrix3d* external_homography,
+                                const std::vector<cv::Rect>* extra_work_boxes) const {
+  const auto start = Clock::now();
+  FrameAnalysis a;
+  a.full_size = current.full_size;
+  a.work_size = current.bgr.size();
+  const double f = static_cast<double>(a.work_size.width) / a.full_size.width;
+
+  auto t = Clock::now();
+  a.edges = edge_detector_->Detect(current.bgr);
+  a.timings.edges = MsSince(t);
+  t = Clock::now();
+  a.edge_points = SelectEdgePoints(a.edges, options_.points);
+  a.timings.edge_points = MsSince(t);
+  t = Clock::now();
+  std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, options_.proposals);
+  if (options_.max_proposals > 0 && proposals.size() > static_cast<size_t>(options_.max_proposals)) {
+    proposals.resize(options_.max_proposals);
+  }
+  a.timings.proposals = MsSince(t);
+
+  a.has_pair = previous != nullptr;
+  if (a.has_pair) {
+    ORG_CHECK(previous->bgr.size() == current.bgr.size()) << "paired frames differ in size";
+    t = Clock::now();
+    if (options_.homography_source == HomographySource::kExternal) {
+      ORG_CHECK(external_homography != nullptr) << "HomographySource::kExternal needs a homography per pair";
+      const Eigen::Matrix3d S = PixelScaling(f);
+      a.homography = S * *external_homography * S.inverse();
+    } else {
+      a.homography = GroundHomographyFromOdometry(WorkingCamera(a.full_size).K(), current.odom_from_base,
+                                                  previous->odom_from_base, calibration_.base_from_camera,
+                                                  calibration_.ground);
+    }
+    a.gamma = TravelDirection(current.odom_from_base, previous->odom_from_base);
+    const std::vector<size_t> keep = SubsampleIndices(a.edge_points.size(), options_.tracker.max_points);
+    std::vector<cv::Point2f> points;
+    points.reserve(keep.size());
+    for (size_t i : keep) points.push_back(a.edge_points[i].pixel);
+    const std::vector<TrackedPoint> tracks = TrackPoints(current.tracking, previous->tracking, points, options_.tracker);
+    a.timings.tracking = MsSince(t);
+    t = Clock::now();
+    a.parallax = ComputeParallax(tracks, WorkingCamera(a.full_size), a.homography, a.gamma, options_.parallax);
+    a.timings.parallax = MsSince(t);
+  }
+
+  t = Clock::now();
+  const BoxFeatureExtractor extractor(current.bgr, a.edges.strength);
+  const BoxGeometryIndex geometry(a.parallax, a.work_size);
+  std::vector<std::pair<BoxProposal, int>> boxes;  // (box, extra index)
+  for (const BoxProposal& p : proposals) boxes.push_back({p, -1});
+  if (extra_work_boxes) {
+    for (size_t k = 0; k < extra_work_boxes->size(); ++k) {
+      BoxProposal extra{cv::Rect2f((*extra_work_boxes)[k]), 0.f};
+      double best = 0;
+      for (const BoxProposal& p : proposals) {
+        const double iou = BoxIoU(extra.box, p.box);
+        if (iou > best) {
+          best = iou;
+          extra.objectness = p.objectness;
+        }
+      }
+      boxes.push_back({extra, static_cast<int>(k)});
+    }
+  }
+  std::vector<ScoredBox> all(boxes.size());
+  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
+    const auto& [p, extra_index] = boxes[i];
+    ScoredBox& b = all[i];
+    b.extra_index = extra_index;
+    b.work_box = ToPixelRect(p.box, a.work_size);
+    if (b.work_box.area() <= 0) return;
+    b.box = cv::Rect2f(static_cast<float>((b.work_box.x + 0.0) / f), static_cast<float>(b.work_box.y / f),
+                       static_cast<float>(b.work_box.width / f), static_cast<float>(b.work_box.height / f));
+    b.objectness = p.objectness;
+    b.features = extractor.Appearance(b.work_box, p.objectness);
+    if (a.has_pair) {
+      b.geometry = geometry.Of(b.work_box);
+      b.features[kFeatureHomographyError] = b.geometry.homography_error;
+      b.features[kFeatureDeviationAngle] = b.geometry.deviation_angle;
+    }
+  });
+  a.boxes.reserve(all.size());
+  for (ScoredBox& b : all) {
+    if (b.work_box.area() > 0 || b.extra_index >= 0) a.boxes.push_back(std::move(b));
+  }
+  a.timings.features = MsSince(t);
+  a.timings.total = MsSince(start);
+  return a;
+}
+
+FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant variant) const {
+  const auto start = Clock::now();
+  FrameResult r;
+  r.has_pair = analysis.has_pair;
+  r.timings = analysis.timings;
+  const std::string geometry_forest = GeometryForestOf(variant);
+  if (variant != ScoringVariant::kAR) model_.Forest(geometry_forest);  // throws naming what is missing
+
+  auto t = Clock::now();
+  r.boxes = analysis.boxes;
+  const NamedForest& ar = model_.Forest(kForestAR);
+  const NamedForest* agr = variant != ScoringVariant::kAR ? &model_.Forest(geometry_forest) : nullptr;
+  tbb::parallel_for(size_t(0), r.boxes.size(), [&](size_t i) {
+    ScoredBox& b = r.boxes[i];
+    b.scored_by = RouteBox(b.geometry, analysis.has_pair, variant, options_.confidence_threshold);
+    const NamedForest& forest = b.scored_by == ScoredBy::kAGR ? *agr : ar;
+    float x[kNumBoxFeatures];
+    for (size_t k = 0; k < forest.feature_indices.size(); ++k) x[k] = b.features[forest.feature_indices[k]];
+    b.score = forest.forest.Predict(x);
+  });
+  std::stable_sort(r.boxes.begin(), r.boxes.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
+  r.timings.scoring = MsSince(t);
+
+  t = Clock::now();
+  std::vector<MapBox> map_boxes;
+  map_boxes.reserve(r.boxes.size());
+  for (const ScoredBox& b : r.boxes) map_boxes.push_back({b.work_box, b.score});
+  const std::vector<size_t> kept = SelectMapBoxes(map_boxes, options_.map);
+  std::vector<MapBox> kept_boxes;
+  for (size_t i : kept) {
+    kept_boxes.push_back(map_boxes[i]);
+    r.map_boxes.push_back(r.boxes[i]);
+  }
+  const cv::Mat work_map = WeightDecayedMap(kept_boxes, analysis.work_size);
+  if (analysis.work_size != analysis.full_size) {
+    cv::resize(work_map, r.probability, analysis.full_size, 0, 0, cv::INTER_LINEAR);
+  } else {
+    r.probability = work_map;
+  }
+  r.timings.map = MsSince(t);
+
+  t = Clock::now();
+  r.mask = ThresholdMap(r.probability, options_.instances.mask_threshold);
+  r.instances = ExtractInstances(r.mask, r.probability, calibration_, options_.instances);
+  r.timings.instances = MsSince(t);
+  r.timings.total = analysis.timings.total + MsSince(start);
+  return r;
+}
+
+FrameResult Detector::Process(const FrameContext& current, const FrameContext* previous,
+                              const Eigen::Matrix3d* external_homography) const {
+  return Score(Analyze(current, previous, external_homography), options_.variant);
+}
+
+void Detector::DetectSequence(const Sequence& sequence,
+                              const std::function<void(size_t, const FrameResult&)>& on_frame, bool quiet) const {
+  std::vector<Rigid3> poses;
+  for (const Frame& frame : sequence.frames()) poses.push_back(frame.odometry.odom_from_base);
+  const auto pairs = PairSequence(poses, options_.pairing);
+  std::map<size_t, FrameContext> contexts;  // recent frames, for pairing
+  ProgressOptions progress_options;
+  progress_options.quiet = quiet;
+  Progress progress("detect " + sequence.id().ToString(), sequence.size(), progress_options);
+  for (size_t t = 0; t < sequence.size(); ++t) {
+    const auto prep_start = Clock::now();
+    FrameContext current = Prepare(sequence.ReadImage(t), poses[t]);
+    const double prepare_ms = MsSince(prep_start);
+    const FrameContext* previous = pairs[t] ? &contexts.at(*pairs[t]) : nullptr;
+    FrameResult result = Process(current, previous);
+    result.timings.prepare = prepare_ms;
+    result.timings.total += prepare_ms;
+    on_frame(t, result);
+    contexts.emplace(t, std::move(current));
+    while (!contexts.empty() && contexts.begin()->first + options_.pairing.max_lookback_frames < t + 1) {
+      contexts.erase(contexts.begin());
+    }
+    progress.Add(1);
+  }
+  progress.Finish();
+}
+
+}  // namespace org::detect

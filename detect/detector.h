@@ -1,0 +1,198 @@
+#pragma once
+
+// The obstacle detector of the paper (Xue et al., IJCV 2023), end to end:
+//
+//   image t --> edges --> edge points --> box proposals ----------+
+//                              |                                  |
+//   image s (earlier frame, paired by travelled distance)         v
+//        \-> forward-backward LK of the edge points --> parallax vs. the
+//            ground homography H (odometry + calibration, or external)
+//            --> per-box homography error, deviation angle, confidence
+//   --> 19 box features --> forest scores (AGR when the box has geometry and
+//   confidence >= tau_gc, else AR) --> weight-decayed probability map (boxes
+//   > 0.25, NMS 0.7, top 50) --> mask (map > threshold) --> obstacle
+//   instances (8-connected) with their floor footprint in the base frame.
+//
+// Everything up to the features runs at a working resolution (the image
+// resized to `working_width`); the map is upsampled to the full image size
+// and boxes, instances and footprints are given in full-image pixels.
+//
+// Usage, one frame at a time (the caller does the pairing):
+//   Detector detector(options, calibration, model);
+//   FrameContext prev = detector.Prepare(bgr_s, odom_from_base_s);
+//   FrameContext cur = detector.Prepare(bgr_t, odom_from_base_t);
+//   FrameResult r = detector.Process(cur, &prev);
+// or a whole sequence with pairing done here: DetectSequence(). Analyze() +
+// Score() split the work so one analysis can be scored by several variants
+// (the evaluation's ablation table). Inputs are taken as given: robustness
+// tests perturb odometry or blur images before calling.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "capture/dataset/sequence.h"
+#include "core/calibration_bundle.h"
+#include "core/rigid3.h"
+#include "detect/box_features.h"
+#include "detect/box_proposals.h"
+#include "detect/edge_map.h"
+#include "detect/edge_points.h"
+#include "detect/frame_pairing.h"
+#include "detect/obstacle_model.h"
+#include "detect/obstacle_instances.h"
+#include "detect/parallax.h"
+#include "detect/point_tracker.h"
+#include "detect/probability_map.h"
+
+namespace org::detect {
+
+// Which forests score the boxes (the paper's ablation, Fig. 9 / Table 4).
+enum class ScoringVariant {
+  kAR,                     // appearance forest for every box
+  kAGR,                    // AGR for every box with geometry, AR for the rest
+  kAGRNoHomographyError,   // as kAGR with the forest trained without feature 17
+  kAGRNoDeviationAngle,    // as kAGR with the forest trained without feature 18
+  kAGRPlusAR,              // the paper's AGFM: AGR if geometry and confidence >= tau_gc, else AR
+};
+std::string ScoringVariantToString(ScoringVariant v);  // "AR", "AGR", ..., "AGR+AR"
+ScoringVariant ScoringVariantFromString(const std::string& name);  // throws UsageError
+// The forest a variant uses for boxes with (trusted) geometry.
+std::string GeometryForestOf(ScoringVariant v);
+
+// Which forest scores a box (reference_notes item 7): with kAGRPlusAR,
+// AR when the frame has no partner, the box holds no tracked edge point or
+// its confidence is below tau_gc, else AGR; kAGR and the ablations ignore the
+// confidence; kAR always uses AR.
+enum class ScoredBy;
+ScoredBy RouteBox(const BoxGeometry& geometry, bool has_pair, ScoringVariant variant, double tau_gc);
+
+// Where the ground homography comes from.
+enum class HomographySource {
+  kOdometry,  // from the two odometry poses and the calibration bundle (formats.md s.4)
+  kExternal,  // supplied by the caller per frame (e.g. feature matches + RANSAC)
+};
+
+struct DetectorOptions {
+  int working_width = 640;       // px; the image is resized to this width (0 = full size)
+  EdgeOptions edges;
+  EdgePointOptions points;
+  ProposalOptions proposals;
+  int max_proposals = 3000;      // strongest proposals scored (0 = all)
+  PairingOptions pairing;
+  TrackerOptions tracker;
+  ParallaxOptions parallax;
+  double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box
+  MapOptions map;                     // score > 0.25, NMS 0.7, top 50 (tau_b)
+  InstanceOptions instances;          // mask threshold, minimum area
+  ScoringVariant variant = ScoringVariant::kAGRPlusAR;
+  HomographySource homography_source = HomographySource::kOdometry;
+  bool Check(std::string* why) const;
+  // Defaults with the model's working width and pairing distance.
+  static DetectorOptions FromModel(const ObstacleModel& model);
+};
+
+// One frame prepared for pairing: resized image, pyramid, pose.
+struct FrameContext {
+  cv::Mat bgr;                  // working resolution
+  cv::Mat gray;
+  TrackingImage tracking;
+  Rigid3 odom_from_base;
+  cv::Size full_size;           // the input image's size
+};
+
+// Which forest scored a box (kAGR: the variant's geometry forest).
+enum class ScoredBy { kAR, kAGR };
+
+struct ScoredBox {
+  cv::Rect2f box;               // full-image pixels
+  cv::Rect work_box;            // working pixels (what the features saw)
+  float score = 0;              // predicted IoU with an obstacle
+  float objectness = 0;
+  ScoredBy scored_by = ScoredBy::kAR;
+  BoxGeometry geometry;
+  BoxFeatureVector features{};
+  int extra_index = -1;         // >= 0: the caller's extra box of that index, not a proposal
+};
+
+// Stage timings of one frame (ms).
+struct StageTimings {
+  double prepare = 0, edges = 0, edge_points = 0, proposals = 0, tracking = 0, parallax = 0,
+         features = 0, scoring = 0, map = 0, instances = 0, total = 0;
+};
+
+// Everything before scoring: reusable by several scoring variants.
+struct FrameAnalysis {
+  cv::Size full_size, work_size;
+  bool has_pair = false;        // geometry available
+  int gamma = 1;                // travel direction
+  Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();  // working undistorted px, t -> s
+  EdgeMap edges;
+  std::vector<EdgePoint> edge_points;
+  std::vector<PointParallax> parallax;
+  std::vector<ScoredBox> boxes; // features and geometry filled, score 0
+  StageTimings timings;
+};
+
+struct FrameResult {
+  cv::Mat probability;          // CV_32F, full image size, in [0, 1]
+  cv::Mat mask;                 // CV_8U, full size, 255 = obstacle
+  std::vector<ScoredBox> boxes; // every scored proposal, in decreasing score
+  std::vector<ScoredBox> map_boxes;  // those kept for the map (after NMS, top tau_b)
+  std::vector<ObstacleInstance> instances;
+  bool has_pair = false;
+  StageTimings timings;
+};
+
+class Detector {
+ public:
+  // Throws org::Error (UsageError for bad options) when the options fail
+  // Check(), the model lacks a forest the variant needs, or the calibration
+  // is invalid. A model without any forest is accepted for Analyze() only
+  // (what training does).
+  Detector(DetectorOptions options, CalibrationBundle calibration, ObstacleModel model);
+
+  const DetectorOptions& options() const { return options_; }
+  const ObstacleModel& model() const { return model_; }
+  const CalibrationBundle& calibration() const { return calibration_; }
+  // The camera at the working resolution of an image of `full_size`.
+  CameraModel WorkingCamera(cv::Size full_size) const;
+  double WorkingScale(cv::Size full_size) const;
+
+  FrameContext Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base) const;
+
+  // Features of every proposal of `current`, with geometry from `previous`
+  // (nullptr: appearance only). With HomographySource::kExternal,
+  // `external_homography` (full-size undistorted pixels, t -> s) must be
+  // given whenever `previous` is; it is ignored with kOdometry.
+  // `extra_work_boxes` (working pixels) are appended after the proposals,
+  // each with the objectness of the proposal it overlaps most (training adds
+  // the labelled instances' own boxes so); their ScoredBox::extra_index is set.
+  FrameAnalysis Analyze(const FrameContext& current, const FrameContext* previous,
+                        const Eigen::Matrix3d* external_homography = nullptr,
+                        const std::vector<cv::Rect>* extra_work_boxes = nullptr) const;
+  // Scores, map, mask and instances of an analysed frame.
+  FrameResult Score(const FrameAnalysis& analysis, ScoringVariant variant) const;
+  // Analyze + Score with options().variant.
+  FrameResult Process(const FrameContext& current, const FrameContext* previous,
+                      const Eigen::Matrix3d* external_homography = nullptr) const;
+
+  // Every frame of a sequence, paired by options().pairing; `on_frame` gets
+  // each result in frame order (results are not kept). Reports progress.
+  void DetectSequence(const Sequence& sequence,
+                      const std::function<void(size_t frame_index, const FrameResult&)>& on_frame,
+                      bool quiet = false) const;
+
+ private:
+  DetectorOptions options_;
+  CalibrationBundle calibration_;
+  ObstacleModel model_;
+  std::unique_ptr<EdgeDetector> edge_detector_;
+};
+
+}  // namespace org::detect

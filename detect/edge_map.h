@@ -1,0 +1,106 @@
+#pragma once
+
+// Stage 1 of the detector: the occlusion-edge map of the current frame.
+//
+// The paper uses structured-forest edges turned into closed boundaries with
+// strengths in [0, 1] (a "ucm"). Their model is not available here, so the
+// stage is pluggable: a model-free default (see the implementation's header
+// for the method chosen by measurement) and, when the user has one, an
+// OpenCV-format structured-edge model (cv::ximgproc::StructuredEdgeDetection).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace org::detect {
+
+// Edge strength and orientation on the image grid (same size as the input
+// to Detect()). strength: CV_32F in [0, 1], 0 off the edges, thin (one pixel
+// wide after non-maximum suppression). orientation: CV_32F in [0, pi),
+// the edge's normal direction, as EdgeBoxes needs it.
+struct EdgeMap {
+  cv::Mat strength;
+  cv::Mat orientation;
+};
+
+enum class EdgeMethod {
+  kGradient,         // model-free default (see edge_map.cc)
+  kStructuredForest  // cv::ximgproc structured edges from a user's model file
+};
+
+// Variants of the model-free detector (compared in the report of
+// bench/edge_quality_bench.cc; the defaults are the winner).
+enum class EdgeAggregation {
+  kNone,       // thin multi-scale gradient edges as they are
+  kFragments,  // each fragment between junctions takes its blended mean strength
+};
+
+// The model-free detector (gradient_edges.h): colour gradients at several
+// Gaussian scales, max over channels, scale-normalised and averaged over the
+// scales (fine texture fades at the coarse scales, object outlines do not),
+// mapped to [0, 1] by 1 - exp(-m / saturation), thinned by non-maximum
+// suppression along the normal.
+struct GradientEdgeOptions {
+  // Gaussian scales in pixels of the working image.
+  std::vector<double> sigmas = {1.0, 2.0, 4.0};
+  // Colour space of the gradients: CIE Lab (true) or RGB (false). On
+  // rendered frames (bench/edge_quality_bench.cc) both reach boundary F 0.22;
+  // RGB, max over three noisy channels, gives about twice the noise
+  // fragments on grainy input (slower proposals), so Lab is the default.
+  bool lab = true;
+  // Scale-normalised gradient (about the step contrast, channels in [0, 1])
+  // at which the strength reaches 1 - 1/e.
+  double saturation = 0.12;
+  // Non-maximum suppression: a pixel survives when it is at least as strong
+  // as its neighbours at +-nms_radius along the normal, times nms_margin.
+  int nms_radius = 1;
+  double nms_margin = 1.0;
+  // NMS along the image gradient's normal (true) or along the output
+  // orientation from the smoothed strength (false, as Dollar's toolbox).
+  bool nms_along_gradient = true;
+  // Edges weaker than this are set to 0.
+  double min_strength = 0.02;
+  EdgeAggregation aggregation = EdgeAggregation::kNone;
+  // kFragments: weight of the fragment mean against the pixel's own value.
+  double fragment_weight = 0.5;
+  bool Check(std::string* why) const;
+};
+
+struct EdgeOptions {
+  EdgeMethod method = EdgeMethod::kGradient;
+  GradientEdgeOptions gradient;  // for kGradient
+  // Path of an OpenCV-format structured edge model (model.yml.gz); required
+  // for kStructuredForest.
+  std::string model_path;
+  bool Check(std::string* why) const;
+};
+
+class EdgeDetector {
+ public:
+  virtual ~EdgeDetector() = default;
+  // `bgr`: 8-bit 3-channel image at the working resolution.
+  virtual EdgeMap Detect(const cv::Mat& bgr) const = 0;
+  virtual std::string Name() const = 0;
+};
+
+// Throws org::Error naming the model file when it cannot be loaded.
+std::unique_ptr<EdgeDetector> CreateEdgeDetector(const EdgeOptions& options);
+
+// Edge orientation (normal direction, [0, pi)) of an edge-strength image, as
+// Dollar's toolbox computes it: E smoothed by a triangle filter of radius 4,
+// first and second derivatives, O = mod(atan(Oyy * sign(-Oxy) / (Oxx + 1e-5)), pi)
+// (sign(0) taken as +1 so that exactly horizontal edges get pi/2).
+cv::Mat ComputeEdgeOrientation(const cv::Mat& strength);
+
+// Non-maximum suppression of `strength` along the normal `orientation`
+// (both CV_32F): a pixel is kept when strength * margin >= the bilinear
+// samples at +-1..radius pixels along the normal (strictly greater than
+// those on the - side, so a two-pixel plateau keeps one); others become 0.
+cv::Mat SuppressNonMaxima(const cv::Mat& strength, const cv::Mat& orientation, int radius = 1,
+                          float margin = 1.01f);
+
+std::string EdgeMethodName(EdgeMethod method);
+
+}  // namespace org::detect

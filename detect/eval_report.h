@@ -1,0 +1,88 @@
+#pragma once
+
+// The result of `org eval`: per variant (the paper's ablation plus the
+// feature-homography baseline) the 201-row ROC curve, the operating point at
+// FPR ~ 2% (threshold, TPR, FPR, ITPR, MIFP), frame counts and timings; as
+// OUTDIR/report.json, OUTDIR/roc_<slug>.csv (the authors' CSV columns),
+// OUTDIR/roc.png, and a table like the paper's Table 4:
+//
+//   variant                     ITPR %   MIFP   TPR %   FPR %   thresh
+//   AR                           64.47   1.86   61.39    2.00    0.515
+//
+// JSON ("format": "org-eval-report/1"):
+//   {format, created, roots[], split, model, calibration, mifp_rule,
+//    perturbation{...}, frames, frames_with_pair, target_fpr,
+//    timings_ms{analysis_mean, metrics_mean, total_s},
+//    variants[{name, slug, description, frames, frames_with_geometry,
+//              operating_point{threshold,tpr,fpr,itpr,mifp},
+//              curve[{threshold,tpr,fpr,itpr,mifp} x 201],
+//              timings_ms{score_mean}, homography{...}?}],
+//    reference{file, operating_point}?}
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "detect/evaluation.h"
+
+namespace org::detect {
+
+// How well the feature-matched H agrees with the odometry H (baseline only).
+struct HomographyStats {
+  size_t attempts = 0;
+  size_t failures = 0;                  // no H (too few matches / inliers)
+  double mean_discrepancy_px = 0;       // vs. the odometry H over the floor region, successes only
+  double median_discrepancy_px = 0;
+  double mean_inlier_ratio = 0;         // inliers / matches
+  double mean_ms = 0;
+  std::vector<double> discrepancies_px; // per success (not written to JSON)
+};
+
+struct VariantResult {
+  std::string name;         // "AR", "AGR", ..., "AGR+AR", "AGR+AR (feature H)"
+  std::string slug;         // file-name form: "ar", "agr-ar", "agr-ar-feature-h"
+  std::string description;
+  RocCurve curve;
+  size_t operating_index = 0;
+  RocPoint operating;
+  size_t frames_with_geometry = 0;  // frames whose boxes could use AGR
+  double score_ms_mean = 0;
+  std::optional<HomographyStats> homography;
+};
+
+struct EvalReport {
+  std::vector<std::string> roots;
+  std::string split;
+  std::string model;
+  std::string calibration;
+  std::string mifp_rule;
+  std::string perturbation;       // PerturbationOptions::Describe()
+  nlohmann::json perturbation_json;
+  double target_fpr = 0.02;
+  size_t frames = 0;
+  size_t frames_with_pair = 0;
+  double analysis_ms_mean = 0;
+  double metrics_ms_mean = 0;
+  double total_seconds = 0;
+  std::vector<VariantResult> variants;
+  // The reference curve given with --reference-roc (not a variant).
+  std::optional<std::string> reference_file;
+  std::optional<RocCurve> reference;
+
+  nlohmann::json ToJson() const;
+  // The paper-style table (one row per variant, then the reference).
+  std::string Table() const;
+  // report.json, roc_<slug>.csv per variant, roc.png (all curves, reference dashed).
+  void Write(const std::filesystem::path& output_dir) const;
+};
+
+// Fills operating_index / operating of a variant from its curve.
+void SetOperatingPoint(VariantResult* variant, double target_fpr);
+// "AGR+AR (feature H)" -> "agr-ar-feature-h".
+std::string SlugOf(const std::string& name);
+nlohmann::json RocPointToJson(const RocPoint& p);
+
+}  // namespace org::detect

@@ -1,0 +1,309 @@
+#include "detect/eval_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <memory>
+
+#include "capture/dataset/sequence.h"
+#include "core/calibration_bundle.h"
+#include "core/error.h"
+#include "core/ground_homography.h"
+#include "core/logging.h"
+#include "core/progress.h"
+#include "detect/detector.h"
+#include "detect/obstacle_model.h"
+
+namespace org::detect {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Stable key of a frame for the perturbations (independent of run order).
+uint64_t FrameKey(const std::string& name) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : name) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+struct VariantSpec {
+  std::string name;
+  ScoringVariant variant = ScoringVariant::kAGRPlusAR;
+  bool feature_homography = false;
+  std::string description;
+};
+
+std::vector<VariantSpec> SelectVariants(const EvalOptions& options, const ObstacleModel& model) {
+  if (!options.variants) {
+    const ScoringVariant v = ScoringVariantFromString(options.variant);
+    return {{ScoringVariantToString(v), v, false, "odometry homography"}};
+  }
+  std::vector<VariantSpec> all = {
+      {"AR", ScoringVariant::kAR, false, "appearance forest for every box"},
+      {"AGR w/o homography error", ScoringVariant::kAGRNoHomographyError, false,
+       "geometry forest trained without the homography error feature"},
+      {"AGR w/o deviation angle", ScoringVariant::kAGRNoDeviationAngle, false,
+       "geometry forest trained without the deviation angle feature"},
+      {"AGR", ScoringVariant::kAGR, false, "geometry forest wherever a box has geometry"},
+      {"AGR+AR", ScoringVariant::kAGRPlusAR, false, "the paper's AGFM, odometry homography"},
+      {"AGR+AR (feature H)", ScoringVariant::kAGRPlusAR, true,
+       "AGFM with H from feature matches + RANSAC instead of odometry"},
+  };
+  std::vector<VariantSpec> kept;
+  for (const VariantSpec& spec : all) {
+    const std::string forest = GeometryForestOf(spec.variant);
+    if (spec.variant != ScoringVariant::kAR && !model.Has(forest)) {
+      Log().warn("eval: model has no forest '{}': variant '{}' left out", forest, spec.name);
+      continue;
+    }
+    kept.push_back(spec);
+  }
+  return kept;
+}
+
+struct Job {
+  size_t sequence = 0;  // index into the opened sequences
+  size_t frame = 0;     // frame index in the sequence
+};
+
+struct OpenedSequence {
+  size_t root = 0;
+  Sequence sequence;
+};
+
+// The selected jobs: all, or `max_frames` evenly spread over them.
+std::vector<Job> Subsample(const std::vector<Job>& jobs, size_t max_frames) {
+  if (max_frames == 0 || jobs.size() <= max_frames) return jobs;
+  std::vector<Job> out;
+  for (size_t i = 0; i < max_frames; ++i) out.push_back(jobs[i * jobs.size() / max_frames]);
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+nlohmann::json PerturbationJson(const PerturbationOptions& p) {
+  return {{"odom_noise_translation", p.odom_noise_translation},
+          {"odom_noise_translation_min", p.odom_noise_translation_min},
+          {"odom_noise_rotation", p.odom_noise_rotation},
+          {"odom_noise_rotation_min", p.odom_noise_rotation_min},
+          {"motion_blur_kernel", p.motion_blur_kernel},
+          {"seed", p.seed}};
+}
+
+// Per root: calibration and the two detectors (odometry H, external H).
+struct RootContext {
+  CalibrationBundle calibration;
+  std::unique_ptr<Detector> odometry;
+  std::unique_ptr<Detector> external;
+};
+
+}  // namespace
+
+bool EvalOptions::Check(std::string* why) const {
+  if (model_path.empty()) *why = "a model is required (--model)";
+  else if (output_dir.empty()) *why = "an output folder is required (-o)";
+  else if (split.empty()) *why = "the split must not be empty";
+  else if (working_width < 0) *why = "working width must be >= 0";
+  else if (!perturbation.Check(why)) return false;
+  else if (!metrics.Check(why)) return false;
+  else if (!feature_homography.Check(why)) return false;
+  else return true;
+  return false;
+}
+
+EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const EvalOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("eval: " + why);
+  if (roots.empty()) throw UsageError("eval: at least one dataset root is required");
+  const auto run_start = Clock::now();
+
+  const ObstacleModel model = ObstacleModel::Load(options.model_path);
+  const std::vector<VariantSpec> specs = SelectVariants(options, model);
+  DetectorOptions detector_options = DetectorOptions::FromModel(model);
+  if (options.working_width > 0) detector_options.working_width = options.working_width;
+  detector_options.variant = ScoringVariant::kAR;  // scoring variants are chosen per call
+
+  // Roots, sequences and the labelled frames to evaluate.
+  std::vector<RootContext> root_contexts(roots.size());
+  std::vector<OpenedSequence> sequences;
+  std::vector<Job> all_jobs;
+  for (size_t r = 0; r < roots.size(); ++r) {
+    const DatasetSelection selection = ResolveDatasetPath(roots[r], options.split);
+    const std::filesystem::path calib_path =
+        options.calib_path.empty() ? selection.root / "calibration.yaml" : options.calib_path;
+    root_contexts[r].calibration = CalibrationBundle::Read(calib_path);
+    root_contexts[r].odometry = std::make_unique<Detector>(detector_options, root_contexts[r].calibration, model);
+    DetectorOptions external_options = detector_options;
+    external_options.homography_source = HomographySource::kExternal;
+    root_contexts[r].external = std::make_unique<Detector>(external_options, root_contexts[r].calibration, model);
+    for (const SequenceId& id : selection.sequences) {
+      if (id.split != options.split) continue;
+      OpenedSequence opened{r, Sequence::Open(selection.root, id)};
+      for (size_t f = 0; f < opened.sequence.size(); ++f) {
+        if (opened.sequence.frames()[f].label_path) all_jobs.push_back({sequences.size(), f});
+      }
+      sequences.push_back(std::move(opened));
+    }
+  }
+  if (all_jobs.empty()) {
+    throw Error("eval: no labelled frames in split '" + options.split + "' under " + roots.front().string() +
+                (roots.size() > 1 ? " (and the other roots)" : ""));
+  }
+  const std::vector<Job> jobs = Subsample(all_jobs, options.max_frames);
+  Log().info("eval: {} labelled frames ({} in the split), {} sequences, {} variant(s), perturbation: {}", jobs.size(),
+             all_jobs.size(), sequences.size(), specs.size(), options.perturbation.Describe());
+
+  std::vector<MetricsAccumulator> accumulators(specs.size(), MetricsAccumulator(options.metrics));
+  std::vector<size_t> with_geometry(specs.size(), 0);
+  std::vector<double> score_ms(specs.size(), 0);
+  HomographyStats feature_stats;
+  double inlier_ratio_sum = 0, feature_ms_sum = 0;
+  double analysis_ms = 0, metrics_ms = 0;
+  size_t frames_with_pair = 0;
+  const bool any_feature = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return s.feature_homography; });
+  const bool any_odometry = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return !s.feature_homography; });
+
+  ProgressOptions progress_options;
+  progress_options.quiet = options.quiet;
+  Progress progress("eval", jobs.size(), progress_options);
+  size_t j = 0;
+  while (j < jobs.size()) {
+    // One sequence at a time, in frame order.
+    const size_t seq_index = jobs[j].sequence;
+    const Sequence& sequence = sequences[seq_index].sequence;
+    RootContext& root = root_contexts[sequences[seq_index].root];
+    const Detector& detector = *root.odometry;
+    std::vector<Rigid3> poses;
+    for (const Frame& frame : sequence.frames()) poses.push_back(frame.odometry.odom_from_base);
+    const auto pairs = PairSequence(poses, detector.options().pairing);
+    std::map<size_t, std::pair<cv::Mat, FrameContext>> cache;  // input image (perturbed) and context
+    auto get = [&](size_t f) -> const std::pair<cv::Mat, FrameContext>& {
+      auto it = cache.find(f);
+      if (it != cache.end()) return it->second;
+      cv::Mat image = sequence.ReadImage(f);
+      if (options.perturbation.HasBlur()) {
+        image = ApplyMotionBlur(image, options.perturbation, FrameKey(sequence.frames()[f].name));
+      }
+      FrameContext context = detector.Prepare(image, poses[f]);
+      return cache.emplace(f, std::make_pair(image, std::move(context))).first->second;
+    };
+    for (; j < jobs.size() && jobs[j].sequence == seq_index; ++j) {
+      const size_t t = jobs[j].frame;
+      const std::string& name = sequence.frames()[t].name;
+      const cv::Mat label = *sequence.ReadLabel(t);
+      const std::optional<size_t> s = pairs[t];
+      const auto analysis_start = Clock::now();
+      const FrameContext* previous = s ? &get(*s).second : nullptr;
+      FrameContext current = get(t).second;
+      if (s) {
+        ++frames_with_pair;
+        current.odom_from_base = PerturbOdometry(poses[*s], poses[t], options.perturbation, FrameKey(name));
+      }
+      std::optional<FrameAnalysis> analysis;
+      if (any_odometry) analysis = detector.Analyze(current, previous);
+      analysis_ms += MsSince(analysis_start);
+
+      // The baseline's H from feature matches between the two (perturbed) images.
+      std::optional<FrameAnalysis> feature_analysis;
+      if (any_feature) {
+        const Eigen::Matrix3d* external = nullptr;
+        FeatureHomographyResult fh;
+        if (s) {
+          const CalibrationBundle& calib = root.calibration;
+          fh = EstimateHomographyFromFeatures(get(t).first, get(*s).first, options.feature_homography, &calib.camera,
+                                              &calib.ground);
+          ++feature_stats.attempts;
+          feature_ms_sum += fh.milliseconds;
+          if (fh.ok) {
+            external = &fh.H;
+            inlier_ratio_sum += fh.matches > 0 ? static_cast<double>(fh.inliers) / fh.matches : 0.0;
+            const cv::Size size = get(t).first.size();
+            const CameraModel camera = calib.camera.Scaled(static_cast<double>(size.width) / calib.camera.width);
+            const Eigen::Matrix3d truth =
+                GroundHomographyFromOdometry(camera.K(), poses[t], poses[*s], calib.base_from_camera, calib.ground);
+            const cv::Mat region = FloorRegionMask(size, options.feature_homography, &calib.camera, &calib.ground);
+            feature_stats.discrepancies_px.push_back(HomographyDiscrepancy(fh.H, truth, size, region, 16));
+          } else {
+            ++feature_stats.failures;
+            Log().debug("eval: {}: feature homography failed: {}", name, fh.failure);
+          }
+        }
+        feature_analysis = external != nullptr ? root.external->Analyze(current, previous, external)
+                                               : root.external->Analyze(current, nullptr);
+      }
+
+      for (size_t v = 0; v < specs.size(); ++v) {
+        const FrameAnalysis& a = specs[v].feature_homography ? *feature_analysis : *analysis;
+        const auto score_start = Clock::now();
+        const FrameResult result = detector.Score(a, specs[v].variant);
+        score_ms[v] += MsSince(score_start);
+        with_geometry[v] += a.has_pair;
+        const auto metrics_start = Clock::now();
+        accumulators[v].AddFrame(result.probability, label);
+        metrics_ms += MsSince(metrics_start);
+      }
+      progress.Add(1, name);
+      // Keep only frames a later partner can still need.
+      while (!cache.empty() && cache.begin()->first + detector.options().pairing.max_lookback_frames < t) {
+        cache.erase(cache.begin());
+      }
+    }
+  }
+  progress.Finish();
+
+  EvalReport report;
+  for (const auto& r : roots) report.roots.push_back(r.string());
+  report.split = options.split;
+  report.model = options.model_path.string();
+  report.calibration = options.calib_path.empty() ? "<root>/calibration.yaml" : options.calib_path.string();
+  report.mifp_rule = MifpRuleToString(options.metrics.mifp_rule);
+  report.perturbation = options.perturbation.Describe();
+  report.perturbation_json = PerturbationJson(options.perturbation);
+  report.target_fpr = options.metrics.target_fpr;
+  report.frames = jobs.size();
+  report.frames_with_pair = frames_with_pair;
+  report.analysis_ms_mean = analysis_ms / jobs.size();
+  report.metrics_ms_mean = metrics_ms / (jobs.size() * std::max<size_t>(1, specs.size()));
+  for (size_t v = 0; v < specs.size(); ++v) {
+    VariantResult result;
+    result.name = specs[v].name;
+    result.slug = SlugOf(specs[v].name);
+    result.description = specs[v].description;
+    result.curve = accumulators[v].Curve();
+    result.frames_with_geometry = with_geometry[v];
+    result.score_ms_mean = score_ms[v] / jobs.size();
+    SetOperatingPoint(&result, options.metrics.target_fpr);
+    if (specs[v].feature_homography) {
+      HomographyStats stats = feature_stats;
+      const size_t ok = stats.attempts - stats.failures;
+      double sum = 0;
+      for (double d : stats.discrepancies_px) sum += d;
+      stats.mean_discrepancy_px = ok > 0 ? sum / ok : 0;
+      stats.median_discrepancy_px = Median(stats.discrepancies_px);
+      stats.mean_inlier_ratio = ok > 0 ? inlier_ratio_sum / ok : 0;
+      stats.mean_ms = stats.attempts > 0 ? feature_ms_sum / stats.attempts : 0;
+      result.homography = stats;
+    }
+    report.variants.push_back(std::move(result));
+  }
+  if (!options.reference_roc.empty()) {
+    report.reference_file = options.reference_roc.string();
+    report.reference = ReadRocCsv(options.reference_roc);
+  }
+  report.total_seconds = MsSince(run_start) / 1000.0;
+  report.Write(options.output_dir);
+  Log().info("eval: {} frames ({} with a pair) in {}; analysis {:.0f} ms/frame; metrics {:.1f} ms/frame/variant; "
+             "wrote {}",
+             report.frames, report.frames_with_pair, FormatDuration(report.total_seconds), report.analysis_ms_mean,
+             report.metrics_ms_mean, (options.output_dir / "report.json").string());
+  return report;
+}
+
+}  // namespace org::detect

@@ -1,0 +1,59 @@
+#pragma once
+
+// `org eval`: runs the detector over the labelled frames of a split and
+// measures it the paper's way (evaluation.h), for one scoring variant or, with
+// `variants`, the paper's ablation side by side plus the classical baseline:
+//
+//   AR                         appearance forest only
+//   AGR w/o homography error   AGR trained without feature 17 (if the model has it)
+//   AGR w/o deviation angle    AGR trained without feature 18 (if the model has it)
+//   AGR                        geometry forest wherever a box has geometry
+//   AGR+AR                     the paper's AGFM (confidence-gated routing)
+//   AGR+AR (feature H)         AGR+AR with the ground homography estimated
+//                              from feature matches + RANSAC between I_t and
+//                              I_s (feature_homography.h) instead of odometry;
+//                              a pair where that fails is scored without
+//                              geometry (AR), as a system using it would.
+//
+// Sequences are processed in order: each labelled frame t is paired with its
+// earlier frame s by travelled distance (frame_pairing.h, true poses), both
+// are prepared once, the analysis (edges, proposals, tracking, features) is
+// shared by every odometry variant, and only scoring is repeated. Robustness
+// options perturb the inputs: odometry noise on t's pose relative to s
+// (perturbation.h), motion blur on both images (each frame its own
+// direction, keyed by its name). Unlabelled frames are only read when they
+// are some labelled frame's partner.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "detect/eval_report.h"
+#include "detect/evaluation.h"
+#include "detect/feature_homography.h"
+#include "detect/perturbation.h"
+
+namespace org::detect {
+
+struct EvalOptions {
+  std::string split = "test";            // dataset split to evaluate
+  std::filesystem::path model_path;      // *.orgmodel (required)
+  std::filesystem::path calib_path;      // empty: each root's calibration.yaml
+  std::filesystem::path output_dir;      // report.json, roc.png, roc_<variant>.csv (required)
+  std::filesystem::path reference_roc;   // optional authors-format CSV overlaid on the plot
+  bool variants = false;                 // the ablation table + feature-H baseline
+  std::string variant = "AGR+AR";        // the single variant without `variants`
+  PerturbationOptions perturbation;
+  EvaluationOptions metrics;
+  FeatureHomographyOptions feature_homography;
+  size_t max_frames = 0;                 // labelled frames evaluated, evenly spread (0 = all)
+  int working_width = 0;                 // detector working width (0 = the model's)
+  bool quiet = false;                    // no progress lines
+  bool Check(std::string* why) const;
+};
+
+// Runs the evaluation and writes the report files under options.output_dir.
+// Throws org::Error (FormatError / UsageError) for bad inputs, naming them.
+EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const EvalOptions& options);
+
+}  // namespace org::detect

@@ -1,0 +1,135 @@
+#include "detect/gradient_edges.h"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "detect/edge_fragments.h"
+
+namespace org::detect {
+namespace {
+
+// 3-channel float image with each channel spanning about [0, 1].
+cv::Mat ToWorkingColour(const cv::Mat& bgr, bool lab) {
+  cv::Mat f;
+  bgr.convertTo(f, CV_32F, 1.0 / 255.0);
+  if (!lab) return f;
+  cv::Mat out;
+  cv::cvtColor(f, out, cv::COLOR_BGR2Lab);  // L in [0, 100], a, b in about [-127, 127]
+  // L/100; a and b over 200 keep saturated colour edges comparable to lightness edges.
+  cv::multiply(out, cv::Scalar(0.01, 1.0 / 200.0, 1.0 / 200.0), out);
+  return out;
+}
+
+struct ScaleGradient {
+  cv::Mat magnitude;  // scale-normalised, max over channels
+  cv::Mat tensor;     // CV_32FC3: m^2 (cos 2t, sin 2t, 1) of the chosen channel's direction t
+};
+
+// Scale-normalised max-over-channels gradient at one scale.
+ScaleGradient GradientAtScale(const cv::Mat& colour, double sigma) {
+  cv::Mat smooth;
+  const int k = 2 * static_cast<int>(std::ceil(3.0 * sigma)) + 1;
+  cv::GaussianBlur(colour, smooth, cv::Size(k, k), sigma, sigma, cv::BORDER_REFLECT);
+  cv::Mat gx, gy;
+  cv::Sobel(smooth, gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
+  cv::Sobel(smooth, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
+  ScaleGradient out;
+  out.magnitude.create(colour.size(), CV_32F);
+  out.tensor.create(colour.size(), CV_32FC3);
+  const float norm = static_cast<float>(std::sqrt(2.0 * CV_PI) * sigma);
+  const int channels = colour.channels();
+  for (int y = 0; y < colour.rows; ++y) {
+    const float* px = gx.ptr<float>(y);
+    const float* py = gy.ptr<float>(y);
+    float* m = out.magnitude.ptr<float>(y);
+    cv::Vec3f* t = out.tensor.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < colour.cols; ++x) {
+      float best = 0.f, bx = 0.f, by = 0.f;
+      for (int c = 0; c < channels; ++c) {
+        const float a = px[x * channels + c], b = py[x * channels + c];
+        if (a * a + b * b > best) {
+          best = a * a + b * b;
+          bx = a;
+          by = b;
+        }
+      }
+      m[x] = std::sqrt(best) * norm;
+      const float n2 = norm * norm;
+      // Doubled angle: opposite gradient signs (light-dark, dark-light) agree.
+      t[x] = cv::Vec3f((bx * bx - by * by) * n2, 2.f * bx * by * n2, best * n2);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+GradientEdgeDetector::GradientEdgeDetector(GradientEdgeOptions options) : options_(std::move(options)) {
+  std::string why;
+  if (!options_.Check(&why)) throw UsageError("gradient edge options: " + why);
+}
+
+cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal) const {
+  ORG_CHECK(bgr.type() == CV_8UC3) << "edge detection needs an 8-bit BGR image, got type " << bgr.type();
+  ORG_CHECK(bgr.rows >= 3 && bgr.cols >= 3) << "edge detection needs at least 3x3 pixels";
+  const cv::Mat colour = ToWorkingColour(bgr, options_.lab);
+  std::vector<ScaleGradient> scales(options_.sigmas.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(scales.size())), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) scales[i] = GradientAtScale(colour, options_.sigmas[i]);
+  });
+  cv::Mat sum = cv::Mat::zeros(bgr.size(), CV_32F);
+  cv::Mat tensor = cv::Mat::zeros(bgr.size(), CV_32FC3);
+  for (const ScaleGradient& g : scales) {
+    sum += g.magnitude;
+    tensor += g.tensor;
+  }
+  if (normal) {
+    normal->create(bgr.size(), CV_32F);
+    for (int y = 0; y < bgr.rows; ++y) {
+      const cv::Vec3f* t = tensor.ptr<cv::Vec3f>(y);
+      float* o = normal->ptr<float>(y);
+      for (int x = 0; x < bgr.cols; ++x) {
+        float a = 0.5f * std::atan2(t[x][1], t[x][0]);
+        if (a < 0.f) a += static_cast<float>(CV_PI);
+        o[x] = a;
+      }
+    }
+  }
+  sum *= -1.0 / (scales.size() * options_.saturation);
+  cv::Mat strength;
+  cv::exp(sum, strength);
+  strength = 1.0 - strength;
+  return strength;
+}
+
+EdgeMap GradientEdgeDetector::Detect(const cv::Mat& bgr) const {
+  cv::Mat gradient_normal;
+  const cv::Mat dense = DenseStrength(bgr, &gradient_normal);
+  EdgeMap edges;
+  edges.orientation = ComputeEdgeOrientation(dense);
+  const cv::Mat& nms_normal = options_.nms_along_gradient ? gradient_normal : edges.orientation;
+  edges.strength = SuppressNonMaxima(dense, nms_normal, options_.nms_radius, static_cast<float>(options_.nms_margin));
+  // Thin edges only: the one-pixel image border carries no reliable normal.
+  cv::Mat& s = edges.strength;
+  s.row(0).setTo(0);
+  s.row(s.rows - 1).setTo(0);
+  s.col(0).setTo(0);
+  s.col(s.cols - 1).setTo(0);
+  cv::threshold(s, s, options_.min_strength, 0.0, cv::THRESH_TOZERO);
+  if (options_.aggregation == EdgeAggregation::kFragments) {
+    const EdgeFragments fragments = SplitEdgeFragments(s, static_cast<float>(options_.min_strength));
+    const float w = static_cast<float>(options_.fragment_weight);
+    for (int y = 0; y < s.rows; ++y) {
+      float* row = s.ptr<float>(y);
+      const int* l = fragments.labels.ptr<int>(y);
+      for (int x = 0; x < s.cols; ++x) {
+        if (l[x] > 0) row[x] = (1.f - w) * row[x] + w * fragments.mean_strength[l[x]];
+      }
+    }
+  }
+  return edges;
+}
+
+}  // namespace org::detect

@@ -1,0 +1,191 @@
+#include "detect/obstacle_model.h"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace org::detect {
+namespace {
+
+constexpr char kMagic[8] = {'O', 'R', 'G', 'M', 'O', 'D', 'E', 'L'};
+
+template <typename T>
+void Put(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+void PutString(std::ostream& out, const std::string& s) {
+  Put<uint32_t>(out, static_cast<uint32_t>(s.size()));
+  out.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+template <typename T>
+T Get(std::istream& in, const std::string& source, const char* what) {
+  T v{};
+  in.read(reinterpret_cast<char*>(&v), sizeof(T));
+  if (!in) throw FormatError(source, 0, std::string("truncated model file (reading ") + what + ")");
+  return v;
+}
+std::string GetString(std::istream& in, const std::string& source, const char* what, uint32_t max_size) {
+  const uint32_t n = Get<uint32_t>(in, source, what);
+  if (n > max_size) throw FormatError(source, 0, std::string("implausible length of ") + what);
+  std::string s(n, '\0');
+  in.read(s.data(), n);
+  if (!in) throw FormatError(source, 0, std::string("truncated model file (reading ") + what + ")");
+  return s;
+}
+
+std::string InfoToYaml(const ObstacleModelInfo& info) {
+  YAML::Emitter e;
+  e << YAML::BeginMap;
+  e << YAML::Key << "working_width" << YAML::Value << info.working_width;
+  e << YAML::Key << "min_travel_m" << YAML::Value << info.min_travel_m;
+  e << YAML::Key << "seed" << YAML::Value << info.seed;
+  e << YAML::Key << "num_frames" << YAML::Value << info.num_frames;
+  e << YAML::Key << "num_samples_ar" << YAML::Value << info.num_samples_ar;
+  e << YAML::Key << "num_samples_agr" << YAML::Value << info.num_samples_agr;
+  e << YAML::Key << "created" << YAML::Value << info.created;
+  e << YAML::Key << "roots" << YAML::Value << info.roots;
+  e << YAML::Key << "notes" << YAML::Value << info.notes;
+  e << YAML::EndMap;
+  return e.c_str();
+}
+
+ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& source) {
+  ObstacleModelInfo info;
+  try {
+    const YAML::Node n = YAML::Load(text);
+    info.working_width = n["working_width"].as<int>();
+    info.min_travel_m = n["min_travel_m"].as<double>();
+    info.seed = n["seed"].as<uint64_t>();
+    info.num_frames = n["num_frames"].as<size_t>();
+    info.num_samples_ar = n["num_samples_ar"].as<size_t>();
+    info.num_samples_agr = n["num_samples_agr"].as<size_t>();
+    info.created = n["created"].as<std::string>("");
+    info.roots = n["roots"].as<std::string>("");
+    info.notes = n["notes"].as<std::string>("");
+  } catch (const YAML::Exception& e) {
+    throw FormatError(source, "info", std::string("bad training info: ") + e.what());
+  }
+  if (info.working_width < 0) throw FormatError(source, "info.working_width", "expected >= 0");
+  return info;
+}
+
+}  // namespace
+
+std::vector<int> FeatureIndicesOf(const std::string& name) {
+  std::vector<int> all(kNumBoxFeatures);
+  for (int i = 0; i < kNumBoxFeatures; ++i) all[i] = i;
+  if (name == kForestAGR) return all;
+  if (name == kForestAR) return std::vector<int>(all.begin(), all.begin() + kNumAppearanceFeatures);
+  if (name == kForestAGRNoHomographyError) {
+    all.erase(all.begin() + kFeatureHomographyError);
+    return all;
+  }
+  if (name == kForestAGRNoDeviationAngle) {
+    all.erase(all.begin() + kFeatureDeviationAngle);
+    return all;
+  }
+  throw Error("unknown forest '" + name + "' (known: AGR, AR, AGR-no-homography-error, AGR-no-deviation-angle)");
+}
+
+void ObstacleModel::SetForest(const std::string& name, NamedForest forest) {
+  ORG_CHECK(!forest.forest.empty()) << "forest " << name << " is empty";
+  ORG_CHECK_EQ(static_cast<int>(forest.feature_indices.size()), forest.forest.num_features());
+  forests_[name] = std::move(forest);
+}
+
+const NamedForest& ObstacleModel::Forest(const std::string& name) const {
+  auto it = forests_.find(name);
+  if (it == forests_.end()) {
+    std::string have;
+    for (const auto& [n, f] : forests_) have += (have.empty() ? "" : ", ") + n;
+    throw Error("the model has no forest '" + name + "' (it has: " + (have.empty() ? "none" : have) +
+                "); train it with `org train --variants`");
+  }
+  return it->second;
+}
+
+std::vector<std::string> ObstacleModel::ForestNames() const {
+  std::vector<std::string> names;
+  for (const auto& [n, f] : forests_) names.push_back(n);
+  return names;
+}
+
+float ObstacleModel::Predict(const std::string& name, const BoxFeatureVector& features) const {
+  const NamedForest& f = Forest(name);
+  float x[kNumBoxFeatures];
+  for (size_t i = 0; i < f.feature_indices.size(); ++i) x[i] = features[f.feature_indices[i]];
+  return f.forest.Predict(x);
+}
+
+std::string ObstacleModel::Serialize() const {
+  std::ostringstream out(std::ios::binary);
+  out.write(kMagic, sizeof(kMagic));
+  Put<uint32_t>(out, kObstacleModelVersion);
+  PutString(out, InfoToYaml(info));
+  Put<uint32_t>(out, static_cast<uint32_t>(forests_.size()));
+  for (const auto& [name, f] : forests_) {
+    PutString(out, name);
+    Put<uint32_t>(out, static_cast<uint32_t>(f.feature_indices.size()));
+    for (int i : f.feature_indices) Put<uint8_t>(out, static_cast<uint8_t>(i));
+    Put<double>(out, f.summary.oob_mse);
+    f.forest.Write(out);
+  }
+  return out.str();
+}
+
+ObstacleModel ObstacleModel::Deserialize(const std::string& bytes, const std::string& source) {
+  std::istringstream in(bytes, std::ios::binary);
+  char magic[sizeof(kMagic)];
+  in.read(magic, sizeof(magic));
+  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
+    throw FormatError(source, 0, "not an org obstacle model (expected the magic 'ORGMODEL')");
+  }
+  const uint32_t version = Get<uint32_t>(in, source, "the version");
+  if (version != kObstacleModelVersion) {
+    throw FormatError(source, 0, "model format version " + std::to_string(version) + ", this build reads " +
+                                     std::to_string(kObstacleModelVersion));
+  }
+  ObstacleModel model;
+  model.info = InfoFromYaml(GetString(in, source, "the training info", 1 << 20), source);
+  const uint32_t count = Get<uint32_t>(in, source, "the forest count");
+  if (count == 0 || count > 64) throw FormatError(source, 0, "forest count " + std::to_string(count) + " not in 1..64");
+  for (uint32_t k = 0; k < count; ++k) {
+    const std::string name = GetString(in, source, "a forest name", 256);
+    NamedForest f;
+    const uint32_t nf = Get<uint32_t>(in, source, "a feature count");
+    if (nf == 0 || nf > kNumBoxFeatures) throw FormatError(source, 0, "forest '" + name + "': bad feature count");
+    for (uint32_t i = 0; i < nf; ++i) {
+      const int idx = Get<uint8_t>(in, source, "a feature index");
+      if (idx >= kNumBoxFeatures) throw FormatError(source, 0, "forest '" + name + "': feature index out of range");
+      f.feature_indices.push_back(idx);
+    }
+    f.summary.oob_mse = Get<double>(in, source, "the OOB error");
+    f.forest = RegressionForest::Read(in, source);
+    if (f.forest.num_features() != static_cast<int>(nf)) {
+      throw FormatError(source, 0, "forest '" + name + "': feature count disagrees with its trees");
+    }
+    model.forests_[name] = std::move(f);
+  }
+  if (in.peek() != std::char_traits<char>::eof()) throw FormatError(source, 0, "trailing bytes after the last forest");
+  return model;
+}
+
+void ObstacleModel::Save(const std::filesystem::path& path) const { WriteFileAtomic(path, Serialize()); }
+
+ObstacleModel ObstacleModel::Load(const std::filesystem::path& path) {
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error("cannot open model file " + path.string());
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return Deserialize(bytes, path.string());
+}
+
+}  // namespace org::detect

@@ -1,0 +1,83 @@
+#pragma once
+
+// The trained obstacle model: the paper's appearance-geometry fusion model
+// (AGFM) as named regression forests that score a box by its predicted IoU
+// with an obstacle, plus the settings the training used.
+//
+//   "AGR"                       19 features (appearance + geometry)
+//   "AR"                        features 0..16 (appearance only)
+//   "AGR-no-homography-error"   the 19 minus feature 17 (ablation, optional)
+//   "AGR-no-deviation-angle"    the 19 minus feature 18 (ablation, optional)
+//
+// Each forest records which of the 19 box features (box_features.h) it reads,
+// in order, so Predict() takes the full 19-vector for every forest.
+//
+// File (`*.orgmodel`, little-endian binary, a few MB at most):
+//   magic "ORGMODEL", uint32 version (1), uint32 length + YAML text of the
+//   training info, uint32 forest count, then per forest: name (uint32 length
+//   + bytes), uint32 feature count + uint8 feature indices, the forest
+//   (regression_forest.h's compact form). Load() checks magic, version,
+//   sizes and indices and throws org::FormatError naming the file.
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "detect/box_features.h"
+#include "detect/regression_forest.h"
+
+namespace org::detect {
+
+inline constexpr const char* kForestAGR = "AGR";
+inline constexpr const char* kForestAR = "AR";
+inline constexpr const char* kForestAGRNoHomographyError = "AGR-no-homography-error";
+inline constexpr const char* kForestAGRNoDeviationAngle = "AGR-no-deviation-angle";
+inline constexpr uint32_t kObstacleModelVersion = 1;
+
+// Feature indices each named forest uses (throws org::Error on an unknown name).
+std::vector<int> FeatureIndicesOf(const std::string& forest_name);
+
+// What the model was trained with; the detector should run with the same
+// working resolution and pairing distance (DetectorOptions::FromModel).
+struct ObstacleModelInfo {
+  int working_width = 640;          // px; images were resized to this width
+  double min_travel_m = 0.05;       // pairing distance used for training
+  uint64_t seed = 1;
+  size_t num_frames = 0;            // labelled frames with a pair that were used
+  size_t num_samples_ar = 0;
+  size_t num_samples_agr = 0;
+  std::string created;              // ISO 8601 UTC
+  std::string roots;                // training dataset roots, ';'-separated
+  std::string notes;                // free text
+};
+
+struct NamedForest {
+  std::vector<int> feature_indices;  // into the 19 box features
+  RegressionForest forest;
+  ForestSummary summary;             // training summary (not saved, except oob_mse)
+};
+
+class ObstacleModel {
+ public:
+  ObstacleModelInfo info;
+
+  void SetForest(const std::string& name, NamedForest forest);
+  bool Has(const std::string& name) const { return forests_.count(name) > 0; }
+  // Throws org::Error naming the forest and the ones the model has.
+  const NamedForest& Forest(const std::string& name) const;
+  std::vector<std::string> ForestNames() const;
+
+  // The forest's score for a box from its full 19-feature vector.
+  float Predict(const std::string& name, const BoxFeatureVector& features) const;
+
+  void Save(const std::filesystem::path& path) const;  // atomic write
+  static ObstacleModel Load(const std::filesystem::path& path);
+  std::string Serialize() const;
+  static ObstacleModel Deserialize(const std::string& bytes, const std::string& source);
+
+ private:
+  std::map<std::string, NamedForest> forests_;
+};
+
+}  // namespace org::detect

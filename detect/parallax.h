@@ -1,0 +1,76 @@
+#pragma once
+
+// Stage 6: ground-pixel parallax of the tracked edge points and its box
+// means (the paper's section 3.3-3.4, reference_notes item 5).
+//
+// With H the ground homography (undistorted pixels of t -> s), x an edge
+// point of I_t and a its LK correspondence in I_s (both undistorted):
+//   g = H x                       geometric correspondence (x on the floor)
+//   err = |a - g|                 homography error (phi)
+//   angle = gamma asin((a_y - g_y) / err)   deviation angle (theta; 0 if err = 0)
+//   fb = forward-backward error (lambda)
+// gamma = +1 moving forward, -1 backward. A box's geometry is the mean of
+// err and angle over the tracked points inside it; its confidence is
+// Lambda = 1 / sqrt(mean fb) (points lost by the tracker count as fb =
+// lost_fb_error). Boxes with no tracked point inside have no geometry.
+//
+// Why the sign works: moving forward, a point above the floor is nearer than
+// the floor point it covers, so it moves faster in the image: seen from the
+// earlier frame it lies closer to the epipole (rho < 0), and below the
+// horizon (y grows away from the epipole) that is upwards: a_y < g_y, angle
+// < 0. A reflection (below the floor) gives angle > 0.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/camera_model.h"
+#include "detect/point_tracker.h"
+
+namespace org::detect {
+
+struct PointParallax {
+  cv::Point2f x;          // working pixels in I_t (distorted, as tracked)
+  float error = 0;        // |a - g|, px
+  float angle = 0;        // radians in [-pi/2, pi/2]
+  float fb_error = 0;     // px, capped at lost_fb_error for lost points
+  bool tracked = false;   // LK succeeded both ways
+};
+
+struct ParallaxOptions {
+  float lost_fb_error = 100.f;  // fb error assigned to lost points (px)
+  bool Check(std::string* why) const;
+};
+
+// Per-point parallax. `camera` is the camera at the working resolution (its
+// undistortion is applied to x and a); H maps undistorted working pixels of
+// t to s; gamma is +1 / -1.
+std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& tracks,
+                                           const CameraModel& camera, const Eigen::Matrix3d& H,
+                                           int gamma, const ParallaxOptions& options = {});
+
+struct BoxGeometry {
+  int num_points = 0;          // edge points inside (tracked or not)
+  int num_tracked = 0;         // of which tracked
+  float homography_error = 0;  // mean over tracked points
+  float deviation_angle = 0;   // mean over tracked points
+  float mean_fb_error = 0;     // over all points inside
+  float confidence = 0;        // 1 / sqrt(mean fb); +inf-safe: capped at 1e6
+  bool valid() const { return num_tracked > 0; }
+};
+
+// Box means from per-point values, with integral images over the point grid
+// so that each box costs O(1).
+class BoxGeometryIndex {
+ public:
+  BoxGeometryIndex(const std::vector<PointParallax>& points, cv::Size image_size);
+  BoxGeometry Of(const cv::Rect& box) const;
+
+ private:
+  cv::Size size_;
+  cv::Mat count_, tracked_, error_, angle_, fb_;  // CV_64F integrals
+};
+
+}  // namespace org::detect

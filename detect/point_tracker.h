@@ -1,0 +1,46 @@
+#pragma once
+
+// Stage 5: forward-backward pyramidal Lucas-Kanade tracking of the edge
+// points (reference_notes item 4). Each point x of I_t is tracked into I_s
+// (a = fwd(x)), then back into I_t (x' = bwd(a)); the forward-backward error
+// is |x - x'| (Kalal et al. 2010). Points whose tracking fails either way are
+// flagged and get fb_error = +inf.
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace org::detect {
+
+struct TrackerOptions {
+  int window = 21;         // LK window side (OpenCV default 21x21)
+  int max_level = 3;       // pyramid levels above the base (OpenCV default 3)
+  int max_iterations = 30; // per level (OpenCV default)
+  double epsilon = 0.01;   // (OpenCV default)
+  int max_points = 6000;   // subsample evenly to at most this many points (0 = all)
+  bool Check(std::string* why) const;
+};
+
+struct TrackedPoint {
+  cv::Point2f x;         // in I_t (working pixels)
+  cv::Point2f a;         // appearance correspondence in I_s
+  float fb_error = 0;    // |x - bwd(fwd(x))|, px; +inf when lost
+  bool ok = false;
+};
+
+// Prebuilt pyramid of one grey frame, reusable as either side of a pair.
+struct TrackingImage {
+  std::vector<cv::Mat> pyramid;
+  cv::Size size;
+};
+TrackingImage BuildTrackingImage(const cv::Mat& gray, const TrackerOptions& options);
+
+std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const TrackingImage& image_s,
+                                      const std::vector<cv::Point2f>& points_t,
+                                      const TrackerOptions& options);
+
+// Evenly spaced subset of indices 0..n-1 of at most max_points (all when 0).
+std::vector<size_t> SubsampleIndices(size_t n, int max_points);
+
+}  // namespace org::detect

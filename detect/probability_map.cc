@@ -1,0 +1,70 @@
+#include "detect/probability_map.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/error.h"
+
+namespace org::detect {
+
+bool MapOptions::Check(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(nms_iou > 0 && nms_iou <= 1)) return fail("map.nms_iou must be in (0, 1]");
+  if (top_boxes < 1) return fail("map.top_boxes must be >= 1");
+  if (!(min_score >= 0 && min_score < 1)) return fail("map.min_score must be in [0, 1)");
+  return true;
+}
+
+double BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b) {
+  const double inter = (a & b).area();
+  const double uni = static_cast<double>(a.area()) + b.area() - inter;
+  return uni > 0 ? inter / uni : 0.0;
+}
+
+std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOptions& options) {
+  std::vector<size_t> order;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    if (boxes[i].score > options.min_score && boxes[i].box.area() > 0) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return boxes[a].score > boxes[b].score; });
+  std::vector<size_t> kept;
+  for (size_t i : order) {
+    if (static_cast<int>(kept.size()) >= options.top_boxes) break;
+    bool suppressed = false;
+    for (size_t k : kept) {
+      if (BoxIoU(cv::Rect2f(boxes[i].box), cv::Rect2f(boxes[k].box)) > options.nms_iou) {
+        suppressed = true;
+        break;
+      }
+    }
+    if (!suppressed) kept.push_back(i);
+  }
+  return kept;
+}
+
+cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size) {
+  cv::Mat map(size, CV_32F, cv::Scalar(0));
+  cv::Mat rank(size, CV_32S, cv::Scalar(0));
+  for (size_t i = 0; i < kept.size(); ++i) {
+    ORG_CHECK(i == 0 || kept[i - 1].score >= kept[i].score) << "map boxes must come in decreasing score";
+    const cv::Rect r = kept[i].box & cv::Rect(0, 0, size.width, size.height);
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      float* m = map.ptr<float>(y);
+      int* k = rank.ptr<int>(y);
+      for (int x = r.x; x < r.x + r.width; ++x) {
+        ++k[x];
+        m[x] += kept[i].score / static_cast<float>(k[x]);
+      }
+    }
+  }
+  double max_value = 0;
+  cv::minMaxLoc(map, nullptr, &max_value);
+  if (max_value > 0) map *= 1.0 / max_value;
+  return map;
+}
+
+}  // namespace org::detect

@@ -1,0 +1,80 @@
+#pragma once
+
+// Training of the obstacle model (`org train`): for every labelled frame of
+// the chosen split that has a partner frame (frame_pairing.h), the detector's
+// analysis (proposals, features, geometry) at the working resolution, the
+// training samples of training_samples.h against the label (resized to the
+// working resolution, nearest neighbour), then the forests:
+//   AR  on features 0..16 of every sample,
+//   AGR on all 19 of the samples with geometry (a tracked edge point inside),
+//   with `variants` also AGR-no-homography-error / AGR-no-deviation-angle
+//   on the AGR samples without feature 17 / 18.
+// Frames without a partner are skipped (reference_notes item 3).
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "detect/detector.h"
+#include "detect/obstacle_model.h"
+#include "detect/regression_forest.h"
+#include "detect/training_samples.h"
+
+namespace org::detect {
+
+struct TrainOptions {
+  DetectorOptions detector;          // working width, edges, proposals, pairing, tracker
+  TrainingSampleOptions samples;
+  ForestOptions forest;              // 50 trees, mtry floor(D/3), node size 5
+  std::string split = "train";       // "" = every split
+  bool variants = false;             // also the two ablation forests
+  int max_frames = 0;                // stop after this many frames (0 = all; for quick runs)
+  uint64_t seed = 1;                 // sample selection and forests
+  bool quiet = false;                // no progress lines
+  bool Check(std::string* why) const;
+};
+
+struct ForestReport {
+  std::string name;
+  std::vector<int> feature_indices;
+  ForestSummary summary;
+};
+
+struct TrainSummary {
+  size_t sequences = 0;
+  size_t labelled_frames = 0;
+  size_t frames_used = 0;
+  size_t frames_without_pair = 0;
+  size_t samples_ar = 0;
+  size_t samples_agr = 0;
+  double positive_share = 0;         // of AR samples with target > 0
+  std::vector<ForestReport> forests;
+  double extract_seconds = 0;
+  double train_seconds = 0;
+};
+
+// The samples of all frames, before training (exposed for tests and tools).
+struct TrainingSet {
+  RegressionData all;                // 19 features, every sample
+  std::vector<uint8_t> has_geometry; // per sample
+  size_t frames_used = 0, frames_without_pair = 0, labelled_frames = 0, sequences = 0;
+};
+TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, const TrainOptions& options);
+
+// Forests from a collected set.
+ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, TrainSummary* summary);
+
+// Both of the above; `roots` are dataset roots (each with calibration.yaml).
+ObstacleModel TrainObstacleModel(const std::vector<std::filesystem::path>& roots, const TrainOptions& options,
+                                 TrainSummary* summary = nullptr);
+
+// Human-readable summary: samples, OOB errors, the feature importance table.
+void PrintTrainSummary(const TrainSummary& summary, std::ostream& out);
+
+// `org train`: trains, saves the model to `output`, prints the summary to
+// `out`. Returns the exit code.
+int RunTrainImpl(const std::vector<std::filesystem::path>& roots, const std::filesystem::path& output,
+                 const TrainOptions& options, std::ostream& out);
+
+}  // namespace org::detect

@@ -1,0 +1,70 @@
+#pragma once
+
+// Training samples of one labelled frame, as the authors select them
+// (reference_notes item 8; the paper's section 3.5.2):
+//
+//  1. the pool: proposals with more than 40% of their area labelled
+//     (label >= 1, floor or obstacle);
+//  2. each pool box's target is its IoU with the obstacle instance
+//     (8-connected component of label >= 2) it overlaps most, by pixels:
+//     |box & instance| / |box | instance|; targets below 0.01 become 0;
+//  3. per instance: its 5 pool boxes of highest IoU, plus the instance's own
+//     bounding box (target: the instance's area / the box's area);
+//  4. 20 negatives: the 4 pool boxes of highest objectness among those with
+//     IoU < 0.01 with every instance, then 16 drawn at random from the rest
+//     of the pool.
+// All boxes and the label are at the same (working) resolution.
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace org::detect {
+
+struct TrainingSampleOptions {
+  double min_labelled_fraction = 0.4;  // pool: share of the box labelled >= 1
+  int top_per_instance = 5;
+  int negatives_high_objectness = 4;
+  int negatives_random = 16;
+  double negative_max_iou = 0.01;      // "IoU < 0.01"
+  double min_target = 0.01;            // targets below are set to 0
+  bool Check(std::string* why) const;
+};
+
+struct TrainingSample {
+  int proposal = -1;        // index into the proposals; -1 for an instance's own box
+  cv::Rect box;
+  float target = 0;         // IoU with the best-overlapping instance
+  int instance = -1;        // that instance (0-based), -1 if none overlaps
+};
+
+struct ObstacleInstancesOfLabel {
+  cv::Mat components;               // CV_32S, 0 = none, k + 1 = instance k
+  std::vector<cv::Rect> boxes;
+  std::vector<int> areas;
+};
+ObstacleInstancesOfLabel LabelInstances(const cv::Mat& label);
+
+// Per-pixel IoU of a box with every instance (integral images).
+class InstanceOverlap {
+ public:
+  InstanceOverlap(const cv::Mat& label, const ObstacleInstancesOfLabel& instances);
+  double LabelledFraction(const cv::Rect& box) const;  // share of the box with label >= 1
+  double IoU(const cv::Rect& box, int instance) const;
+  // Best instance and its IoU (-1, 0 when none overlaps).
+  std::pair<int, double> Best(const cv::Rect& box) const;
+
+ private:
+  cv::Mat labelled_;                 // CV_32S integral
+  std::vector<cv::Mat> instance_;    // CV_32S integrals
+  std::vector<int> areas_;
+};
+
+std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& proposals,
+                                                  const std::vector<float>& objectness, const cv::Mat& label,
+                                                  const TrainingSampleOptions& options, std::mt19937_64& rng);
+
+}  // namespace org::detect

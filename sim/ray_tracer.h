@@ -1,0 +1,40 @@
+#pragma once
+
+// Shading of one ray in a Scene (Whitted style, one bounce off the floor).
+//
+// Primary ray: nearest of the floor plane (t = -o_z / d_z for d_z < 0) and
+// the shapes (BVH). A surface point's colour is
+//   albedo * (ambient + sum_l V_l E_l),  E_l = I_l max(0, n . l) / (1 + r^2 / range^2),
+// V_l the shadow ray's visibility (shapes only; the floor casts none).
+// Emissive materials (light panels) return base * emission unlit.
+// A floor hit adds the mirror reflection (Scene's header gives the weight),
+// traced one level deep, the reflected surface shaded without shadow rays
+// (reflection_shadows turns them on) and never reflecting again.
+//
+// The label is decided by the primary ray alone: 1 on the floor (whatever is
+// reflected in it), the shape's label on a shape, 0 when nothing is hit.
+
+#include <cstdint>
+
+#include "sim/scene.h"
+
+namespace org::sim {
+
+struct TraceOptions {
+  bool shadows = true;               // shadow rays from primary hits
+  bool reflections = true;           // the floor's mirror term
+  bool reflection_shadows = false;   // shadow rays from reflected hits too
+  int glossy_samples = 3;            // reflected rays per floor hit when gloss_roughness > 0
+};
+
+struct TraceResult {
+  Color color{0, 0, 0};  // linear RGB
+  uint8_t label = 0;
+  double depth = 0;      // t of the primary hit (inf when nothing)
+};
+
+// `pixel_key`: a hash of frame and pixel, for per-pixel randomness (the
+// glossy jitter itself is keyed on the floor point, so it does not flicker).
+TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& options, uint64_t pixel_key);
+
+}  // namespace org::sim

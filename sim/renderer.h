@@ -1,0 +1,76 @@
+#pragma once
+
+// Renders one camera view of a Scene: an 8-bit BGR image and an 8-bit label
+// image made from the same primary rays.
+//
+// Camera: org::CameraModel (pinhole, radtan or equidistant). The ray of
+// pixel (u, v) is CameraModel::Unproject((u, v)) in the camera frame (x
+// right, y down, z forward), so the distortion written in calibration.yaml
+// is exactly the one rendered; pixel centres are integer coordinates
+// (formats.md s.1). world_from_camera = odom_from_base * base_from_camera.
+//
+// Colour: linear RGB from TraceRay, times `exposure`, gamma 1/2.2, plus
+// sensor noise N(0, noise_sigma) in 8-bit units hashed from (seed, pixel),
+// so the image does not depend on thread scheduling. With
+// samples_per_axis = n > 1 the colour averages an n x n grid of sub-pixel
+// rays (calibration boards, where corner accuracy matters); the label then
+// comes from the centre ray only and is not pixel-exact at edges, so the
+// dataset renderer keeps n = 1 (one ray per pixel for both).
+// Rows are rendered in parallel (TBB); the result is the same for any
+// number of threads.
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/camera_model.h"
+#include "core/rigid3.h"
+#include "sim/ray_tracer.h"
+#include "sim/scene.h"
+
+namespace org::sim {
+
+struct RenderOptions {
+  TraceOptions trace;
+  // Sub-pixel rays per axis for the colour (1 = one ray per pixel).
+  int samples_per_axis = 1;
+  // Multiplies the linear colour before gamma.
+  double exposure = 1.0;
+  // Gaussian sensor noise in 8-bit grey levels (0 = none).
+  double noise_sigma = 1.0;
+  // Seed of the per-frame noise and glossy jitter.
+  uint64_t seed = 0;
+
+  bool Check(std::string* why) const;
+};
+
+// Unit ray directions (camera frame) through every pixel centre, cached per
+// camera: unprojecting a distorted camera is an iterative solve per pixel.
+class CameraRays {
+ public:
+  explicit CameraRays(const CameraModel& camera);
+  const Eigen::Vector3d& At(int x, int y) const { return rays_[static_cast<size_t>(y) * width_ + x]; }
+  const CameraModel& camera() const { return camera_; }
+
+ private:
+  CameraModel camera_;
+  int width_ = 0;
+  std::vector<Eigen::Vector3d> rays_;
+};
+
+struct RenderedView {
+  cv::Mat bgr;    // CV_8UC3
+  cv::Mat label;  // CV_8UC1: 0 background, 1 floor, >= 2 obstacle id
+  cv::Mat depth;  // CV_32FC1: distance along the primary ray (m), inf where nothing
+};
+
+// Renders `scene` (Build() must have been called). `rays` may be null (then
+// they are computed); it must belong to `camera` when given.
+RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rigid3& world_from_camera,
+                        const RenderOptions& options, const CameraRays* rays = nullptr);
+
+// Linear colour -> 8-bit with gamma 1/2.2 (no noise).
+uint8_t ToByte(float linear);
+
+}  // namespace org::sim

@@ -1,0 +1,96 @@
+#pragma once
+
+// What the renderer draws: a glossy floor (the world's z = 0 plane, which is
+// the odometry frame's floor), shapes standing on it or fixed to walls and
+// ceiling, point lights, and decals (small discs of flat colour used as
+// geometric markers by the tests and recordings).
+//
+// World frame = odometry frame of formats.md s.1: z up, the floor at z = 0.
+// Labels: the floor is label 1 (kLabelFloor); shapes carry 0 (background:
+// walls, furniture) or their obstacle instance id (>= 2).
+//
+// Floor appearance: colour = (1 - w) * albedo * lighting + w * reflection,
+// with the Schlick-like weight
+//   w = min(0.92, s * (1 + (1 - cos th)^5)),   cos th = -d_z,
+// s = reflection_strength (0.1..0.7 per scene), th the incidence angle. With
+// gloss_roughness > 0 the reflected ray is jittered (a glossy, blurred mirror).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sim/bvh.h"
+#include "sim/shapes.h"
+#include "sim/textures.h"
+
+namespace org::sim {
+
+struct PointLight {
+  Eigen::Vector3d position = Eigen::Vector3d(0, 0, 3);
+  // Irradiance scale: E = intensity * cos / (1 + dist^2 / range^2).
+  Color intensity{1.0f, 1.0f, 1.0f};
+  double range = 5.0;  // m
+};
+
+// A disc of flat, unlit colour (matte paint: no lighting, no mirror term)
+// on a surface: on the floor (shape = -1, centre in
+// world coordinates, disc in the z = 0 plane) or on a shape (centre in that
+// shape's local frame; painted where |local hit - centre| < radius).
+struct Decal {
+  int shape = -1;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.01;
+  Color color{1.0f, 0.0f, 1.0f};
+};
+
+// A texture owned by the scene (calibration boards): colour at a face's
+// surface coordinate.
+class SurfacePattern {
+ public:
+  virtual ~SurfacePattern() = default;
+  virtual Color At(const TexCoord& tc) const = 0;
+};
+
+// What the generator placed, for ground truth and summaries.
+struct ObstacleInfo {
+  int label = 0;               // instance id (>= 2)
+  std::string type;            // "box", "phone", "bottle", ...
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // world (m)
+  double size = 0.0;           // largest extent (m)
+};
+
+struct Scene {
+  std::string name;  // e.g. "03_Corridor_Tiles"
+  std::vector<Shape> shapes;
+  std::vector<Material> materials;
+  std::vector<PointLight> lights;
+  std::vector<Decal> decals;
+  std::vector<std::shared_ptr<const SurfacePattern>> patterns;
+  std::vector<ObstacleInfo> obstacles;
+
+  bool has_floor = true;
+  Material floor;
+  FloorFamily floor_family = FloorFamily::kTiles;
+  double reflection_strength = 0.4;  // s in [0, 1)
+  double gloss_roughness = 0.0;      // std of the reflected direction's jitter (rad)
+  Color ambient{0.25f, 0.25f, 0.25f};
+  Color background{0.1f, 0.1f, 0.1f};  // rays that leave the scene
+
+  Bvh bvh;
+
+  int AddMaterial(const Material& m) {
+    materials.push_back(m);
+    return static_cast<int>(materials.size()) - 1;
+  }
+  int AddShape(const Shape& s) {
+    shapes.push_back(s);
+    return static_cast<int>(shapes.size()) - 1;
+  }
+  // Builds the BVH; call after the last AddShape and before rendering.
+  void Build() { bvh.Build(shapes); }
+};
+
+}  // namespace org::sim

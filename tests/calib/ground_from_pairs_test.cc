@@ -1,0 +1,140 @@
+#include "calib/ground_from_pairs.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "tests/calib/rig_synthetic.h"
+
+namespace org::calib {
+namespace {
+
+using testing::kDeg;
+using testing::MakeGroundPairs;
+using testing::SyntheticRig;
+
+// The paper's setting: an ORG-like 1920 x 1080 camera 0.6 m above the floor,
+// pitched 20 deg down; pixel noise is relative to that resolution.
+SyntheticRig GroundRig() {
+  SyntheticRig rig;
+  rig.camera = testing::OrgLikeCamera();
+  rig.angles = {1.0 * kDeg, 20.0 * kDeg, -1.0 * kDeg};
+  rig.translation = Eigen::Vector3d(0.1, 0.02, 0.6);
+  return rig;
+}
+
+const Rigid3 kPoseA = PlanarPose(0, 0, 0);
+// The robot backs up and turns: floor points all over image a stay in view.
+const Rigid3 kPoseB = PlanarPose(-0.35, 0.04, 6 * kDeg);
+
+TEST(GroundFromPairs, FourExactPairsAreExact) {
+  const auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 4, 0.0);
+  ASSERT_EQ(g.input.pairs.size(), 4u);
+  const GroundFromPairsResult r = EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+  EXPECT_LT((r.ground.normal - g.truth.normal).norm(), 1e-6);
+  EXPECT_NEAR(r.ground.distance, g.truth.distance, 1e-6);
+  EXPECT_TRUE(r.distance_from_motion);
+  EXPECT_LT(r.rms_px, 1e-6);
+}
+
+TEST(GroundFromPairs, EightNoisyPairsWithinTolerance) {
+  for (uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    const auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 8, 1.0, seed);
+    ASSERT_EQ(g.input.pairs.size(), 8u);
+    const GroundFromPairsResult r = EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+    EXPECT_LT(NormalAngle(r.ground, g.truth) / kDeg, 0.3) << "seed " << seed;
+    EXPECT_NEAR(r.ground.distance, g.truth.distance, 0.01 * g.truth.distance) << "seed " << seed;
+    EXPECT_TRUE(r.refined);
+    EXPECT_GT(r.normal_sigma_deg, 0.0);
+    EXPECT_GT(r.distance_sigma_m, 0.0);
+    EXPECT_EQ(r.residual_px.size(), 8u);
+    EXPECT_LT(r.rms_px, 2.0);
+  }
+}
+
+TEST(GroundFromPairs, DecompositionMatchesOdometry) {
+  const auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 6, 0.0);
+  const GroundFromPairsResult r = EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+  ASSERT_GE(r.chosen, 0);
+  const HomographyDecomposition& d = r.decompositions[r.chosen];
+  EXPECT_LT(d.rotation_error_deg, 1e-4);
+  EXPECT_LT(d.translation_angle_deg, 1e-3);
+  EXPECT_LT((d.normal - g.truth.normal).norm(), 1e-5);
+  EXPECT_GE(r.decompositions.size(), 2u);
+}
+
+TEST(GroundFromPairs, RansacRejectsAMisclickedPair) {
+  auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 10, 0.5);
+  ASSERT_EQ(g.input.pairs.size(), 10u);
+  g.input.pairs[3].pixel_b += Eigen::Vector2d(40, -25);
+  const GroundFromPairsResult r = EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+  EXPECT_FALSE(r.inlier[3]);
+  EXPECT_EQ(r.num_inliers, 9);
+  EXPECT_GT(r.residual_px[3], 20.0);
+  EXPECT_LT(NormalAngle(r.ground, g.truth) / kDeg, 0.3);
+}
+
+TEST(GroundFromPairs, WithoutPosesUsesAssumptionAndGivenHeight) {
+  auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 6, 0.0);
+  g.input.cam_b_from_cam_a.reset();
+  EXPECT_THROW(EstimateGroundFromPairs(g.input, GroundFromPairsOptions{}), Error);
+  g.input.known_distance = 0.6;
+  const GroundFromPairsResult r = EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+  EXPECT_LT(NormalAngle(r.ground, g.truth) / kDeg, 1e-3);
+  EXPECT_DOUBLE_EQ(r.ground.distance, 0.6);
+  EXPECT_NE(r.selection.find("assumption"), std::string::npos);
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(GroundFromPairs, CollinearPointsAreRefused) {
+  auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 6, 0.0);
+  const Rigid3 b_from_a = *g.input.cam_b_from_cam_a;
+  g.input.pairs.clear();
+  for (int i = 0; i < 6; ++i) {  // a line of floor points straight ahead
+    const Eigen::Vector2d pa(120 + 70 * i, 300 + 20 * i);
+    const Eigen::Vector3d X = *g.truth.IntersectRay(g.input.camera.Unproject(pa));
+    g.input.pairs.push_back({pa, g.input.camera.Project(b_from_a * X)});
+  }
+  try {
+    EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+    FAIL() << "collinear points accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GroundFromPairs, IdenticalPosesAreRefused) {
+  auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseA, 6, 0.0);
+  ASSERT_GE(g.input.pairs.size(), 4u);
+  try {
+    EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+    FAIL() << "identical poses accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("same"), std::string::npos) << e.what();
+  }
+  // Without poses, the homography is a pure rotation (identity).
+  g.input.cam_b_from_cam_a.reset();
+  g.input.known_distance = 0.6;
+  try {
+    EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+    FAIL() << "pure rotation accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("rotation"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GroundFromPairs, TooFewPairs) {
+  auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 3, 0.0);
+  EXPECT_THROW(EstimateGroundFromPairs(g.input, GroundFromPairsOptions{}), Error);
+}
+
+TEST(GroundFromPairs, OptionsCheck) {
+  GroundFromPairsOptions o;
+  std::string why;
+  EXPECT_TRUE(o.Check(&why));
+  o.ransac_threshold_px = 0;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("ransac"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace org::calib

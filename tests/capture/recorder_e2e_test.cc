@@ -1,0 +1,172 @@
+// `org record` end to end against the pty Kobuki simulator and the synthetic
+// camera: the sequence passes `org dataset check` and every written pose is
+// the scripted trajectory at the image's time (1 mm, 0.1 deg).
+
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "capture/dataset/dataset_check.h"
+#include "capture/dataset/sequence.h"
+#include "capture/record_session.h"
+#include "capture/kobuki_simulator.h"
+#include "capture/sequence_recorder.h"
+#include "core/error.h"
+#include "tests/support/test_dir.h"
+
+namespace org {
+namespace {
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+nlohmann::json ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+// Stands still for 0.5 s (the driver connects then: the odometry origin is
+// the trajectory's), then drives straight, arcs left and drives on.
+constexpr const char* kTrajectory =
+    "initial_time_stamp_ms: 64500\n"
+    "initial_ticks: [65400, 100]\n"
+    "segments:\n"
+    "  - {duration: 0.5, v: 0.0}\n"
+    "  - {duration: 1.3, v: 0.2}\n"
+    "  - {duration: 1.5, v: 0.15, w: 0.6}\n"
+    "  - {duration: 5.0, v: 0.2}\n"
+    "faults:\n"
+    "  garbage_bytes: 3\n"
+    "  checksum_error_every: 13\n";
+
+// Compares every frame's pose with the script; returns the number compared.
+size_t ExpectPosesMatchScript(const std::filesystem::path& root, const SequenceId& id,
+                              const std::vector<TrajectorySegment>& segments) {
+  const Sequence seq = Sequence::Open(root, id);
+  const nlohmann::json m = ReadJson(ManifestPath(SequencePaths{root, id}));
+  const double start = m["devices"]["base"]["simulator"]["start_monotonic"].get<double>() +
+                       m["time_base"]["unix_minus_monotonic_s"].get<double>();
+  for (const Frame& f : seq.frames()) {
+    const double t = f.odometry.time - start;
+    const PlanarState truth = EvaluateTrajectory(segments, t, 0.230);
+    const Eigen::Vector3d p = f.odometry.odom_from_base.translation;
+    EXPECT_NEAR(p.x(), truth.x, 1e-3) << f.name << " at " << t;
+    EXPECT_NEAR(p.y(), truth.y, 1e-3) << f.name << " at " << t;
+    EXPECT_NEAR(p.z(), 0.0, 1e-12);
+    EXPECT_NEAR(std::remainder(YawOf(f.odometry.odom_from_base.rotation) - truth.yaw, 2 * M_PI), 0.0,
+                0.1 * M_PI / 180)
+        << f.name << " at " << t;
+    EXPECT_TRUE(f.timestamp && std::abs(f.timestamp->image_time - f.odometry.time) < 1e-6);
+  }
+  return seq.size();
+}
+
+RecordOptions SimOptions(const std::filesystem::path& root, const std::string& trajectory, const std::string& camera) {
+  RecordOptions o;
+  o.camera = camera;
+  o.base = "sim:" + trajectory;
+  o.recorder.root = root;
+  o.recorder.scene = "hall";
+  return o;
+}
+
+DatasetCheckReport Check(const std::filesystem::path& root) {
+  DatasetCheckOptions o;
+  o.require_calibration = false;
+  o.progress.quiet = true;
+  return RunDatasetCheckImpl({root}, o);
+}
+
+TEST(RecordE2e, SimulatedBaseAndCameraPassDatasetCheck) {
+  testing::TestDir dir;
+  WriteText(dir / "traj.yaml", kTrajectory);
+  const auto root = dir / "root";
+  RecordOptions o = SimOptions(root, (dir / "traj.yaml").string(), "sim:320x240@10");
+  o.recorder.duration_s = 3.0;
+  std::atomic<bool> stop{false};
+  int status_calls = 0, base_ok = 0;
+  const RecorderSummary s = RunRecordImpl(o, stop, [&](const RecorderStatus& st) {
+    ++status_calls;
+    base_ok += st.ToLine().find("base ok") != std::string::npos;
+  });
+  EXPECT_EQ(s.id.ToString(), "train/hall/001");
+  EXPECT_EQ(s.stop_reason, "duration");
+  EXPECT_GE(status_calls, 4);
+  EXPECT_GE(base_ok, status_calls - 1);
+
+  const DatasetCheckReport report = Check(root);
+  EXPECT_TRUE(report.ok()) << report.Summary() << (report.problems.empty() ? "" : report.problems[0]);
+  EXPECT_EQ(report.sequences, 1u);
+
+  const SequenceId id{"train", "hall", "001"};
+  const nlohmann::json m = ReadJson(ManifestPath(SequencePaths{root, id}));
+  EXPECT_TRUE(m["complete"].get<bool>());
+  EXPECT_EQ(m["devices"]["base"]["firmware_version"], "1.2.0");
+  EXPECT_EQ(m["devices"]["camera"]["width"], 320);
+  EXPECT_GT(m["counters"]["parser_checksum_errors"].get<int>(), 3);
+  EXPECT_EQ(m["counters"]["odometry_tick_jumps"].get<int>(), 0);
+  EXPECT_EQ(m["counters"]["frames_dropped_queue_full"].get<int>(), 0);
+  EXPECT_EQ(m["counters"]["frames_flagged_no_odometry"].get<int>(), 0);
+  const size_t n = ExpectPosesMatchScript(root, id, ReadSimulatorFile(dir / "traj.yaml").segments);
+  EXPECT_GE(n, 25u);
+  EXPECT_LE(n, 31u);
+}
+
+TEST(RecordE2e, NextSequenceNumberAndMinTravel) {
+  testing::TestDir dir;
+  WriteText(dir / "traj.yaml", kTrajectory);
+  const auto root = dir / "root";
+  std::filesystem::create_directories(root / "image/train/hall/003");
+  RecordOptions o = SimOptions(root, (dir / "traj.yaml").string(), "sim:160x120@10");
+  o.recorder.max_frames = 5;
+  o.recorder.min_travel_m = 0.05;
+  std::atomic<bool> stop{false};
+  const RecorderSummary s = RunRecordImpl(o, stop, nullptr);
+  EXPECT_EQ(s.id.seq, "004");
+  EXPECT_EQ(s.stop_reason, "max-frames");
+  EXPECT_GT(s.status.skipped_min_travel, 0u);  // at 0.2 m/s and 10 fps frames are 0.02 m apart
+  const Sequence seq = Sequence::Open(root, s.id);
+  ASSERT_EQ(seq.size(), 5u);
+  for (size_t i = 1; i < seq.size(); ++i) {
+    const double step = (seq.frames()[i].odometry.odom_from_base.translation -
+                         seq.frames()[i - 1].odometry.odom_from_base.translation)
+                            .norm();
+    EXPECT_GE(step, 0.05 - 1e-9);
+  }
+  // Recording over an existing sequence is refused, never overwritten.
+  o.recorder.seq = "004";
+  EXPECT_THROW(RunRecordImpl(o, stop, nullptr), UsageError);
+}
+
+// The `org record` command itself (skipped when the binary was not built).
+TEST(RecordE2e, OrgRecordCommand) {
+  const std::string org = testing::OrgBinary();
+  if (org.empty() || !std::filesystem::exists(org)) GTEST_SKIP() << "org binary not built";
+  testing::TestDir dir;
+  WriteText(dir / "traj.yaml", kTrajectory);
+  const auto root = dir / "root";
+  std::string out;
+  const std::string cmd = org + " record --camera sim:320x240@10 --base sim:" + (dir / "traj.yaml").string() +
+                          " --out " + root.string() + " --split test --scene hall --duration 2 2>&1";
+  ASSERT_EQ(testing::RunCommand(cmd, &out), 0) << out;
+  EXPECT_NE(out.find("recorded test/hall/001"), std::string::npos) << out;
+  ASSERT_EQ(testing::RunCommand(org + " dataset check --no-calibration " + root.string() + " 2>&1", &out), 0) << out;
+  ExpectPosesMatchScript(root, SequenceId{"test", "hall", "001"}, ReadSimulatorFile(dir / "traj.yaml").segments);
+  // SIGTERM stops cleanly: queued frames written, manifest completed.
+  ASSERT_EQ(testing::RunCommand("timeout --preserve-status -s TERM 3 " + org + " record --simulate --width 160 --height 120 --out " +
+                                    root.string() + " --scene term --duration 30 2>&1",
+                                &out),
+            0)
+      << out;
+  const nlohmann::json m = ReadJson(ManifestPath(SequencePaths{root, SequenceId{"train", "term", "001"}}));
+  EXPECT_TRUE(m["complete"].get<bool>());
+  EXPECT_EQ(m["stop_reason"], "signal");
+  ASSERT_EQ(testing::RunCommand(org + " devices 2>&1", &out), 0) << out;
+  EXPECT_NE(out.find("Bases"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace org

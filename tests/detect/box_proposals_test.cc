@@ -1,0 +1,143 @@
+#include "detect/box_proposals.h"
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/edgeboxes.hpp>
+
+#include "core/error.h"
+#include "detect/edge_map.h"
+
+namespace org::detect {
+namespace {
+
+const std::vector<cv::Rect> kObjects = {{30, 40, 60, 50}, {140, 60, 40, 80}, {220, 30, 70, 45}};
+
+// Three high-contrast rectangles on a mildly textured 320x180 background.
+cv::Mat ThreeRectangles() {
+  cv::Mat image(180, 320, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(120, 120, 120), cv::Scalar(5, 5, 5));
+  cv::rectangle(image, kObjects[0], cv::Scalar(30, 30, 220), cv::FILLED);
+  cv::rectangle(image, kObjects[1], cv::Scalar(240, 240, 240), cv::FILLED);
+  cv::rectangle(image, kObjects[2], cv::Scalar(20, 160, 20), cv::FILLED);
+  return image;
+}
+
+float IoU(const cv::Rect2f& a, const cv::Rect2f& b) {
+  const float inter = (a & b).area();
+  return inter / (a.area() + b.area() - inter);
+}
+
+float BestIoU(const std::vector<cv::Rect2f>& boxes, const cv::Rect& object, size_t top) {
+  float best = 0.f;
+  for (size_t i = 0; i < std::min(top, boxes.size()); ++i) best = std::max(best, IoU(boxes[i], cv::Rect2f(object)));
+  return best;
+}
+
+class BoxProposals : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    edges_ = new EdgeMap(CreateEdgeDetector({})->Detect(ThreeRectangles()));
+    proposals_ = new std::vector<BoxProposal>(ProposeBoxes(*edges_));
+  }
+  static void TearDownTestSuite() {
+    delete edges_;
+    delete proposals_;
+  }
+  static std::vector<cv::Rect2f> Boxes() {
+    std::vector<cv::Rect2f> boxes;
+    for (const BoxProposal& p : *proposals_) boxes.push_back(p.box);
+    return boxes;
+  }
+  static EdgeMap* edges_;
+  static std::vector<BoxProposal>* proposals_;
+};
+EdgeMap* BoxProposals::edges_ = nullptr;
+std::vector<BoxProposal>* BoxProposals::proposals_ = nullptr;
+
+TEST_F(BoxProposals, EachObjectIsInTheTop20) {
+  ASSERT_GE(proposals_->size(), 20u);
+  for (const cv::Rect& object : kObjects) EXPECT_GT(BestIoU(Boxes(), object, 20), 0.7f) << object;
+}
+
+TEST_F(BoxProposals, SizeLimitsOrderAndImageBounds) {
+  const float min_area = MinBoxArea({}, cv::Size(320, 180));
+  EXPECT_NEAR(min_area, 600.f * 320 * 180 / (1920 * 1080), 1e-3);
+  float previous = 1e30f;
+  for (const BoxProposal& p : *proposals_) {
+    EXPECT_GE(p.box.area(), min_area);
+    EXPECT_LE(std::max(p.box.width / p.box.height, p.box.height / p.box.width), 6.f);
+    EXPECT_LE(p.objectness, previous);
+    EXPECT_GE(p.objectness, 0.01f);
+    previous = p.objectness;
+    EXPECT_GE(p.box.x, 0.f);
+    EXPECT_GE(p.box.y, 0.f);
+    EXPECT_LE(p.box.x + p.box.width, 320.f);
+    EXPECT_LE(p.box.y + p.box.height, 180.f);
+  }
+  EXPECT_LE(proposals_->size(), 10000u);
+}
+
+TEST_F(BoxProposals, Deterministic) {
+  const std::vector<BoxProposal> again = ProposeBoxes(*edges_);
+  ASSERT_EQ(again.size(), proposals_->size());
+  for (size_t i = 0; i < again.size(); ++i) {
+    EXPECT_EQ(again[i].box, (*proposals_)[i].box);
+    EXPECT_EQ(again[i].objectness, (*proposals_)[i].objectness);
+  }
+}
+
+TEST_F(BoxProposals, NmsAndMaxBoxes) {
+  ProposalOptions options;
+  options.max_boxes = 5;
+  const std::vector<BoxProposal> few = ProposeBoxes(*edges_, options);
+  ASSERT_EQ(few.size(), 5u);
+  for (size_t i = 0; i < few.size(); ++i) {
+    for (size_t j = i + 1; j < few.size(); ++j) EXPECT_LE(IoU(few[i].box, few[j].box), 0.75f);
+  }
+}
+
+TEST_F(BoxProposals, ScoreFavoursTheObject) {
+  const EdgeBoxScorer scorer(*edges_);
+  const cv::Rect2f around(26, 36, 68, 58);      // the first object with a margin
+  const cv::Rect2f straddling(60, 36, 68, 58);  // cuts through it
+  EXPECT_GT(scorer.Score(around), 0.05f);
+  EXPECT_GT(scorer.Score(around), 2 * scorer.Score(straddling));
+  EXPECT_GT(scorer.GroupCount(), 4);
+}
+
+TEST_F(BoxProposals, AgreesWithOpenCvEdgeBoxes) {
+  // OpenCV's EdgeBoxes with the same parameters on the same edge map.
+  const ProposalOptions o;
+  cv::Ptr<cv::ximgproc::EdgeBoxes> reference = cv::ximgproc::createEdgeBoxes(
+      o.alpha, o.beta, o.eta, o.min_score, o.max_boxes, o.edge_min_mag, o.edge_merge_thr, o.cluster_min_mag,
+      o.max_aspect_ratio, MinBoxArea(o, cv::Size(320, 180)), o.gamma, o.kappa);
+  std::vector<cv::Rect> rects;
+  cv::Mat scores;
+  reference->getBoundingBoxes(edges_->strength, edges_->orientation, rects, scores);
+  std::vector<cv::Rect2f> theirs(rects.begin(), rects.end());
+  for (const cv::Rect& object : kObjects) {
+    EXPECT_GT(BestIoU(theirs, object, 20), 0.7f) << "OpenCV misses " << object;
+    EXPECT_GT(BestIoU(Boxes(), object, 20), 0.7f) << "we miss " << object;
+  }
+  // Similar numbers of proposals (same grid, scoring and NMS).
+  EXPECT_GT(proposals_->size(), rects.size() / 3);
+  EXPECT_LT(proposals_->size(), rects.size() * 3);
+}
+
+TEST(BoxProposalOptions, Check) {
+  ProposalOptions options;
+  std::string why;
+  EXPECT_TRUE(options.Check(&why)) << why;
+  options.alpha = 1.5f;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("alpha"), std::string::npos);
+  EdgeMap edges{cv::Mat(50, 50, CV_32F, cv::Scalar(0)), cv::Mat(50, 50, CV_32F, cv::Scalar(0))};
+  EXPECT_THROW(ProposeBoxes(edges, options), UsageError);
+  EXPECT_TRUE(ProposeBoxes(edges).empty());
+}
+
+}  // namespace
+}  // namespace org::detect

@@ -1,0 +1,131 @@
+// End to end: a tiny generated dataset (train and test sequences rendered
+// by sim/), a tiny model trained on the train split, then `org eval` on the
+// test split: report.json with 201 thresholds per variant and numbers in
+// range, the ROC PNG and CSVs; and RunEvalImpl with the robustness options
+// and the authors' MIFP rule.
+
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/error.h"
+#include "detect/eval_runner.h"
+#include "detect/trainer.h"
+#include "sim/sim_sequence.h"
+#include "tests/support/test_dir.h"
+
+namespace org::detect {
+namespace {
+
+void RenderSplit(const std::filesystem::path& root, const std::string& split, uint64_t seed,
+                 std::vector<sim::ObstacleType> obstacles, sim::FloorFamily floor) {
+  sim::SimSequenceSpec spec;
+  spec.width = 320;
+  spec.height = 180;
+  spec.frames = 10;
+  spec.step = 0.06;
+  spec.seed = seed;
+  spec.floor = floor;
+  spec.reflection_strength = 0.6;
+  spec.obstacles = std::move(obstacles);
+  spec.obstacle_distance = 1.6;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  sim::WriteSimSequence(seq, root, {split, seq.scene_name, "001"}, /*write_calibration=*/true, /*label_every=*/2);
+}
+
+class EvalE2E : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new org::testing::TestDir();
+    RenderSplit(dir_->path() / "data", "train", 11, {sim::ObstacleType::kBox, sim::ObstacleType::kBottle},
+                sim::FloorFamily::kTiles);
+    RenderSplit(dir_->path() / "data", "test", 12, {sim::ObstacleType::kStool}, sim::FloorFamily::kMarble);
+    TrainOptions train;
+    train.variants = true;
+    train.forest.num_trees = 8;
+    const ObstacleModel model = TrainObstacleModel({dir_->path() / "data"}, train);
+    model.Save(dir_->path() / "model.orgmodel");
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static org::testing::TestDir* dir_;
+};
+org::testing::TestDir* EvalE2E::dir_ = nullptr;
+
+void ExpectSaneVariant(const nlohmann::json& v) {
+  ASSERT_EQ(v["curve"].size(), 201u) << v["name"];
+  for (const auto& p : v["curve"]) {
+    for (const char* key : {"tpr", "fpr", "itpr"}) {
+      EXPECT_GE(p[key].get<double>(), 0.0);
+      EXPECT_LE(p[key].get<double>(), 1.0);
+    }
+    EXPECT_GE(p["mifp"].get<double>(), 0.0);
+  }
+  // TPR and FPR never grow with the threshold.
+  EXPECT_GE(v["curve"][0]["tpr"].get<double>(), v["curve"][200]["tpr"].get<double>());
+  EXPECT_DOUBLE_EQ(v["curve"][200]["fpr"].get<double>(), 0.0);
+  EXPECT_GT(v["gt_instances"].get<int>(), 0);
+}
+
+TEST_F(EvalE2E, OrgEvalWritesTheReport) {
+  const std::string binary = org::testing::OrgBinary();
+  if (binary.empty()) GTEST_SKIP() << "ORG_BINARY not set";
+  const auto out = dir_->path() / "eval";
+  // A small authors-format reference curve to overlay.
+  std::ofstream(dir_->path() / "ref.csv") << "thresh,TPR,FPR,ITPR_IDR,MIFP_IFP\n0.000,0.9,0.08,0.9,3.0\n"
+                                             "0.500,0.7,0.02,0.75,1.9\n1.000,0.0,0.0,0.0,0.0\n";
+  std::string output;
+  const int rc = org::testing::RunCommand(binary + " eval " + (dir_->path() / "data").string() + " --model " +
+                                              (dir_->path() / "model.orgmodel").string() + " -o " + out.string() +
+                                              " --variants --reference-roc " + (dir_->path() / "ref.csv").string(),
+                                          &output);
+  ASSERT_EQ(rc, 0) << output;
+  EXPECT_THAT(output, ::testing::HasSubstr("AGR+AR (feature H)"));
+  EXPECT_THAT(output, ::testing::HasSubstr("ITPR"));
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(out / "report.json"));
+  EXPECT_EQ(report["format"], "org-eval-report/1");
+  EXPECT_EQ(report["frames"].get<int>(), 5);  // frames 1, 3, 5, 7, 9 are labelled
+  ASSERT_EQ(report["variants"].size(), 6u);
+  for (const auto& v : report["variants"]) {
+    ExpectSaneVariant(v);
+    EXPECT_TRUE(std::filesystem::exists(out / ("roc_" + v["slug"].get<std::string>() + ".csv")));
+  }
+  EXPECT_TRUE(report["variants"][5].contains("homography"));
+  EXPECT_TRUE(report.contains("reference"));
+  const cv::Mat png = cv::imread((out / "roc.png").string());
+  ASSERT_FALSE(png.empty());
+  EXPECT_GT(png.cols, 500);
+  const RocCurve csv = ReadRocCsv(out / "roc_agr-ar.csv");
+  EXPECT_EQ(csv.points.size(), 201u);
+}
+
+TEST_F(EvalE2E, RobustnessOptionsAndAuthorsRule) {
+  EvalOptions options;
+  options.model_path = dir_->path() / "model.orgmodel";
+  options.output_dir = dir_->path() / "eval-noise";
+  options.perturbation.odom_noise_translation = 0.05;
+  options.perturbation.odom_noise_rotation = 0.011;
+  options.perturbation.motion_blur_kernel = 5;
+  options.metrics.mifp_rule = MifpRule::kAuthorsCode;
+  options.max_frames = 3;
+  options.quiet = true;
+  const EvalReport report = RunEvalImpl({dir_->path() / "data"}, options);
+  EXPECT_EQ(report.frames, 3u);
+  ASSERT_EQ(report.variants.size(), 1u);
+  EXPECT_EQ(report.variants[0].name, "AGR+AR");
+  EXPECT_EQ(report.variants[0].curve.points.size(), 201u);
+  EXPECT_EQ(report.mifp_rule, "authors");
+  EXPECT_THAT(report.perturbation, ::testing::HasSubstr("motion-blur k=5"));
+  EXPECT_TRUE(std::filesystem::exists(options.output_dir / "report.json"));
+  EvalOptions bad = options;
+  bad.model_path.clear();
+  EXPECT_THROW(RunEvalImpl({dir_->path() / "data"}, bad), UsageError);
+}
+
+}  // namespace
+}  // namespace org::detect

@@ -1,0 +1,82 @@
+#include "detect/obstacle_model.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "tests/support/test_dir.h"
+
+namespace org::detect {
+namespace {
+
+NamedForest TrainOn(const std::string& name, uint64_t seed) {
+  NamedForest f;
+  f.feature_indices = FeatureIndicesOf(name);
+  RegressionData d;
+  d.num_features = static_cast<int>(f.feature_indices.size());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::vector<float> row(d.num_features);
+  for (int i = 0; i < 100; ++i) {
+    for (float& v : row) v = u(rng);
+    d.Add(row.data(), row[0] * row[1]);
+  }
+  ForestOptions options;
+  options.num_trees = 5;
+  f.forest = RegressionForest::Train(d, options, &f.summary);
+  return f;
+}
+
+TEST(ObstacleModel, FeatureIndicesOfTheNamedForests) {
+  EXPECT_EQ(FeatureIndicesOf(kForestAGR).size(), 19u);
+  EXPECT_EQ(FeatureIndicesOf(kForestAR).size(), 17u);
+  const auto no_he = FeatureIndicesOf(kForestAGRNoHomographyError);
+  ASSERT_EQ(no_he.size(), 18u);
+  EXPECT_EQ(no_he[17], kFeatureDeviationAngle);
+  const auto no_da = FeatureIndicesOf(kForestAGRNoDeviationAngle);
+  ASSERT_EQ(no_da.size(), 18u);
+  EXPECT_EQ(no_da[17], kFeatureHomographyError);
+  EXPECT_THROW(FeatureIndicesOf("XYZ"), Error);
+}
+
+TEST(ObstacleModel, SaveLoadRoundTrip) {
+  testing::TestDir dir;
+  ObstacleModel model;
+  model.info.working_width = 320;
+  model.info.min_travel_m = 0.1;
+  model.info.notes = "test";
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  model.SetForest(kForestAGR, TrainOn(kForestAGR, 2));
+  model.Save(dir / "m.orgmodel");
+  const ObstacleModel back = ObstacleModel::Load(dir / "m.orgmodel");
+  EXPECT_EQ(back.info.working_width, 320);
+  EXPECT_DOUBLE_EQ(back.info.min_travel_m, 0.1);
+  EXPECT_EQ(back.info.notes, "test");
+  EXPECT_EQ(back.ForestNames(), model.ForestNames());
+  BoxFeatureVector f;
+  for (int i = 0; i < kNumBoxFeatures; ++i) f[i] = 0.05f * i;
+  EXPECT_EQ(back.Predict(kForestAR, f), model.Predict(kForestAR, f));
+  EXPECT_EQ(back.Predict(kForestAGR, f), model.Predict(kForestAGR, f));
+  EXPECT_THROW(back.Forest(kForestAGRNoDeviationAngle), Error);
+}
+
+TEST(ObstacleModel, LoadNamesTheFileOnBadData) {
+  testing::TestDir dir;
+  WriteFileAtomic(dir / "bad.orgmodel", "NOTAMODEL.....");
+  try {
+    ObstacleModel::Load(dir / "bad.orgmodel");
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.orgmodel"), std::string::npos) << e.what();
+  }
+  ObstacleModel model;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 3));
+  std::string bytes = model.Serialize();
+  bytes.resize(bytes.size() / 2);
+  EXPECT_THROW(ObstacleModel::Deserialize(bytes, "half.orgmodel"), FormatError);
+}
+
+}  // namespace
+}  // namespace org::detect

@@ -1,0 +1,114 @@
+// Calibration recordings: what is written agrees with the ground truth.
+
+#include "sim/calibration_recordings.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "capture/dataset/calibration_target.h"
+#include "capture/dataset/ground_pairs.h"
+#include "capture/dataset/sequence.h"
+#include "core/calibration_bundle.h"
+#include "core/ground_homography.h"
+#include "tests/support/test_dir.h"
+
+namespace org::sim {
+namespace {
+
+nlohmann::json ReadJson(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(SimCalibIntrinsics, CheckerboardCornersAreWhereTheTruthSays) {
+  testing::TestDir dir;
+  CheckerboardParams p;
+  p.target_cols = 6;
+  p.target_rows = 5;
+  p.row_spacing = p.col_spacing = 0.04;
+  CalibrationTarget::Checkerboard(p).Write(dir / "target.yaml");
+  SimCalibIntrinsicsOptions o;
+  o.target = dir / "target.yaml";
+  o.out = dir / "rec";
+  o.views = 3;
+  o.width = 320;
+  o.height = 240;
+  o.samples_per_axis = 2;
+  o.progress.quiet = true;
+  SimulateCalibIntrinsics(o);
+  const nlohmann::json truth = ReadJson(dir / "rec" / "ground_truth.json");
+  ASSERT_EQ(truth["views"].size(), 3u);
+  EXPECT_EQ(truth["camera"]["model"], "pinhole-radtan");
+  for (const auto& view : truth["views"]) {
+    const cv::Mat image = cv::imread((dir / "rec" / view["image"].get<std::string>()).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(image.empty());
+    std::vector<cv::Point2f> found;
+    ASSERT_TRUE(cv::findChessboardCorners(image, cv::Size(6, 5), found));
+    cv::cornerSubPix(image, found, cv::Size(4, 4), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 50, 1e-3));
+    ASSERT_EQ(view["corners"].size(), found.size());
+    double sum = 0;
+    for (const auto& c : view["corners"]) {
+      const cv::Point2f truth_px(c[1].get<float>(), c[2].get<float>());
+      double best = 1e9;
+      for (const auto& f : found) best = std::min(best, static_cast<double>(cv::norm(f - truth_px)));
+      sum += best;
+    }
+    EXPECT_LT(sum / found.size(), 0.3);
+  }
+}
+
+TEST(SimGroundPairs, PairsFollowTheFloorHomographyOfTheWrittenCalibration) {
+  testing::TestDir dir;
+  SimGroundPairsOptions o;
+  o.out = dir / "pairs";
+  o.points = 8;
+  o.pixel_noise = 0.0;
+  o.width = 320;
+  o.height = 180;
+  SimulateGroundPairs(o);
+  const GroundPairs pairs = GroundPairs::Read(dir / "pairs" / "ground_pairs.yaml");
+  ASSERT_EQ(pairs.pairs.size(), 8u);
+  ASSERT_TRUE(pairs.pose_a && pairs.pose_b);
+  EXPECT_TRUE(std::filesystem::exists(pairs.image_a));
+  const CalibrationBundle calib = CalibrationBundle::Read(dir / "pairs" / "calibration.yaml");
+  // H maps frame b's undistorted pixels to frame a's.
+  const Eigen::Matrix3d H = GroundHomographyFromOdometry(calib.camera.K(), *pairs.pose_b, *pairs.pose_a,
+                                                         calib.base_from_camera, calib.ground);
+  for (const GroundPointPair& pair : pairs.pairs) {
+    EXPECT_LT((ApplyHomography(H, pair.pixel_b) - pair.pixel_a).norm(), 1e-6);
+  }
+  const nlohmann::json truth = ReadJson(dir / "pairs" / "ground_truth.json");
+  EXPECT_NEAR(truth["ground"]["distance"].get<double>(), calib.ground.distance, 1e-12);
+}
+
+TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
+  testing::TestDir dir;
+  AprilgridParams p;
+  p.tag_cols = p.tag_rows = 4;
+  p.tag_size = 0.1;
+  CalibrationTarget::Aprilgrid(p).Write(dir / "target.yaml");
+  SimCalibOdomOptions o;
+  o.target = dir / "target.yaml";
+  o.out = dir / "drive";
+  o.frames = 16;
+  o.width = 200;
+  o.height = 150;
+  o.progress.quiet = true;
+  SimulateCalibOdom(o);
+  const Sequence seq = Sequence::Open(dir / "drive", SequenceId{"train", "00_CalibDrive", "001"});
+  EXPECT_EQ(seq.size(), 16u);
+  const nlohmann::json truth = ReadJson(dir / "drive" / "ground_truth.json");
+  EXPECT_GT(truth["frames_with_whole_board"].get<int>(), 4);
+  EXPECT_EQ(truth["T_base_camera"]["rotation"].size(), 9u);
+  const CalibrationBundle nominal = CalibrationBundle::Read(dir / "drive" / "calibration.yaml");
+  EXPECT_NEAR(nominal.ground.distance, truth["camera_height"].get<double>(), 1e-12);
+}
+
+}  // namespace
+}  // namespace org::sim

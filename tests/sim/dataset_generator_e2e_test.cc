@@ -1,0 +1,128 @@
+// `org sim dataset` as a library call: layout, determinism, options.
+
+#include "sim/dataset_generator.h"
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "capture/dataset/sequence.h"
+#include "core/calibration_bundle.h"
+#include "core/error.h"
+#include "tests/support/test_dir.h"
+
+namespace org::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+SimDatasetOptions Tiny(const fs::path& out, uint64_t seed) {
+  SimDatasetOptions o;
+  o.out = out;
+  o.split = "test";
+  o.scenes = 2;
+  o.sequences = 1;
+  o.frames = 3;
+  o.seed = seed;
+  o.rig.width = 160;
+  o.rig.height = 90;
+  o.progress.quiet = true;
+  return o;
+}
+
+std::map<std::string, std::string> ReadTree(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    files[fs::relative(e.path(), root).string()] = ss.str();
+  }
+  return files;
+}
+
+TEST(SimDataset, WritesAReadableOrgLayout) {
+  testing::TestDir dir;
+  SimDatasetOptions o = Tiny(dir.path(), 1);
+  o.label_every = 2;
+  const SimDatasetSummary s = GenerateDataset(o);
+  EXPECT_EQ(s.frames, 6);
+  EXPECT_EQ(s.labels, 4);  // frames 1 and 3 of each sequence
+  EXPECT_GT(s.bytes, 0u);
+  const Dataset dataset = Dataset::Open(dir.path());
+  const auto ids = dataset.Sequences("test");
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_THAT(ids[0].scene, ::testing::MatchesRegex("01_(Hall|Corridor|Office)_(Tiles|Marble|Wood|Plain)"));
+  const Sequence seq = Sequence::Open(dir.path(), ids[0]);
+  ASSERT_EQ(seq.size(), 3u);
+  EXPECT_TRUE(seq.frames()[0].label_path.has_value());
+  EXPECT_FALSE(seq.frames()[1].label_path.has_value());
+  const cv::Mat label = *seq.ReadLabel(0);
+  EXPECT_GT(cv::countNonZero(label == 1), 1000);  // floor
+  const CalibrationBundle calib = CalibrationBundle::Read(dir / "calibration.yaml");
+  EXPECT_EQ(calib.camera.width, 160);
+  EXPECT_TRUE(fs::exists(dir / "sim_test.json"));
+}
+
+TEST(SimDataset, SameSeedSameBytesOtherSeedOtherScenes) {
+  testing::TestDir a, b, c;
+  GenerateDataset(Tiny(a.path(), 7));
+  GenerateDataset(Tiny(b.path(), 7));
+  GenerateDataset(Tiny(c.path(), 8));
+  const auto fa = ReadTree(a.path()), fb = ReadTree(b.path()), fc = ReadTree(c.path());
+  ASSERT_EQ(fa.size(), fb.size());
+  for (const auto& [name, bytes] : fa) {
+    if (name == "calibration.yaml") continue;  // provenance carries the date
+    ASSERT_TRUE(fb.count(name)) << name;
+    EXPECT_TRUE(bytes == fb.at(name)) << name << " differs between two runs with the same seed";
+  }
+  EXPECT_NE(fa.at("sim_test.json"), fc.at("sim_test.json"));
+  int differing = 0;
+  for (const auto& [name, bytes] : fc) differing += !fa.count(name) || fa.at(name) != bytes;
+  EXPECT_GT(differing, 6);
+}
+
+TEST(SimDataset, SecondSplitReusesTheRootsRig) {
+  testing::TestDir dir;
+  SimDatasetOptions train = Tiny(dir.path(), 3);
+  train.split = "train";
+  train.scenes = 1;
+  GenerateDataset(train);
+  const CalibrationBundle first = CalibrationBundle::Read(dir / "calibration.yaml");
+  SimDatasetOptions test = Tiny(dir.path(), 99);
+  test.scenes = 1;
+  test.first_scene_number = 51;
+  test.scene.floor_families = {FloorFamily::kMarble};
+  test.obstacles.types = {ObstacleType::kCable};
+  GenerateDataset(test);
+  const CalibrationBundle second = CalibrationBundle::Read(dir / "calibration.yaml");
+  EXPECT_EQ(first.camera.fx, second.camera.fx);
+  const auto ids = Dataset::Open(dir.path()).Sequences("test");
+  ASSERT_EQ(ids.size(), 1u);
+  EXPECT_THAT(ids[0].scene, ::testing::MatchesRegex("51_.*_Marble"));
+  SimDatasetOptions other_size = test;
+  other_size.rig.width = 320;
+  EXPECT_THROW(GenerateDataset(other_size), UsageError);
+}
+
+TEST(SimDatasetOptions, CheckNamesTheBadOption) {
+  SimDatasetOptions o;
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));  // no --out
+  EXPECT_THAT(why, ::testing::HasSubstr("--out"));
+  o.out = "x";
+  o.split = "val";
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("split"));
+  o.split = "train";
+  o.scene.reflection_min = 0.8;
+  o.scene.reflection_max = 0.5;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("reflection"));
+}
+
+}  // namespace
+}  // namespace org::sim
