@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -10,6 +11,28 @@
 #include "core/error.h"
 #include "core/logging.h"
 #include "core/version.h"
+
+namespace {
+
+// `org --help` lists one line per command; a command's long description
+// moves to the top of its own --help (as its footer), its first sentence
+// stays in the list.
+void ShortenListedDescriptions(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    const std::string full = sub->get_description();
+    size_t cut = full.find('\n');
+    const size_t sentence = full.find(". ");
+    if (sentence != std::string::npos && sentence < cut) cut = sentence;
+    if (cut == std::string::npos && full.size() <= 100) continue;
+    std::string first = full.substr(0, cut);
+    if (first.size() > 100) first = first.substr(0, first.rfind(' ', 97)) + "...";
+    const std::string footer = sub->get_footer();
+    sub->footer(full + (footer.empty() ? "" : "\n\n" + footer));
+    sub->description(first);
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -36,6 +59,7 @@ int main(int argc, char** argv) {
   org::apps::AddCalibCommands(app);
   org::apps::AddCaptureCommands(app);
   org::apps::AddAnnotateCommands(app);
+  ShortenListedDescriptions(app);
 
   try {
     app.parse(argc, argv);

@@ -6,7 +6,8 @@
 //   detect_stages_bench [--benchmark_filter=...]
 //
 // Counters: boxes = proposals returned, points = edge points, groups = edge
-// groups, candidates = sliding windows looked at.
+// groups, candidates = sliding windows looked at, scored = of them >= min_score
+// (the best refine_top of which are refined).
 
 #include <benchmark/benchmark.h>
 
@@ -86,7 +87,7 @@ void BM_Proposals(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes);
   state.counters["groups"] = stats.groups;
   state.counters["candidates"] = static_cast<double>(stats.candidates);
-  state.counters["refined"] = static_cast<double>(stats.scored);
+  state.counters["scored"] = static_cast<double>(stats.scored);  // windows >= min_score
 }
 
 void BM_Stages123(benchmark::State& state) {

@@ -219,8 +219,32 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
       }
     }
     if (in_a.size() < 4) throw Error("ground pairs: fewer than 4 pairs agree with one homography");
-    const cv::Mat refit = cv::findHomography(in_a, in_b, 0);
-    if (!refit.empty()) H = refit;
+    cv::Mat refit = cv::findHomography(in_a, in_b, 0);
+    if (!refit.empty()) {
+      // RANSAC's mask comes from a 4-point model; classify again with the
+      // least-squares fit of its inliers (a noisy minimal sample can leave
+      // good pairs just above the threshold), and fit once more.
+      Eigen::Matrix3d Hr;
+      cv::cv2eigen(refit, Hr);
+      std::vector<cv::Point2d> re_a, re_b;
+      std::vector<bool> re_inlier(n);
+      for (size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d pa(px_a[i].x, px_a[i].y), pb(px_b[i].x, px_b[i].y);
+        re_inlier[i] = ((Hr * pa.homogeneous()).hnormalized() - pb).norm() <= options.ransac_threshold_px;
+        if (re_inlier[i]) {
+          re_a.push_back(px_a[i]);
+          re_b.push_back(px_b[i]);
+        }
+      }
+      if (re_a.size() >= in_a.size()) {
+        const cv::Mat again = cv::findHomography(re_a, re_b, 0);
+        if (!again.empty()) {
+          refit = again;
+          result.inlier = re_inlier;
+        }
+      }
+      H = refit;
+    }
   } else {
     H = cv::findHomography(px_a, px_b, 0);
     if (H.empty()) throw Error("ground pairs: the 4 pairs do not define a homography (degenerate configuration)");

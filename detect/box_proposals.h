@@ -40,7 +40,7 @@ struct ProposalOptions {
   bool fine_refinement = true;
   // Only the refine_top best windows are refined (0 = all, as the original;
   // refining tens of thousands of windows is what makes it slow).
-  int refine_top = 2000;
+  int refine_top = 1000;
   bool Check(std::string* why) const;
 };
 
@@ -52,7 +52,7 @@ float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
 
 struct ProposalStats {
   size_t candidates = 0;  // sliding-window boxes looked at
-  size_t scored = 0;      // of them with objectness >= min_score (then refined)
+  size_t scored = 0;      // of them with objectness >= min_score (best refine_top refined)
   size_t kept = 0;        // after size limits and NMS
   int groups = 0;         // edge groups
 };

@@ -397,7 +397,9 @@ DatasetInfo RunDatasetInfoImpl(const std::vector<fs::path>& roots, const Dataset
       info.errors.push_back(e.what());
     }
   }
-  Progress progress("reading sequences", todo.size(), options.progress);
+  ProgressOptions progress_options = options.progress;
+  progress_options.quiet = progress_options.quiet || todo.empty();
+  Progress progress("reading sequences", todo.size(), progress_options);
   for (const auto& [root, id] : todo) {
     SequenceInfo s;
     s.root = root;

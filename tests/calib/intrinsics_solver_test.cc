@@ -58,31 +58,35 @@ std::vector<TargetView> Views(const CameraModel& camera, double noise_px, unsign
   return views;
 }
 
-// Largest pixel difference between the two cameras' images of the same
-// rays, over the pixels where the views saw target corners (the region the
-// data determine; beyond it the distortion polynomial is extrapolated).
-double MaxMappingDifference(const CameraModel& truth, const CameraModel& estimate,
-                            const std::vector<TargetView>& views) {
+// Largest difference of the two distortion mappings, in pixels of the true
+// focal length, over the normalised points where the views saw corners (the
+// region the data determine; beyond it the polynomial is extrapolated).
+// Separates the distortion from K (whose errors are checked on their own).
+double MaxDistortionDifference(const CameraModel& truth, const CameraModel& estimate,
+                               const std::vector<TargetView>& views) {
   double worst = 0;
   for (const TargetView& v : views) {
     for (const CornerObservation& c : v.corners) {
-      worst = std::max(worst, (estimate.Project(truth.Unproject(c.pixel)) - c.pixel).norm());
+      const Eigen::Vector3d ray = truth.Unproject(c.pixel);
+      const Eigen::Vector2d n(ray.x(), ray.y());
+      const Eigen::Vector2d d = estimate.Distort(n) - truth.Distort(n);
+      worst = std::max(worst, std::hypot(truth.fx * d.x(), truth.fy * d.y()));
     }
   }
   return worst;
 }
 
 void ExpectRecovers(const CameraModel& truth, const IntrinsicsSolverOptions& options) {
-  const std::vector<TargetView> views = Views(truth, 0.1, 3, 40);
+  const std::vector<TargetView> views = Views(truth, 0.05, 3, 40);
   const IntrinsicsSolution s = SolveIntrinsics(views, truth.width, truth.height, options);
   EXPECT_EQ(s.init_method, ZhangMethod::kFull);
   EXPECT_NEAR(s.camera.fx, truth.fx, 1e-3 * truth.fx);
   EXPECT_NEAR(s.camera.fy, truth.fy, 1e-3 * truth.fy);
   EXPECT_NEAR(s.camera.cx, truth.cx, 0.5);
   EXPECT_NEAR(s.camera.cy, truth.cy, 0.5);
-  EXPECT_LT(MaxMappingDifference(truth, s.camera, views), 0.1);
-  // The noise was 0.1 px per axis: the RMS of the 2D error is ~0.14 px.
-  EXPECT_NEAR(s.rms_px, 0.1 * std::sqrt(2.0), 0.03);
+  EXPECT_LT(MaxDistortionDifference(truth, s.camera, views), 0.1);
+  // The noise was 0.05 px per axis: the RMS of the 2D error is ~0.07 px.
+  EXPECT_NEAR(s.rms_px, 0.05 * std::sqrt(2.0), 0.015);
   ASSERT_TRUE(s.covariance_ok);
   ASSERT_EQ(s.sigmas.size(), s.parameters.size());
   const double truth_k[4] = {truth.fx, truth.fy, truth.cx, truth.cy};

@@ -55,7 +55,8 @@ TEST(RigSimE2E, GroundPlaneFromRenderedPairs) {
 // Disabled for now: with `sim calib-odom`'s default 120-frame drive the board
 // is in view only during the in-place turns (35 of 120 frames), so the yaw is
 // not observable and odom-camera refuses, correctly; 240 frames take over a
-// minute to render on two cores. Run with --gtest_also_run_disabled_tests.
+// minute to render on two cores (at 480 x 360 the board is too small to
+// detect). Run with --gtest_also_run_disabled_tests.
 TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
   org::testing::TestDir dir;
   AprilgridParams grid;
@@ -68,8 +69,6 @@ TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
   so.target = dir / "target.yaml";
   so.out = dir / "drive";
   so.frames = 240;  // the in-place turns are a quarter; the figure eights must reach the board too
-  so.width = 480;
-  so.height = 360;
   so.progress.quiet = true;
   sim::SimulateCalibOdom(so);
   const nlohmann::json truth = nlohmann::json::parse(ReadTextFile(dir / "drive" / "ground_truth.json"));
