@@ -1,6 +1,7 @@
 #include "calib/camera_export.h"
 
 #include "core/atomic_file.h"
+#include "core/camera_yaml.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
 #include "core/yaml_fields.h"
@@ -8,21 +9,6 @@
 namespace org::calib {
 
 namespace {
-
-YAML::Node CameraNode(const CameraModel& camera) {
-  YAML::Node cam(YAML::NodeType::Map);
-  cam["model"] = CameraModelTypeToString(camera.type);
-  cam["width"] = camera.width;
-  cam["height"] = camera.height;
-  cam["fx"] = DoubleNode(camera.fx);
-  cam["fy"] = DoubleNode(camera.fy);
-  cam["cx"] = DoubleNode(camera.cx);
-  cam["cy"] = DoubleNode(camera.cy);
-  std::vector<double> dist = camera.distortion;
-  if (dist.empty()) dist.assign(NumDistortionParams(camera.type), 0.0);
-  cam["distortion"] = DoublesNode(dist);
-  return cam;
-}
 
 std::string Emit(const YAML::Node& node) {
   YAML::Emitter out;
@@ -61,7 +47,7 @@ void WriteCameraToBundle(const std::filesystem::path& path, const CameraModel& c
     }
     YAML::Node doc = YAML::Clone(f.root());
     doc["format"] = kCalibrationFormat;
-    doc["camera"] = CameraNode(camera);
+    doc["camera"] = CameraToYaml(camera);
     if (!doc["provenance"].IsMap()) doc["provenance"] = YAML::Node(YAML::NodeType::Map);
     if (!entry["date"]) entry["date"] = IsoTimestampUtc();
     doc["provenance"]["intrinsics"] = entry;
@@ -70,31 +56,14 @@ void WriteCameraToBundle(const std::filesystem::path& path, const CameraModel& c
   }
   YAML::Node doc(YAML::NodeType::Map);
   doc["format"] = kCalibrationFormat;
-  doc["camera"] = CameraNode(camera);
+  doc["camera"] = CameraToYaml(camera);
   if (!entry["date"]) entry["date"] = IsoTimestampUtc();
   doc["provenance"]["intrinsics"] = entry;
   WriteFileAtomic(path, Emit(doc));
 }
 
 CameraModel ReadCameraSection(const std::filesystem::path& path) {
-  const YamlFields f = YamlFields::Load(path);
-  CameraModel cam;
-  const std::string model = f.RequiredString("camera.model");
-  try {
-    cam.type = CameraModelTypeFromString(model);
-  } catch (const Error&) {
-    f.Fail("camera.model", "expected pinhole-radtan or pinhole-equidistant, got '" + model + "'");
-  }
-  cam.width = f.RequiredInt("camera.width");
-  cam.height = f.RequiredInt("camera.height");
-  cam.fx = f.RequiredDouble("camera.fx");
-  cam.fy = f.RequiredDouble("camera.fy");
-  cam.cx = f.RequiredDouble("camera.cx");
-  cam.cy = f.RequiredDouble("camera.cy");
-  if (f.Has("camera.distortion")) cam.distortion = f.RequiredDoubles("camera.distortion");
-  const std::string problem = cam.Validate();
-  if (!problem.empty()) f.Fail("camera", problem);
-  return cam;
+  return CameraFromYaml(YamlFields::Load(path));
 }
 
 std::string RosCameraInfoYaml(const CameraModel& camera, const std::string& camera_name) {

@@ -6,13 +6,16 @@
 #include <Eigen/Dense>
 
 #include "core/atomic_file.h"
+#include "core/camera_yaml.h"
 #include "core/error.h"
 #include "core/yaml_fields.h"
 
 namespace org {
 namespace {
 
-CameraModel ReadCamera(const YamlFields& f) {
+}  // namespace
+
+CameraModel CameraFromYaml(const YamlFields& f) {
   CameraModel cam;
   const std::string model = f.RequiredString("camera.model");
   try {
@@ -35,6 +38,23 @@ CameraModel ReadCamera(const YamlFields& f) {
   }
   return cam;
 }
+
+YAML::Node CameraToYaml(const CameraModel& camera) {
+  YAML::Node cam(YAML::NodeType::Map);
+  cam["model"] = CameraModelTypeToString(camera.type);
+  cam["width"] = camera.width;
+  cam["height"] = camera.height;
+  cam["fx"] = DoubleNode(camera.fx);
+  cam["fy"] = DoubleNode(camera.fy);
+  cam["cx"] = DoubleNode(camera.cx);
+  cam["cy"] = DoubleNode(camera.cy);
+  std::vector<double> dist = camera.distortion;
+  if (dist.empty()) dist.assign(NumDistortionParams(camera.type), 0.0);
+  cam["distortion"] = DoublesNode(dist);
+  return cam;
+}
+
+namespace {
 
 Rigid3 ReadExtrinsics(const YamlFields& f) {
   const std::vector<double> r = f.RequiredDoubles("T_base_camera.rotation", 9);
@@ -90,7 +110,7 @@ CalibrationBundle CalibrationBundle::Parse(const std::string& text, const std::s
     f.Fail("format", std::string("unknown format version '") + format + "' (expected " + kCalibrationFormat + ")");
   }
   CalibrationBundle b;
-  b.camera = ReadCamera(f);
+  b.camera = CameraFromYaml(f);
   b.base_from_camera = ReadExtrinsics(f);
   b.ground = ReadGround(f);
   if (f.Has("odometry")) {
@@ -118,17 +138,10 @@ std::string CalibrationBundle::ToYaml() const {
   YAML::Node doc = document.IsDefined() && document.IsMap() ? YAML::Clone(document) : YAML::Node(YAML::NodeType::Map);
   doc["format"] = kCalibrationFormat;
 
+  // Merge into the existing section so that unknown camera keys survive.
   YAML::Node cam = doc["camera"].IsMap() ? doc["camera"] : YAML::Node(YAML::NodeType::Map);
-  cam["model"] = CameraModelTypeToString(camera.type);
-  cam["width"] = camera.width;
-  cam["height"] = camera.height;
-  cam["fx"] = DoubleNode(camera.fx);
-  cam["fy"] = DoubleNode(camera.fy);
-  cam["cx"] = DoubleNode(camera.cx);
-  cam["cy"] = DoubleNode(camera.cy);
-  std::vector<double> dist = camera.distortion;
-  if (dist.empty()) dist.assign(NumDistortionParams(camera.type), 0.0);
-  cam["distortion"] = DoublesNode(dist);
+  const YAML::Node fresh = CameraToYaml(camera);
+  for (auto it = fresh.begin(); it != fresh.end(); ++it) cam[it->first.Scalar()] = it->second;
   doc["camera"] = cam;
 
   YAML::Node ext = doc["T_base_camera"].IsMap() ? doc["T_base_camera"] : YAML::Node(YAML::NodeType::Map);
