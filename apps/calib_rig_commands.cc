@@ -60,6 +60,13 @@ void AddOdomCameraCommand(CLI::App& calib) {
   cmd->add_option("--odom-sigma-translation", options->refine.odom_sigma_translation_rel,
                   "Refinement: odometry translation noise, fraction of the step")
       ->capture_default_str();
+  cmd->add_option("--odom-sigma-lateral", options->refine.odom_sigma_lateral_rel,
+                  "Refinement: sideways odometry noise, fraction of the step (a wheeled base barely slips\n"
+                  "sideways; raise it for a base that skids, e.g. on a slippery floor)")
+      ->capture_default_str();
+  cmd->add_option("--odom-sigma-lateral-floor", options->refine.odom_sigma_lateral_m,
+                  "Refinement: sideways odometry noise per frame step, independent of its length (m)")
+      ->capture_default_str();
   cmd->add_option("--odom-sigma-rotation", options->refine.odom_sigma_rotation_rad,
                   "Refinement: odometry rotation noise per step (rad)")
       ->capture_default_str();

@@ -76,11 +76,16 @@ void AddRecordCommand(CLI::App& root) {
   cmd->add_option("--calibration", o->calibration,
                   "Calibration bundle whose odometry: section overrides the wheel constants\n"
                   "(default: ROOT/calibration.yaml when it exists)");
-  cmd->add_option("--threads", o->recorder.writer.threads, "PNG encoder threads")->capture_default_str();
+  cmd->add_option("--threads", o->recorder.writer.threads, "PNG encoder threads (0: one per core)")
+      ->capture_default_str();
   cmd->add_option("--queue", o->recorder.writer.queue_capacity,
                   "Frames waiting for an encoder; beyond this frames are dropped (and counted)")
       ->capture_default_str();
-  cmd->add_option("--png-compression", o->recorder.writer.png_compression, "PNG compression level 0..9")
+  cmd->add_option("--png-compression", o->recorder.writer.png.zlib_level,
+                  "PNG zlib level 0..9 (1: fastest that compresses; recorded in the manifest)")
+      ->capture_default_str();
+  cmd->add_option("--png-strategy", o->recorder.writer.png.strategy,
+                  "PNG zlib strategy: rle (fastest), default, filtered or huffman")
       ->capture_default_str();
   cmd->add_flag("!--no-fsync-images", o->recorder.writer.fsync_images,
                 "Do not fsync each image before its rename (faster; a power cut may lose the last ones)");

@@ -95,6 +95,22 @@ void AddEvalCommands(CLI::App& root) {
       ->capture_default_str();
   eval->add_option("--working-width", o.working_width, "Detector working width in px (0 = the model's)")
       ->capture_default_str();
+  eval->add_option("--min-travel", o.min_travel_m,
+                   "Pairing: the partner is the most recent earlier frame at least this far away (m; 0 = the "
+                   "model's, as trained)")
+      ->capture_default_str();
+  eval->add_option("--common-pair-travel", o.common_pair_travel_m,
+                   "Evaluate only the labelled frames that have a partner at this travel (m), so that runs with "
+                   "different --min-travel score the same frames (0 = off)")
+      ->capture_default_str();
+  eval->add_option("--lost-fb-error", o.lost_fb_error,
+                   "Forward-backward error given to points the tracker loses (px of a 1920-wide image; 0 = the "
+                   "detector's default, 300); "
+                   "it bounds the confidence 1/sqrt(mean fb) from below")
+      ->capture_default_str();
+  eval->add_option("--confidence-threshold", o.confidence_threshold,
+                   "tau_gc: boxes with confidence below it are scored by AR in AGR+AR (< 0 = the default, 0.1)")
+      ->capture_default_str();
   eval->add_option("--features", cmd->features, "Feature type of the feature-homography baseline: sift or orb")
       ->capture_default_str();
   eval->add_option("--feature-ransac-px", o.feature_homography.ransac_threshold_px,

@@ -149,6 +149,10 @@ void AddCalibRecordingCommands(CLI::App& sim) {
     cmd->add_option("--hfov", o->hfov_deg, "Horizontal field of view (deg)")->capture_default_str();
     cmd->add_option("--samples", o->samples_per_axis, "Anti-aliasing: rays per pixel along each axis")
         ->capture_default_str();
+    cmd->add_option("--edge-samples", o->edge_samples_per_axis,
+                    "Anti-aliasing on pixels an edge crosses: rays per pixel along each axis (0: as --samples)")
+        ->capture_default_str();
+    cmd->add_option("--blur", o->blur_sigma_px, "Lens blur: Gaussian sigma (px, 0: none)")->capture_default_str();
     cmd->add_option("--noise", o->noise_sigma, "Sensor noise (grey levels, std)")->capture_default_str();
     cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
     cmd->callback([o, target, out] {
@@ -165,8 +169,11 @@ void AddCalibRecordingCommands(CLI::App& sim) {
     CLI::App* cmd = sim.add_subcommand(
         "calib-odom",
         "Render a robot drive for odometry-camera calibration: in-place turns facing an AprilGrid (or\n"
-        "checkerboard) mounted on a wall, then figure eights in front of it, as an ORG-layout root\n"
-        "(split train, scene 00_CalibDrive, seq 001) whose odometry has wheel-odometry-like noise.\n"
+        "checkerboard) mounted on a wall, then arcs driven towards and away from it with the heading\n"
+        "swinging both ways (the whole board stays in view), as an ORG-layout root (split train,\n"
+        "scene 00_CalibDrive, seq 001). Wheel angles (with slip and encoder quantisation) go to\n"
+        "odometry/train/00_CalibDrive/00_CalibDrive_001_wheels.txt; the odometry file integrates\n"
+        "them with the nominal wheels.\n"
         "OUT/calibration.yaml holds the true intrinsics and a nominal level mount at the true camera\n"
         "height (to be calibrated by 'org calib odom-camera'); OUT/ground_truth.json the true\n"
         "T_base_camera, T_odom_target, exact poses and which frames see the whole board.");
@@ -177,11 +184,20 @@ void AddCalibRecordingCommands(CLI::App& sim) {
     cmd->add_option("--height", o->height, "Image height (px)")->capture_default_str();
     cmd->add_option("--hfov", o->hfov_deg, "Horizontal field of view (deg)")->capture_default_str();
     cmd->add_option("--distortion", o->distortion, "Lens: none, radtan or equidistant")->capture_default_str();
-    cmd->add_option("--speed", o->speed, "Speed along the figure eights (m/s)")->capture_default_str();
+    cmd->add_option("--speed", o->speed, "Peak speed of the arcs (m/s)")->capture_default_str();
     cmd->add_option("--odom-noise-translation", o->odom_noise_translation,
                     "Relative noise of each frame-to-frame translation")
         ->capture_default_str();
     cmd->add_option("--odom-noise-rotation", o->odom_noise_rotation, "Noise of each frame-to-frame rotation (rad)")
+        ->capture_default_str();
+    cmd->add_option("--wheel-param-error", o->wheel_param_error,
+                    "Relative std of the true wheel radii and wheel base against the nominal ones")
+        ->capture_default_str();
+    cmd->add_option("--edge-samples", o->edge_samples_per_axis,
+                    "Anti-aliasing: rays per pixel along each axis on pixels an edge crosses (0: one ray per pixel)")
+        ->capture_default_str();
+    cmd->add_option("--encoder-ticks", o->encoder_ticks_per_rev,
+                    "Encoder ticks per wheel revolution the written wheel angles are quantised to (0: none)")
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
     cmd->callback([o, target, out] {

@@ -6,10 +6,16 @@
 //   detect_stages_bench [--benchmark_filter=...]
 //
 // Counters: boxes = proposals returned, points = edge points, groups = edge
-// groups, candidates = sliding windows looked at, scored = of them >= min_score
-// (the best refine_top of which are refined).
+// groups, candidates = sliding windows looked at, bounded = of them with an
+// upper bound >= min_score (searched), scored = of those >= min_score (the
+// best refine_top refined), *_ms = wall time of the phases, cpu_ms = CPU time of
+// all threads (robust when the machine is shared). BM_Proposals/W/N: width W,
+// max_boxes N (the detector uses 3000).
 
 #include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <ctime>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/edgeboxes.hpp>
@@ -79,15 +85,32 @@ void BM_Proposals(benchmark::State& state) {
   const detect::EdgeMap edges = detect::CreateEdgeDetector({})->Detect(FrameAt(static_cast<int>(state.range(0))));
   detect::ProposalStats stats;
   size_t boxes = 0;
+  double setup = 0, screen = 0, refine = 0, nms = 0, cpu = 0;
   for (auto _ : state) {
-    const detect::EdgeBoxScorer scorer(edges);
+    const std::clock_t cpu_start = std::clock();  // all threads: robust when the machine is shared
+    const auto start = std::chrono::steady_clock::now();
+    detect::ProposalOptions options;
+    options.max_boxes = static_cast<int>(state.range(1));  // the detector passes its max_proposals (3000)
+    const detect::EdgeBoxScorer scorer(edges, options);
+    setup += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     boxes = scorer.Propose(&stats).size();
     benchmark::DoNotOptimize(boxes);
+    screen += stats.screen_ms;
+    refine += stats.refine_ms;
+    nms += stats.nms_ms;
+    cpu += 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["setup_ms"] = setup / n;
+  state.counters["screen_ms"] = screen / n;
+  state.counters["refine_ms"] = refine / n;
+  state.counters["nms_ms"] = nms / n;
+  state.counters["cpu_ms"] = cpu / n;  // CPU time of all threads
   state.counters["boxes"] = static_cast<double>(boxes);
   state.counters["groups"] = stats.groups;
   state.counters["candidates"] = static_cast<double>(stats.candidates);
-  state.counters["scored"] = static_cast<double>(stats.scored);  // windows >= min_score
+  state.counters["bounded"] = static_cast<double>(stats.bounded);  // windows with bound >= min_score
+  state.counters["scored"] = static_cast<double>(stats.scored);    // of them >= min_score
 }
 
 void BM_Stages123(benchmark::State& state) {
@@ -118,7 +141,12 @@ void BM_OpenCvEdgeBoxes(benchmark::State& state) {
 BENCHMARK(BM_Downscale1080p)->Arg(640)->Arg(960)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeMap)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgePoints)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Proposals)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Proposals)
+    ->Args({640, 3000})
+    ->Args({640, 10000})
+    ->Args({960, 10000})
+    ->Args({1920, 10000})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Stages123)->Arg(640)->Arg(960)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvEdgeBoxes)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
 

@@ -18,7 +18,8 @@
 // border_margin_px to the image border are dropped. Each tag corner (an X
 // junction between the tag and a corner square) is refined with
 // cv::cornerSubPix in a window scaled to the tag's size in the image; a
-// corner the refinement moves farther than its window is dropped.
+// corner the refinement moves farther than its window is dropped, and one
+// that disagrees with its neighbours is refined again or dropped (options).
 
 #include <string>
 
@@ -49,7 +50,13 @@ struct AprilgridDetectorOptions {
   // touch the tags diagonally, and a single dark pixel there joins them into
   // one black component, which libapriltag's 4-connected segmentation can
   // no longer fit as quads. Corners are then refined on the original image.
+  // Quads are detected on both images; a tag found on the original keeps
+  // that quad (thinning erodes the bits of small tags).
   bool separate_corner_squares = true;
+  // Each refined corner is checked against a homography of its 8 nearest
+  // neighbours on the target; one off by more than max(1, half window / 4)
+  // px is refined again from that prediction, and dropped if still off.
+  bool check_neighbours = true;
   // libapriltag worker threads.
   int num_threads = 1;
 

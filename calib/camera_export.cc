@@ -63,7 +63,7 @@ void WriteCameraToBundle(const std::filesystem::path& path, const CameraModel& c
 }
 
 CameraModel ReadCameraSection(const std::filesystem::path& path) {
-  return CameraFromYaml(YamlFields::Load(path));
+  return CalibrationBundle::ReadCameraOnly(path).camera;
 }
 
 std::string RosCameraInfoYaml(const CameraModel& camera, const std::string& camera_name) {

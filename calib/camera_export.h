@@ -8,8 +8,9 @@
 // validated with core's CalibrationBundle; a new file, or one without the
 // extrinsics yet (the rig calibration comes later), is a camera-only
 // bundle: format + camera + provenance, which `org calib odom-camera` and
-// `org calib ground` complete. CalibrationBundle::Read needs the extrinsics,
-// so ReadCameraSection() below reads a camera-only file.
+// `org calib ground` complete. CalibrationBundle::Read needs the extrinsics;
+// ReadCameraSection() below reads either kind with core's
+// CalibrationBundle::ReadCameraOnly.
 //
 // ROS camera_info YAML (camera_calibration_parsers' keys): image_width,
 // image_height, camera_name, camera_matrix, distortion_model ("plumb_bob"

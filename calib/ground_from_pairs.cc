@@ -79,31 +79,33 @@ Eigen::Matrix3d PlaneHomographyNormalized(const Eigen::Matrix3d& R, const Eigen:
   return R - t * n.transpose() / d;
 }
 
-// Symmetric transfer residual of one pair for fixed motion, over (n, d).
-struct TransferResidual {
-  TransferResidual(const Eigen::Vector3d& ray_a, const Eigen::Vector3d& ray_b, const Eigen::Matrix3d& R,
-                   const Eigen::Vector3d& t, double fx, double fy)
-      : ray_a(ray_a), ray_b(ray_b), R(R), t(t), fx(fx), fy(fy) {}
+// Forward transfer a -> b in undistorted pixels for fixed motion (R, t), as a
+// function of the plane (n, d): fx, fy * (h(G ray_a) - ray_b), G = R - t n^T / d.
+template <typename T>
+void ForwardTransfer(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Eigen::Vector3d& ray_a,
+                     const Eigen::Vector3d& ray_b, double fx, double fy, const T* n_ptr, const T* d_ptr, T* out) {
+  using Vec3 = Eigen::Matrix<T, 3, 1>;
+  using Mat3 = Eigen::Matrix<T, 3, 3>;
+  const Vec3 n(n_ptr[0], n_ptr[1], n_ptr[2]);
+  const Mat3 G = R.cast<T>() - t.cast<T>() * n.transpose() / d_ptr[0];
+  const Vec3 fb = G * ray_a.cast<T>();
+  out[0] = T(fx) * (fb.x() / fb.z() - T(ray_b.x() / ray_b.z()));
+  out[1] = T(fy) * (fb.y() / fb.z() - T(ray_b.y() / ray_b.z()));
+}
+
+// The forward transfer residual of one pair, whitened by the covariance the
+// marking noise gives it (`whiten` = L^-1 with L L^T = A A^T, see the header).
+struct WhitenedTransferResidual {
+  WhitenedTransferResidual(const Eigen::Vector3d& ray_a, const Eigen::Vector3d& ray_b, const Eigen::Matrix3d& R,
+                           const Eigen::Vector3d& t, double fx, double fy, const Eigen::Matrix2d& whiten)
+      : ray_a(ray_a), ray_b(ray_b), R(R), t(t), fx(fx), fy(fy), whiten(whiten) {}
 
   template <typename T>
   bool operator()(const T* n_ptr, const T* d_ptr, T* residual) const {
-    using Vec3 = Eigen::Matrix<T, 3, 1>;
-    using Mat3 = Eigen::Matrix<T, 3, 3>;
-    const Eigen::Map<const Vec3> n(n_ptr);
-    const T d = d_ptr[0];
-    const Mat3 Rt = R.cast<T>();
-    const Vec3 tt = t.cast<T>();
-    // Forward: a -> b.
-    const Mat3 G = Rt - tt * n.transpose() / d;
-    const Vec3 fb = G * ray_a.cast<T>();
-    residual[0] = T(fx) * (fb.x() / fb.z() - T(ray_b.x()));
-    residual[1] = T(fy) * (fb.y() / fb.z() - T(ray_b.y()));
-    // Backward by Sherman-Morrison: G^-1 = (I + u n^T / (d - n.u)) R^T, u = R^T t.
-    const Vec3 u = Rt.transpose() * tt;
-    const Mat3 Ginv = (Mat3::Identity() + u * n.transpose() / (d - n.dot(u))) * Rt.transpose();
-    const Vec3 ba = Ginv * ray_b.cast<T>();
-    residual[2] = T(fx) * (ba.x() / ba.z() - T(ray_a.x()));
-    residual[3] = T(fy) * (ba.y() / ba.z() - T(ray_a.y()));
+    T e[2];
+    ForwardTransfer(R, t, ray_a, ray_b, fx, fy, n_ptr, d_ptr, e);
+    residual[0] = T(whiten(0, 0)) * e[0] + T(whiten(0, 1)) * e[1];
+    residual[1] = T(whiten(1, 0)) * e[0] + T(whiten(1, 1)) * e[1];
     return true;
   }
 
@@ -111,7 +113,38 @@ struct TransferResidual {
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
   double fx, fy;
+  Eigen::Matrix2d whiten;
 };
+
+// Whitening of pair i's forward residual at plane (n, d): A = d r / d(marked
+// pixels a, b) by central differences through the camera's undistortion;
+// returns L^-1 with L L^T = A A^T.
+Eigen::Matrix2d TransferWhitening(const CameraModel& camera, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                                  const GroundPointPair& pair, const Eigen::Vector3d& n, double d) {
+  const double h = 1e-3;  // px
+  Eigen::Matrix<double, 2, 4> A;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector2d r[2];
+    for (int side = 0; side < 2; ++side) {
+      Eigen::Vector2d pa = pair.pixel_a, pb = pair.pixel_b;
+      const double step = side == 0 ? h : -h;
+      if (k < 2) pa(k) += step; else pb(k - 2) += step;
+      ForwardTransfer(R, t, camera.Unproject(pa), camera.Unproject(pb), camera.fx, camera.fy, n.data(), &d,
+                      r[side].data());
+    }
+    A.col(k) = (r[0] - r[1]) / (2 * h);
+  }
+  const Eigen::Matrix2d S = A * A.transpose();
+  const Eigen::Matrix2d L = S.llt().matrixL();
+  return L.inverse();
+}
+
+// n perturbed in its tangent plane: normalize(n + a e1 + b e2).
+Eigen::Vector3d TangentBasis(const Eigen::Vector3d& n, int k) {
+  const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = n.cross(helper).normalized();
+  return k == 0 ? e1 : Eigen::Vector3d(n.cross(e1));
+}
 
 std::vector<HomographyDecomposition> Decompose(const Eigen::Matrix3d& H_px, const Eigen::Matrix3d& K,
                                                const std::vector<Eigen::Vector2d>& norm_a,
@@ -144,6 +177,122 @@ std::vector<HomographyDecomposition> Decompose(const Eigen::Matrix3d& H_px, cons
     out.push_back(dec);
   }
   return out;
+}
+
+std::vector<Eigen::Matrix2d> Whitenings(const GroundFromPairsInput& input, const Eigen::Matrix3d& R,
+                                        const Eigen::Vector3d& t, const GroundPlane& plane,
+                                        const std::vector<bool>& inlier) {
+  std::vector<Eigen::Matrix2d> w(input.pairs.size(), Eigen::Matrix2d::Identity());
+  for (size_t i = 0; i < input.pairs.size(); ++i) {
+    if (inlier[i]) w[i] = TransferWhitening(input.camera, R, t, input.pairs[i], plane.normal, plane.distance);
+  }
+  return w;
+}
+
+// Step 6: Ceres over n (unit sphere) and d, whitened forward transfer error
+// with a Huber loss; the whitening is computed at the start and once more at
+// the first solution. False (with a warning) when Ceres fails.
+bool RefinePlane(const GroundFromPairsInput& input, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                 const GroundFromPairsOptions& options, GroundPlane* plane, GroundFromPairsResult* result) {
+  for (int round = 0; round < 2; ++round) {
+    const std::vector<Eigen::Matrix2d> whiten = Whitenings(input, R, t, *plane, result->inlier);
+    double n_param[3] = {plane->normal.x(), plane->normal.y(), plane->normal.z()};
+    double d_param[1] = {plane->distance};
+    ceres::Problem problem;
+    for (size_t i = 0; i < input.pairs.size(); ++i) {
+      if (!result->inlier[i]) continue;
+      auto* cost = new ceres::AutoDiffCostFunction<WhitenedTransferResidual, 2, 3, 1>(new WhitenedTransferResidual(
+          input.camera.Unproject(input.pairs[i].pixel_a), input.camera.Unproject(input.pairs[i].pixel_b), R, t,
+          input.camera.fx, input.camera.fy, whiten[i]));
+      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_px), n_param, d_param);
+    }
+    problem.SetManifold(n_param, new ceres::SphereManifold<3>());
+    problem.SetParameterLowerBound(d_param, 0, 1e-6);
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::DENSE_QR;
+    solver_options.max_num_iterations = 100;
+    solver_options.function_tolerance = 1e-14;
+    solver_options.parameter_tolerance = 1e-14;
+    solver_options.gradient_tolerance = 1e-16;
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    if (!summary.IsSolutionUsable()) {
+      result->warnings.push_back("refinement of n and d failed (" + summary.message + "); kept the decomposition");
+      return false;
+    }
+    plane->normal = Eigen::Vector3d(n_param[0], n_param[1], n_param[2]).normalized();
+    plane->distance = d_param[0];
+  }
+  result->refined = true;
+  return true;
+}
+
+// Marks RANSAC outliers whose forward transfer error under the refined plane
+// is within the RANSAC threshold as inliers again; true when any changed.
+bool ReadmitPairs(const GroundFromPairsInput& input, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                  const GroundPlane& plane, const GroundFromPairsOptions& options, GroundFromPairsResult* result) {
+  bool changed = false;
+  for (size_t i = 0; i < input.pairs.size(); ++i) {
+    if (result->inlier[i]) continue;
+    Eigen::Vector2d e;
+    ForwardTransfer(R, t, input.camera.Unproject(input.pairs[i].pixel_a), input.camera.Unproject(input.pairs[i].pixel_b),
+                    input.camera.fx, input.camera.fy, plane.normal.data(), &plane.distance, e.data());
+    if (e.norm() <= options.ransac_threshold_px) {
+      result->inlier[i] = true;
+      ++result->num_inliers;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+// Step 7: pixel noise from the whitened residuals with 2 N - 3 degrees of
+// freedom, and the first-order covariance of (n, d), by numerical Jacobians
+// in n's tangent plane. Leaves the sigmas at -1 when J^T J is singular.
+void EstimatePlaneSigma(const GroundFromPairsInput& input, const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                        const GroundPlane& plane, GroundFromPairsResult* result) {
+  const std::vector<Eigen::Matrix2d> whiten = Whitenings(input, R, t, plane, result->inlier);
+  std::vector<size_t> used;
+  for (size_t i = 0; i < input.pairs.size(); ++i) {
+    if (result->inlier[i]) used.push_back(i);
+  }
+  const int dof = 2 * static_cast<int>(used.size()) - 3;
+  if (dof < 1) return;
+  auto residuals = [&](const Eigen::Vector3d& delta) {
+    const Eigen::Vector3d n =
+        (plane.normal + delta(0) * TangentBasis(plane.normal, 0) + delta(1) * TangentBasis(plane.normal, 1)).normalized();
+    const double d = plane.distance * (1 + delta(2));
+    Eigen::VectorXd r(2 * used.size());
+    for (size_t k = 0; k < used.size(); ++k) {
+      const GroundPointPair& p = input.pairs[used[k]];
+      Eigen::Vector2d e;
+      ForwardTransfer(R, t, input.camera.Unproject(p.pixel_a), input.camera.Unproject(p.pixel_b), input.camera.fx,
+                      input.camera.fy, n.data(), &d, e.data());
+      r.segment<2>(2 * k) = whiten[used[k]] * e;
+    }
+    return r;
+  };
+  const Eigen::VectorXd r0 = residuals(Eigen::Vector3d::Zero());
+  Eigen::MatrixXd J(r0.size(), 3);
+  const double h = 1e-6;
+  for (int k = 0; k < 3; ++k) {
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    step(k) = h;
+    J.col(k) = (residuals(step) - residuals(-step)) / (2 * h);
+  }
+  J.col(2) /= plane.distance;  // delta(2) is relative: d = d0 (1 + delta)
+  const Eigen::Matrix3d info = J.transpose() * J;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(info);
+  if (!(eig.eigenvalues()(0) > 1e-12 * std::max(1.0, eig.eigenvalues()(2)))) {
+    result->warnings.push_back("the pairs do not determine n and d (singular information matrix); no sigma");
+    return;
+  }
+  const double s2 = r0.squaredNorm() / dof;
+  const Eigen::Matrix3d cov = s2 * info.inverse();
+  result->pixel_sigma_px = std::sqrt(s2);
+  result->sigma_dof = dof;
+  result->normal_sigma_deg = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1))) * kRadToDeg;
+  result->distance_sigma_m = std::sqrt(std::max(0.0, cov(2, 2)));
 }
 
 }  // namespace
@@ -252,11 +401,6 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
   Eigen::Matrix3d H_px;
   cv::cv2eigen(H, H_px);
   result.num_inliers = static_cast<int>(std::count(result.inlier.begin(), result.inlier.end(), true));
-  if (result.num_inliers < static_cast<int>(n)) {
-    result.warnings.push_back(std::to_string(n - result.num_inliers) + " of " + std::to_string(n) +
-                              " pairs are RANSAC outliers (transfer error > " + Fmt(options.ransac_threshold_px, 1) +
-                              " px) and were left out");
-  }
 
   // 3. Decompositions, visibility.
   std::vector<Eigen::Vector2d> in_norm_a, in_norm_b;
@@ -355,55 +499,24 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
                 "give them in the pairs file or pass the measured height (--camera-height)");
   }
 
-  // 6. Refinement of n and d with the motion fixed.
+  // 6. Refinement of n and d with the motion fixed; 7. sigma.
   Eigen::Matrix3d G_final;
   if (input.cam_b_from_cam_a && options.refine) {
     const Eigen::Matrix3d R = input.cam_b_from_cam_a->RotationMatrix();
     const Eigen::Vector3d t = input.cam_b_from_cam_a->translation;
-    double n_param[3] = {plane.normal.x(), plane.normal.y(), plane.normal.z()};
-    double d_param[1] = {plane.distance};
-    ceres::Problem problem;
-    for (size_t i = 0; i < n; ++i) {
-      if (!result.inlier[i]) continue;
-      auto* cost = new ceres::AutoDiffCostFunction<TransferResidual, 4, 3, 1>(new TransferResidual(
-          norm_a[i].homogeneous(), norm_b[i].homogeneous(), R, t, input.camera.fx, input.camera.fy));
-      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_px), n_param, d_param);
-    }
-    problem.SetManifold(n_param, new ceres::SphereManifold<3>());
-    problem.SetParameterLowerBound(d_param, 0, 1e-6);
-    ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = ceres::DENSE_QR;
-    solver_options.max_num_iterations = 100;
-    solver_options.function_tolerance = 1e-14;
-    solver_options.parameter_tolerance = 1e-14;
-    solver_options.gradient_tolerance = 1e-16;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &problem, &summary);
-    if (summary.IsSolutionUsable()) {
-      plane.normal = Eigen::Vector3d(n_param[0], n_param[1], n_param[2]).normalized();
-      plane.distance = d_param[0];
-      result.refined = true;
-      ceres::Covariance::Options cov_options;
-      cov_options.algorithm_type = ceres::DENSE_SVD;
-      cov_options.null_space_rank = -1;
-      ceres::Covariance covariance(cov_options);
-      std::vector<std::pair<const double*, const double*>> blocks = {{n_param, n_param}, {d_param, d_param}};
-      if (result.num_inliers > 4 && covariance.Compute(blocks, &problem)) {
-        double cn[9], cd[1];
-        covariance.GetCovarianceBlock(n_param, n_param, cn);
-        covariance.GetCovarianceBlock(d_param, d_param, cd);
-        // Scale by the residual variance (unit weights): sigma^2 = cost / dof.
-        const int dof = 4 * result.num_inliers - 3;
-        const double s2 = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
-        result.normal_sigma_deg = std::sqrt(std::max(0.0, (cn[0] + cn[4] + cn[8]) * s2)) * kRadToDeg;
-        result.distance_sigma_m = std::sqrt(std::max(0.0, cd[0] * s2));
-      }
-    } else {
-      result.warnings.push_back("refinement of n and d failed (" + summary.message + "); kept the decomposition");
-    }
+    bool ok = RefinePlane(input, R, t, options, &plane, &result);
+    // RANSAC judged the pairs by an 8-parameter homography fitted to few
+    // points; the plane model (3 parameters) may take back pairs it dropped.
+    if (ok && ReadmitPairs(input, R, t, plane, options, &result)) ok = RefinePlane(input, R, t, options, &plane, &result);
+    if (ok) EstimatePlaneSigma(input, R, t, plane, &result);
     G_final = PlaneHomographyNormalized(R, t, plane.normal, plane.distance);
   } else {
     G_final = K.inverse() * H_px * K;
+  }
+  if (result.num_inliers < static_cast<int>(n)) {
+    result.warnings.push_back(std::to_string(n - result.num_inliers) + " of " + std::to_string(n) +
+                              " pairs are outliers (transfer error > " + Fmt(options.ransac_threshold_px, 1) +
+                              " px) and were left out");
   }
   result.ground = plane;
   result.homography = K * G_final * K.inverse();

@@ -26,8 +26,21 @@
 //     (default: camera -y, i.e. a camera looking ahead with its image y down).
 //  5. d: from the known motion, d = |t|^2 / (t . (t/d)); else a given distance.
 //  6. With the motion known, refine n (unit sphere) and d by minimising the
-//     symmetric transfer error of the inlier pairs in pixels (Ceres, Huber
-//     loss); sigma of n (angle) and d from ceres::Covariance.
+//     transfer error a -> b of the inlier pairs in undistorted pixels,
+//     whitened by the covariance that the marking noise gives it (Ceres,
+//     Huber loss; the weights are recomputed once at the solution):
+//       r_i = h(G u_a) - u_b,   Cov(r_i) = s^2 A_i A_i^T,
+//       A_i = d r_i / d(marked pixels a_i, b_i)   (2 x 4, numerically),
+//     s the noise of every marked coordinate (uniform +-1 px: 1/sqrt(3)).
+//  7. Sigma: the whitened residuals are 2 independent ones per pair, so
+//       s^2 = sum_i r_i^T (A_i A_i^T)^-1 r_i / (2 N - 3)
+//     (3 unknowns: n's 2 tangent directions and d), and
+//       Cov(n, d) = s^2 (J^T J)^-1,  J of the whitened residuals.
+//     The reported normal sigma is the RMS angle, sqrt of the trace of n's
+//     2 x 2 tangent block. The motion from odometry is taken as exact: its
+//     error is not in these sigmas. (The symmetric transfer error, reported
+//     per pair, counts every pair's noise twice: a and b errors are the
+//     same error seen from both sides, so it must not be used for sigma.)
 //
 // Errors (org::Error, nothing to write): fewer than 4 pairs, collinear
 // points, identical poses, near-pure rotation, no decomposition agreeing
@@ -109,8 +122,10 @@ struct GroundFromPairsResult {
   std::string selection;              // how it was chosen, for the report
   bool distance_from_motion = false;  // d recovered from the known motion
   bool refined = false;
-  double normal_sigma_deg = -1;       // 1 sigma of the normal's direction (-1: unknown)
+  double normal_sigma_deg = -1;       // 1 sigma (RMS angle) of the normal's direction (-1: unknown)
   double distance_sigma_m = -1;       // 1 sigma of d
+  double pixel_sigma_px = -1;         // marking noise per coordinate estimated from the residuals
+  int sigma_dof = 0;                  // its degrees of freedom, 2 * inliers - 3
   std::vector<std::string> warnings;
 };
 

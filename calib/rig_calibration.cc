@@ -327,6 +327,10 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
     << Fmt(g.ground.distance, 4) << " m +- "
     << (g.distance_sigma_m >= 0 ? Fmt(g.distance_sigma_m * 1000, 2) + " mm" : std::string("n/a"))
     << (g.distance_from_motion ? " (from the odometry's translation)" : " (given, not measured)") << "\n";
+  if (g.pixel_sigma_px >= 0) {
+    s << "  sigmas from the residuals: pixel noise " << Fmt(g.pixel_sigma_px, 3) << " px per marked coordinate ("
+      << g.sigma_dof << " degrees of freedom); the odometry's motion is taken as exact\n";
+  }
   s << "  transfer error rms " << Fmt(g.rms_px, 3) << " px; per pair:";
   for (size_t i = 0; i < g.residual_px.size(); ++i) s << " " << Fmt(g.residual_px[i], 2) << (g.inlier[i] ? "" : "(out)");
   s << "\n  " << result.cross_check.message << "\n";
@@ -350,6 +354,8 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
   res["inliers"] = g.num_inliers;
   res["normal_sigma_deg"] = DoubleNode(g.normal_sigma_deg);
   res["distance_sigma_m"] = DoubleNode(g.distance_sigma_m);
+  res["pixel_sigma_px"] = DoubleNode(g.pixel_sigma_px);
+  res["sigma_dof"] = g.sigma_dof;
   res["distance_from_motion"] = g.distance_from_motion;
   res["selection"] = g.selection;
   res["cross_check_angle_deg"] = DoubleNode(result.cross_check.angle_deg);

@@ -7,6 +7,41 @@
 
 namespace org::calib {
 
+CameraModel SyntheticCamera(CameraModelType type) {
+  CameraModel c;
+  c.type = type;
+  c.width = 1280;
+  c.height = 720;
+  c.fx = 902.0;
+  c.fy = 898.5;
+  c.cx = 645.2;
+  c.cy = 357.9;
+  c.distortion = type == CameraModelType::kPinholeRadtan ? std::vector<double>{-0.21, 0.05, 0.0009, -0.0006}
+                                                         : std::vector<double>{0.04, -0.015, 0.004, -0.001};
+  return c;
+}
+
+CalibrationTarget SyntheticAprilgrid() {
+  AprilgridParams p;
+  p.tag_cols = 6;
+  p.tag_rows = 5;
+  p.tag_size = 0.05;
+  p.tag_spacing = 0.3;
+  return CalibrationTarget::Aprilgrid(p);
+}
+
+std::vector<TargetView> SyntheticTargetViews(const CalibrationTarget& target, const CameraModel& camera,
+                                             const SyntheticViewOptions& options, double noise_px,
+                                             unsigned noise_seed) {
+  std::mt19937 rng(noise_seed);
+  std::vector<TargetView> views;
+  for (const Rigid3& pose : SyntheticViewPoses(target, camera, options)) {
+    views.push_back(ProjectTargetView(target, camera, pose, noise_px, &rng));
+    views.back().name = "view" + std::to_string(views.size());
+  }
+  return views;
+}
+
 Rigid3 LookAtTarget(const Eigen::Vector3d& position_in_target, const Eigen::Vector3d& look_at_in_target,
                     double roll_rad) {
   const Eigen::Vector3d z = (look_at_in_target - position_in_target).normalized();

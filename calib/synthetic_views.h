@@ -40,6 +40,19 @@ TargetView ProjectTargetView(const CalibrationTarget& target, const CameraModel&
                              const Rigid3& camera_from_target, double noise_px, std::mt19937* rng,
                              double margin_px = 2.0);
 
+// A camera of the given model for tests and benchmarks: 1280 x 720, fx
+// 902, fy 898.5, centre (645.2, 357.9), moderate barrel distortion (radtan
+// k1 k2 p1 p2 = -0.21 0.05 0.0009 -0.0006; equidistant k1..k4 = 0.04
+// -0.015 0.004 -0.001).
+CameraModel SyntheticCamera(CameraModelType type = CameraModelType::kPinholeRadtan);
+// A 6 x 5 AprilGrid of 5 cm tags (spacing 0.3), the board of the tests.
+CalibrationTarget SyntheticAprilgrid();
+// The views of SyntheticViewPoses projected with ProjectTargetView (noise
+// from a generator seeded with `noise_seed`), named view1, view2, ...
+std::vector<TargetView> SyntheticTargetViews(const CalibrationTarget& target, const CameraModel& camera,
+                                             const SyntheticViewOptions& options, double noise_px,
+                                             unsigned noise_seed);
+
 // camera_from_target for a camera at `position_in_target` looking at
 // `look_at_in_target`, image up along +y of the target, rolled by `roll_rad`.
 Rigid3 LookAtTarget(const Eigen::Vector3d& position_in_target, const Eigen::Vector3d& look_at_in_target,

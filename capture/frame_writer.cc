@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 
-#include <opencv2/imgcodecs.hpp>
+#include <algorithm>
 
 #include "capture/kobuki_simulator.h"
 #include "core/error.h"
@@ -31,7 +31,9 @@ int OpenAppend(const std::filesystem::path& path, const std::string& header) {
   return fd;
 }
 
-void WriteWhole(const std::filesystem::path& path, const std::vector<uchar>& data, bool sync) {
+// Writes a whole file; returns its descriptor, still open, when `keep_open`
+// (its write-back started, for a later fdatasync), else closes it and returns -1.
+int WriteWhole(const std::filesystem::path& path, const std::vector<uint8_t>& data, bool keep_open) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw Error("cannot create " + path.string() + ": " + std::strerror(errno));
   size_t done = 0;
@@ -45,12 +47,12 @@ void WriteWhole(const std::filesystem::path& path, const std::vector<uchar>& dat
     }
     done += static_cast<size_t>(n);
   }
-  if (sync && ::fsync(fd) != 0) {
-    const int err = errno;
+  if (!keep_open) {
     ::close(fd);
-    throw Error("cannot sync " + path.string() + ": " + std::strerror(err));
+    return -1;
   }
-  ::close(fd);
+  ::sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);  // start write-back now; the commit waits for it
+  return fd;
 }
 
 }  // namespace
@@ -60,9 +62,13 @@ bool FrameWriterOptions::Check(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (threads < 1 || threads > 64) return fail("writer threads must be 1..64");
+  if (threads < 0 || threads > 64) return fail("writer threads must be 0..64 (0: one per core)");
   if (queue_capacity < 1) return fail("writer queue_capacity must be >= 1");
-  if (png_compression < 0 || png_compression > 9) return fail("png_compression must be 0..9");
+  std::string png_why;
+  if (!png.Check(&png_why)) {
+    if (why) *why = png_why;
+    return false;
+  }
   if (!(text_sync_interval_s >= 0)) return fail("text_sync_interval_s must be >= 0");
   return true;
 }
@@ -88,7 +94,10 @@ FrameWriter::FrameWriter(const SequencePaths& paths, FrameWriterOptions options)
   timestamp_fd_ = OpenAppend(paths_.TimestampPath(), "# name image_time odometry_time");
   counters_.queue_capacity = options_.queue_capacity;
   last_sync_ = MonotonicSeconds();
-  for (int i = 0; i < options_.threads; ++i) workers_.emplace_back([this] { Worker(); });
+  const int threads = options_.threads > 0 ? options_.threads
+                                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { Worker(); });
+  committer_ = std::thread([this] { Committer(); });
 }
 
 FrameWriter::~FrameWriter() {
@@ -117,7 +126,6 @@ bool FrameWriter::TryPush(FrameJob job) {
 }
 
 void FrameWriter::Worker() {
-  const std::vector<int> params{cv::IMWRITE_PNG_COMPRESSION, options_.png_compression};
   for (;;) {
     std::pair<uint64_t, FrameJob> item;
     {
@@ -130,10 +138,9 @@ void FrameWriter::Worker() {
     Done done;
     std::string error;
     try {
-      std::vector<uchar> png;
-      if (!cv::imencode(".png", item.second.bgr, png, params)) throw Error("PNG encoding failed");
+      const std::vector<uint8_t> png = EncodePng(item.second.bgr, options_.png);
       done.pending = pending_dir_ / ("frame_" + std::to_string(item.first) + ".png");
-      WriteWhole(done.pending, png, options_.fsync_images);
+      done.fd = WriteWhole(done.pending, png, options_.fsync_images);
       std::lock_guard c(commit_mutex_);
       counters_.bytes += png.size();
     } catch (const std::exception& e) {
@@ -148,8 +155,78 @@ void FrameWriter::Worker() {
       Log().error("writer: {}", error);
     }
     done_.emplace(item.first, std::move(done));
-    CommitReady();
+    commit_cv_.notify_one();
   }
+}
+
+void FrameWriter::Committer() {
+  std::unique_lock lock(commit_mutex_);
+  for (;;) {
+    commit_cv_.wait(lock, [&] { return encoders_done_ || done_.count(next_commit_) > 0; });
+    auto it = done_.find(next_commit_);
+    if (it == done_.end()) {
+      if (encoders_done_) break;  // everything encoded is committed
+      continue;
+    }
+    Done d = std::move(it->second);
+    done_.erase(it);
+    ++next_commit_;
+    lock.unlock();
+    Commit(&d);  // the disk wait happens here, with no lock held
+    lock.lock();
+  }
+}
+
+void FrameWriter::Commit(Done* d) {
+  std::string error;
+  bool ok = false;
+  int number = 0;
+  try {
+    if (d->pending.empty()) throw Error("");  // encoding failed (counted and logged already)
+    if (d->fd >= 0) {
+      const int rc = ::fdatasync(d->fd);
+      const int err = errno;
+      ::close(d->fd);
+      d->fd = -1;
+      if (rc != 0) throw Error("cannot sync " + d->pending.string() + ": " + std::strerror(err));
+    }
+    {
+      std::lock_guard c(commit_mutex_);
+      number = next_frame_number_;
+    }
+    const std::filesystem::path image = paths_.ImagePath(number);
+    std::filesystem::rename(d->pending, image);
+    const std::string name = FrameName(paths_.id.scene, paths_.id.seq, number);
+    const OdometryRecord r = PlanarOdometryRecord(name, d->meta.image_time, d->meta.pose);
+    const Eigen::Quaterniond& q = r.odom_from_base.rotation;
+    const Eigen::Vector3d& p = r.odom_from_base.translation;
+    std::string line = name;
+    for (double v : {r.time, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(), r.linear_velocity.x(),
+                     r.linear_velocity.y(), r.linear_velocity.z(), r.angular_velocity.x(), r.angular_velocity.y(),
+                     r.angular_velocity.z()}) {
+      line += ' ' + FormatDouble(v);
+    }
+    AppendLine(odometry_fd_, line);
+    AppendLine(timestamp_fd_, name + ' ' + FormatDouble(d->meta.image_time) + ' ' + FormatDouble(d->meta.odometry_time));
+    ok = true;
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (d->fd >= 0) ::close(d->fd);
+  {
+    std::lock_guard c(commit_mutex_);
+    if (ok) {
+      ++next_frame_number_;
+      ++counters_.written;
+    } else {
+      ++counters_.failed;
+      if (!error.empty()) {
+        counters_.last_error = error;
+        Log().error("writer: {}", error);
+      }
+    }
+  }
+  SyncText(false);  // only this thread syncs while recording: no lock needed
 }
 
 void FrameWriter::AppendLine(int fd, const std::string& line) {
@@ -171,42 +248,6 @@ void FrameWriter::SyncText(bool force) {
   if (timestamp_fd_ >= 0) ::fsync(timestamp_fd_);
 }
 
-void FrameWriter::CommitReady() {
-  for (auto it = done_.find(next_commit_); it != done_.end(); it = done_.find(next_commit_)) {
-    Done d = std::move(it->second);
-    done_.erase(it);
-    ++next_commit_;
-    if (d.pending.empty()) {
-      ++counters_.failed;
-      continue;
-    }
-    try {
-      const int number = next_frame_number_;
-      const std::filesystem::path image = paths_.ImagePath(number);
-      std::filesystem::rename(d.pending, image);
-      const std::string name = FrameName(paths_.id.scene, paths_.id.seq, number);
-      const OdometryRecord r = PlanarOdometryRecord(name, d.meta.image_time, d.meta.pose);
-      const Eigen::Quaterniond& q = r.odom_from_base.rotation;
-      const Eigen::Vector3d& p = r.odom_from_base.translation;
-      std::string line = name;
-      for (double v : {r.time, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(), r.linear_velocity.x(),
-                       r.linear_velocity.y(), r.linear_velocity.z(), r.angular_velocity.x(), r.angular_velocity.y(),
-                       r.angular_velocity.z()}) {
-        line += ' ' + FormatDouble(v);
-      }
-      AppendLine(odometry_fd_, line);
-      AppendLine(timestamp_fd_, name + ' ' + FormatDouble(d.meta.image_time) + ' ' + FormatDouble(d.meta.odometry_time));
-      ++next_frame_number_;
-      ++counters_.written;
-    } catch (const std::exception& e) {
-      ++counters_.failed;
-      counters_.last_error = e.what();
-      Log().error("writer: {}", e.what());
-    }
-  }
-  SyncText(false);
-}
-
 void FrameWriter::Finish() {
   {
     std::lock_guard lock(queue_mutex_);
@@ -216,9 +257,13 @@ void FrameWriter::Finish() {
   }
   queue_cv_.notify_all();
   for (auto& t : workers_) t.join();
-  workers_.clear();
+  {
+    std::lock_guard c(commit_mutex_);
+    encoders_done_ = true;
+  }
+  commit_cv_.notify_all();
+  if (committer_.joinable()) committer_.join();
   std::lock_guard c(commit_mutex_);
-  CommitReady();
   SyncText(true);
   if (odometry_fd_ >= 0) ::close(odometry_fd_);
   if (timestamp_fd_ >= 0) ::close(timestamp_fd_);

@@ -4,18 +4,22 @@
 // (formats.md s.2), without ever blocking the capture loop.
 //
 //   capture loop --TryPush--> bounded queue --> N encoder threads (PNG)
-//        |                                         |  write ".pending" file
-//   (full: frame dropped, counted)                 v
-//                                   commit, strictly in push order: rename the
-//                                   image to its final name, then append its
-//                                   odometry and timestamp rows
+//        |                                         |  write ".pending" file,
+//   (full: frame dropped, counted)                 |  start its write-back
+//                                                  v
+//                          commit thread, strictly in push order: fdatasync
+//                          the image (fsync_images), rename it to its final
+//                          name, then append its odometry and timestamp rows
 //
+// The encoders never wait on the disk: the flush that makes a rename safe
+// against power loss happens on the commit thread, whose write-back was
+// started (sync_file_range) as soon as the encoder wrote the file.
 // Frame numbers are given at commit, so a frame that fails to encode leaves
 // no hole. The text files are appended one whole line per write() and
 // fsync'd every `text_sync_interval_s`, so a killed recorder leaves files
 // that read back: every committed image has its rows; only frames still in
-// the queue or in an encoder are lost (their .pending files sit in a hidden
-// folder outside the image tree).
+// the queue, in an encoder or waiting for commit are lost (their .pending
+// files sit in a hidden folder outside the image tree).
 
 #include <condition_variable>
 #include <deque>
@@ -30,16 +34,19 @@
 
 #include "capture/dataset/sequence.h"
 #include "capture/diff_drive_odometry.h"
+#include "capture/png_encoder.h"
 
 namespace org {
 
 struct FrameWriterOptions {
-  // PNG encoder threads.
-  int threads = 2;
+  // PNG encoder threads (0: one per core).
+  int threads = 0;
   // Frames waiting for an encoder; beyond this a new frame is dropped.
-  int queue_capacity = 8;
-  // cv::IMWRITE_PNG_COMPRESSION, 0..9 (1: fast, about 2x the size of 9).
-  int png_compression = 1;
+  int queue_capacity = 16;
+  // PNG encoding (png_encoder.h): filter Sub, zlib level 1, strategy RLE by
+  // default, about 3x faster than cv::imencode with IMWRITE_PNG_COMPRESSION 1
+  // (libpng's adaptive filters) and no larger.
+  PngEncoderOptions png;
   // fsync each image before its rename (safe against power loss; costs I/O).
   bool fsync_images = true;
   // Seconds between fsyncs of the odometry and timestamp files.
@@ -76,6 +83,8 @@ class FrameWriter {
   ~FrameWriter();
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;
+  // Encoder threads actually running (options.threads, or the cores).
+  int threads() const { return static_cast<int>(workers_.size()); }
 
   // Queues a frame; false (and counted) when the queue is full.
   bool TryPush(FrameJob job);
@@ -88,10 +97,12 @@ class FrameWriter {
  private:
   struct Done {
     std::filesystem::path pending;  // empty: failed
+    int fd = -1;                    // the pending file, still open (fsync_images)
     FrameJob meta;                  // bgr released
   };
   void Worker();
-  void CommitReady();  // with commit_mutex_ held
+  void Committer();
+  void Commit(Done* d);  // fdatasync, rename, rows; without commit_mutex_ held
   void AppendLine(int fd, const std::string& line);
   void SyncText(bool force);
 
@@ -110,6 +121,9 @@ class FrameWriter {
   std::vector<std::thread> workers_;
 
   mutable std::mutex commit_mutex_;
+  std::condition_variable commit_cv_;
+  bool encoders_done_ = false;
+  std::thread committer_;
   std::map<uint64_t, Done> done_;
   uint64_t next_commit_ = 0;
   int next_frame_number_ = 1;

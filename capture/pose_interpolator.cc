@@ -67,6 +67,7 @@ PoseQuery PoseInterpolator::Query(double t) const {
   q.pose.v = b.v;
   q.pose.w = b.w;
   q.odometry_time = (t - a.time <= b.time - t) ? a.time : b.time;
+  q.span_s = span;
   q.status = PoseStatus::kOk;
   return q;
 }

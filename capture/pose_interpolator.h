@@ -8,6 +8,13 @@
 // yaw = yaw_a + alpha * wrap(yaw_b - yaw_a). The pose is given only if both
 // neighbours exist and lie within `max_gap_s` of t: an image taken while the
 // base was silent is flagged, never given a stale pose.
+//
+// Accuracy: between two packets (h = t_b - t_a, 20 ms normally) the error of
+// the linear model is bounded by the motion's change of velocity: at most
+// a h^2 / 8 for an acceleration a, but up to w h / 4 in heading when the
+// angular rate steps by w inside the span. A lost packet doubles h, so the
+// query reports the span (`span_s`) and callers count frames interpolated
+// across lost packets (the recorder's manifest does).
 
 #include <deque>
 #include <optional>
@@ -38,6 +45,7 @@ struct PoseQuery {
   PoseStatus status = PoseStatus::kWaiting;
   PlanarState pose;         // valid when kOk; pose.time = t
   double odometry_time = 0; // the nearer neighbour's time (timestamp file)
+  double span_s = 0;        // t_b - t_a (s): > one packet period after a lost packet
 };
 
 class PoseInterpolator {

@@ -35,6 +35,7 @@ bool RecorderOptions::Check(std::string* why) const {
   if (max_frames < 0 || duration_s < 0 || min_travel_m < 0) return fail("max_frames, duration and min_travel must be >= 0");
   if (!(clock_warmup_s >= 0)) return fail("clock_warmup_s must be >= 0");
   if (!(max_pose_wait_s > 0) || !(base_connect_timeout_s > 0)) return fail("max_pose_wait_s and base_connect_timeout_s must be > 0");
+  if (!(base_period_s > 0)) return fail("base_period_s must be > 0");
   if (!(manifest_interval_s > 0) || !(status_interval_s > 0)) return fail("manifest and status intervals must be > 0");
   return interpolation.Check(why) && writer.Check(why);
 }
@@ -75,9 +76,9 @@ std::string NextSequenceNumber(const fs::path& root, const std::string& split, c
   scan(root / "image" / split / scene, true);
   scan(root / "odometry" / split / scene, false);
   scan(root / "capture" / split / scene, false);
-  char text[8];
-  std::snprintf(text, sizeof(text), "%03d", highest + 1);
   ORG_CHECK(highest < 999) << "scene " << scene << " has no free sequence number";
+  char text[16];
+  std::snprintf(text, sizeof(text), "%03d", highest + 1);
   return text;
 }
 
@@ -162,7 +163,7 @@ class Recording {
   std::deque<CameraFrame> pending_;
   std::string started_utc_;
   double start_ = 0.0;
-  uint64_t captured_ = 0, camera_drops_ = 0, skipped_min_travel_ = 0, accepted_ = 0;
+  uint64_t captured_ = 0, camera_drops_ = 0, skipped_min_travel_ = 0, accepted_ = 0, across_lost_packet_ = 0;
   std::optional<uint64_t> last_sequence_;
   std::optional<PlanarState> last_kept_;
   std::vector<Flagged> flagged_;
@@ -193,6 +194,8 @@ void Recording::Accept(const CameraFrame& frame, const PoseQuery& q) {
   if (writer_->TryPush(std::move(job))) {
     ++accepted_;
     last_kept_ = q.pose;
+    // Interpolated over a lost packet: less certain where the motion changed.
+    if (q.span_s > 1.5 * options_.base_period_s) ++across_lost_packet_;
   }
 }
 
@@ -312,6 +315,7 @@ void Recording::WriteManifest(bool complete, const std::string& stop_reason) {
                    {"camera_drops", camera_drops_},
                    {"frames_flagged_no_odometry", flagged_count_},
                    {"frames_skipped_min_travel", skipped_min_travel_},
+                   {"frames_across_lost_base_packet", across_lost_packet_},
                    {"bytes_written", w.bytes},
                    {"base_packets", b.packets},
                    {"base_reconnects", b.reconnects},
@@ -335,9 +339,10 @@ void Recording::WriteManifest(bool complete, const std::string& stop_reason) {
   m["options"] = {{"max_frames", options_.max_frames},
                   {"duration_s", options_.duration_s},
                   {"min_travel_m", options_.min_travel_m},
-                  {"writer_threads", options_.writer.threads},
+                  {"writer_threads", writer_->threads()},
                   {"queue_capacity", options_.writer.queue_capacity},
-                  {"png_compression", options_.writer.png_compression},
+                  {"png_compression", options_.writer.png.zlib_level},
+                  {"png_encoder", options_.writer.png.ToString()},
                   {"fsync_images", options_.writer.fsync_images}};
   if (!w.last_error.empty()) m["last_write_error"] = w.last_error;
   WriteFileAtomic(ManifestPath(paths_), m.dump(2) + "\n");

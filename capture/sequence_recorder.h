@@ -49,6 +49,7 @@ struct RecorderOptions {
   double duration_s = 0.0;         // stop after this long (0: no limit)
   double min_travel_m = 0.0;       // keep a frame only when the base moved this far since the last kept one
   double max_pose_wait_s = 0.5;    // how long a frame waits for odometry after its capture time
+  double base_period_s = 0.02;     // the base's packet period (Kobuki: 50 Hz); a longer odometry span means lost packets
   double base_connect_timeout_s = 5.0;  // give up if the base sends nothing at start
   double clock_warmup_s = 1.0;          // base packets collected before the camera starts (clock model)
   double manifest_interval_s = 2.0;     // seconds between manifest rewrites

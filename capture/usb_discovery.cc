@@ -2,6 +2,7 @@
 
 #include <libusb-1.0/libusb.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -17,9 +18,9 @@ std::string ReadSysfs(const fs::path& path) {
 }
 
 // The tty a USB device's interface is bound to, via /sys/bus/usb/devices/<port>:1.0/ttyUSB*.
-std::string TtyOf(const std::string& port_path) {
+std::string TtyOf(const std::string& port_path, const fs::path& sysfs_root = "/sys") {
   std::error_code ec;
-  const fs::path iface = fs::path("/sys/bus/usb/devices") / (port_path + ":1.0");
+  const fs::path iface = sysfs_root / "bus/usb/devices" / (port_path + ":1.0");
   if (!fs::is_directory(iface, ec)) return "";
   for (const auto& e : fs::directory_iterator(iface, ec)) {
     const std::string name = e.path().filename().string();
@@ -28,11 +29,54 @@ std::string TtyOf(const std::string& port_path) {
   return "";
 }
 
+int HexOrMinusOne(const std::string& text) {
+  try {
+    return text.empty() ? -1 : std::stoi(text, nullptr, 16);
+  } catch (...) {
+    return -1;
+  }
+}
+
+int IntOr(const std::string& text, int fallback) {
+  try {
+    return text.empty() ? fallback : std::stoi(text);
+  } catch (...) {
+    return fallback;
+  }
+}
+
 }  // namespace
 
-std::optional<int> ReadLatencyTimer(const std::string& tty) {
+std::vector<UsbSerialDevice> FindFtdiDevicesInSysfs(const fs::path& sysfs_root) {
+  std::vector<UsbSerialDevice> out;
+  std::error_code ec;
+  const fs::path devices = sysfs_root / "bus/usb/devices";
+  if (!fs::is_directory(devices, ec)) return out;
+  for (const auto& e : fs::directory_iterator(devices, ec)) {
+    const std::string port = e.path().filename().string();
+    if (port.find(':') != std::string::npos) continue;  // an interface, not a device
+    if (HexOrMinusOne(ReadSysfs(e.path() / "idVendor")) != kFtdiVendorId ||
+        HexOrMinusOne(ReadSysfs(e.path() / "idProduct")) != kFtdiFt232rProductId)
+      continue;
+    UsbSerialDevice d;
+    d.vendor_id = kFtdiVendorId;
+    d.product_id = kFtdiFt232rProductId;
+    d.bus = IntOr(ReadSysfs(e.path() / "busnum"), 0);
+    d.address = IntOr(ReadSysfs(e.path() / "devnum"), 0);
+    d.port_path = port;
+    d.serial = ReadSysfs(e.path() / "serial");
+    d.product = ReadSysfs(e.path() / "product");
+    d.tty = TtyOf(port, sysfs_root);
+    if (!d.tty.empty()) d.latency_timer_ms = ReadLatencyTimer(d.tty, sysfs_root).value_or(-1);
+    out.push_back(d);
+  }
+  std::sort(out.begin(), out.end(), [](const UsbSerialDevice& a, const UsbSerialDevice& b) { return a.port_path < b.port_path; });
+  return out;
+}
+
+std::optional<int> ReadLatencyTimer(const std::string& tty, const fs::path& sysfs_root) {
   const std::string name = fs::path(tty).filename().string();
-  const std::string text = ReadSysfs(fs::path("/sys/bus/usb-serial/devices") / name / "latency_timer");
+  const std::string text = ReadSysfs(sysfs_root / "bus/usb-serial/devices" / name / "latency_timer");
   if (text.empty()) return std::nullopt;
   try {
     return std::stoi(text);
@@ -53,8 +97,8 @@ std::vector<UsbSerialDevice> FindFtdiDevices(std::string* note) {
   std::vector<UsbSerialDevice> out;
   libusb_context* ctx = nullptr;
   if (libusb_init(&ctx) != 0) {
-    if (note) *note = "libusb cannot start (no USB access here)";
-    return out;
+    if (note) *note = "libusb cannot start (no USB access here); listed from sysfs";
+    return FindFtdiDevicesInSysfs();
   }
   libusb_device** list = nullptr;
   const ssize_t n = libusb_get_device_list(ctx, &list);

@@ -8,6 +8,7 @@
 // be 1 ms (the default 16 ms batches the 50 Hz packets and adds jitter to
 // their arrival times):  echo 1 > /sys/bus/usb-serial/devices/ttyUSB0/latency_timer
 
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,8 +34,14 @@ struct UsbSerialDevice {
 std::vector<UsbSerialDevice> FindFtdiDevices(std::string* note = nullptr);
 // Only those whose serial starts with "kobuki_".
 std::vector<UsbSerialDevice> FindKobukiBases(std::string* note = nullptr);
+// The same from sysfs alone (no libusb; what the kernel enumerated):
+// <sysfs_root>/bus/usb/devices/<port>/{idVendor,idProduct,busnum,devnum,
+// serial,product}, the tty under <port>:1.0/ttyUSB*, the latency timer under
+// bus/usb-serial/devices/<tty>/. FindFtdiDevices falls back to it when libusb
+// cannot start; tests point it at a fake tree.
+std::vector<UsbSerialDevice> FindFtdiDevicesInSysfs(const std::filesystem::path& sysfs_root = "/sys");
 // The FTDI latency timer of a tty (/dev/ttyUSB0 or ttyUSB0), from sysfs.
-std::optional<int> ReadLatencyTimer(const std::string& tty);
+std::optional<int> ReadLatencyTimer(const std::string& tty, const std::filesystem::path& sysfs_root = "/sys");
 // A warning when the latency timer is known and not 1 ms; empty otherwise.
 std::string LatencyTimerWarning(const UsbSerialDevice& device);
 // Resolves a base spec to a tty: "usb" (the only Kobuki), "usb:<serial>",

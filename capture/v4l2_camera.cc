@@ -73,6 +73,7 @@ void V4l2Camera::Configure() {
   info_.controls["driver"] = reinterpret_cast<const char*>(cap.driver);
 
   // YUYV keeps every pixel; MJPEG is what USB 2 cameras need for 1080p at speed.
+  std::vector<V4l2FormatOffer> offers;
   for (uint32_t format : {V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_MJPEG}) {
     v4l2_format fmt{};
     fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -80,12 +81,29 @@ void V4l2Camera::Configure() {
     fmt.fmt.pix.height = static_cast<uint32_t>(options_.height);
     fmt.fmt.pix.pixelformat = format;
     fmt.fmt.pix.field = V4L2_FIELD_NONE;
-    if (Xioctl(fd_, VIDIOC_S_FMT, &fmt) < 0) continue;
-    if (fmt.fmt.pix.pixelformat != format) continue;
-    pixel_format_ = format;
+    V4l2FormatOffer offer;
+    offer.requested_format = format;
+    // TRY_FMT asks without changing the device; a driver without it is asked with S_FMT.
+    if (Xioctl(fd_, VIDIOC_TRY_FMT, &fmt) == 0 || (errno == ENOTTY && Xioctl(fd_, VIDIOC_S_FMT, &fmt) == 0)) {
+      offer.pixel_format = fmt.fmt.pix.pixelformat;
+      offer.width = static_cast<int>(fmt.fmt.pix.width);
+      offer.height = static_cast<int>(fmt.fmt.pix.height);
+    }
+    offers.push_back(offer);
+  }
+  const int pick = PickV4l2Format(offers, options_.width, options_.height);
+  if (pick >= 0) {
+    v4l2_format fmt{};
+    fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    fmt.fmt.pix.width = static_cast<uint32_t>(offers[pick].width);
+    fmt.fmt.pix.height = static_cast<uint32_t>(offers[pick].height);
+    fmt.fmt.pix.pixelformat = offers[pick].pixel_format;
+    fmt.fmt.pix.field = V4L2_FIELD_NONE;
+    if (Xioctl(fd_, VIDIOC_S_FMT, &fmt) < 0 || fmt.fmt.pix.pixelformat != offers[pick].pixel_format)
+      throw Error("camera: " + device_ + ": VIDIOC_S_FMT refused " + FourCc(offers[pick].pixel_format));
+    pixel_format_ = fmt.fmt.pix.pixelformat;
     info_.width = static_cast<int>(fmt.fmt.pix.width);
     info_.height = static_cast<int>(fmt.fmt.pix.height);
-    if (info_.width == options_.width && info_.height == options_.height) break;
   }
   if (pixel_format_ == 0) throw Error("camera: " + device_ + " offers neither YUYV nor MJPEG (VIDIOC_S_FMT)");
   if (info_.width != options_.width || info_.height != options_.height) {
@@ -98,9 +116,9 @@ void V4l2Camera::Configure() {
   parm.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   parm.parm.capture.timeperframe.numerator = 1000;
   parm.parm.capture.timeperframe.denominator = static_cast<uint32_t>(options_.fps * 1000.0);
-  if (Xioctl(fd_, VIDIOC_S_PARM, &parm) == 0 && parm.parm.capture.timeperframe.numerator > 0) {
-    info_.fps = static_cast<double>(parm.parm.capture.timeperframe.denominator) /
-                parm.parm.capture.timeperframe.numerator;
+  if (Xioctl(fd_, VIDIOC_S_PARM, &parm) == 0) {
+    info_.fps = FpsFromTimePerFrame(parm.parm.capture.timeperframe.numerator,
+                                    parm.parm.capture.timeperframe.denominator, options_.fps);
   } else {
     info_.fps = options_.fps;
   }
@@ -148,9 +166,7 @@ void V4l2Camera::MapBuffers() {
     if (p == MAP_FAILED) throw Error("camera: " + device_ + ": mmap failed: " + std::strerror(errno));
     buffers_.push_back({p, buf.length});
     monotonic_stamps_ = (buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
-    const bool soe = (buf.flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) == V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
-    info_.time_source = monotonic_stamps_ ? (soe ? "driver monotonic, start of exposure" : "driver monotonic, end of frame")
-                                          : "arrival (driver stamps not monotonic)";
+    V4l2FrameTime(1, 0, buf.flags, 0.0, &info_.time_source);
   }
 }
 
@@ -187,7 +203,7 @@ bool V4l2Camera::Grab(CameraFrame* frame, double timeout_s) {
   }
   timespec now{};
   ::clock_gettime(CLOCK_MONOTONIC, &now);
-  frame->time = monotonic_stamps_ ? buf.timestamp.tv_sec + buf.timestamp.tv_usec * 1e-6 : now.tv_sec + now.tv_nsec * 1e-9;
+  frame->time = V4l2FrameTime(buf.timestamp.tv_sec, buf.timestamp.tv_usec, buf.flags, now.tv_sec + now.tv_nsec * 1e-9);
   frame->sequence = buf.sequence;
   const auto* data = static_cast<const uint8_t*>(buffers_[buf.index].start);
   if (pixel_format_ == V4L2_PIX_FMT_YUYV) {
@@ -199,6 +215,36 @@ bool V4l2Camera::Grab(CameraFrame* frame, double timeout_s) {
   }
   Xioctl(fd_, VIDIOC_QBUF, &buf);
   return !frame->bgr.empty();
+}
+
+int PickV4l2Format(const std::vector<V4l2FormatOffer>& offers, int width, int height) {
+  int last_accepted = -1;
+  for (size_t i = 0; i < offers.size(); ++i) {
+    const V4l2FormatOffer& o = offers[i];
+    if (o.pixel_format == 0 || o.pixel_format != o.requested_format) continue;  // refused or substituted
+    if (o.width == width && o.height == height) return static_cast<int>(i);
+    last_accepted = static_cast<int>(i);
+  }
+  return last_accepted;
+}
+
+double V4l2FrameTime(long stamp_sec, long stamp_usec, uint32_t flags, double arrival_s, std::string* time_source) {
+  const bool monotonic = (flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
+  const bool stamped = stamp_sec != 0 || stamp_usec != 0;
+  const bool soe = (flags & V4L2_BUF_FLAG_TSTAMP_SRC_MASK) == V4L2_BUF_FLAG_TSTAMP_SRC_SOE;
+  if (time_source) {
+    *time_source = !monotonic ? "arrival (driver stamps not monotonic)"
+                   : !stamped ? "arrival (driver left the stamp empty)"
+                   : soe      ? "driver monotonic, start of exposure"
+                              : "driver monotonic, end of frame";
+  }
+  if (!monotonic || !stamped) return arrival_s;
+  return static_cast<double>(stamp_sec) + static_cast<double>(stamp_usec) * 1e-6;
+}
+
+double FpsFromTimePerFrame(uint32_t numerator, uint32_t denominator, double fallback) {
+  if (numerator == 0 || denominator == 0) return fallback;
+  return static_cast<double>(denominator) / static_cast<double>(numerator);
 }
 
 std::vector<V4l2DeviceInfo> ListV4l2Devices() {

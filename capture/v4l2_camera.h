@@ -11,6 +11,7 @@
 //
 // Pixel formats: YUYV (converted with cvtColor) or MJPEG (decoded).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,29 @@ class V4l2Camera : public CameraSource {
   bool monotonic_stamps_ = false;
   CameraInfo info_;
 };
+
+// The decisions V4l2Camera makes from what the driver answers, as plain
+// functions (tested without a device).
+//
+// Format: the driver answers VIDIOC_S_FMT with what it can do; `offers` are
+// those answers for the formats tried in order of preference (YUYV, MJPEG).
+// The first offer at the requested size wins; if none has it, the last
+// accepted one (the driver's nearest size) - the caller warns.
+struct V4l2FormatOffer {
+  uint32_t pixel_format = 0;  // what the driver set (0: S_FMT failed)
+  uint32_t requested_format = 0;
+  int width = 0, height = 0;
+};
+// Index into `offers`, or -1 when the driver accepted none of the formats.
+int PickV4l2Format(const std::vector<V4l2FormatOffer>& offers, int width, int height);
+// Frame time: the driver's stamp when it is CLOCK_MONOTONIC (buffer flags),
+// else the arrival time (`arrival_s`, host monotonic). `time_source`
+// receives how it was obtained ("driver monotonic, start of exposure", ...).
+double V4l2FrameTime(long stamp_sec, long stamp_usec, uint32_t buffer_flags, double arrival_s,
+                     std::string* time_source = nullptr);
+// Frames per second from VIDIOC_G/S_PARM's timeperframe (s per frame as a
+// fraction); `fallback` when the driver gives 0.
+double FpsFromTimePerFrame(uint32_t numerator, uint32_t denominator, double fallback);
 
 // A video capture node found on this machine.
 struct V4l2DeviceInfo {

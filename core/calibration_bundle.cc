@@ -103,26 +103,63 @@ CalibrationBundle CalibrationBundle::Read(const std::filesystem::path& path) {
   return Parse(ReadTextFile(path), path.string());
 }
 
-CalibrationBundle CalibrationBundle::Parse(const std::string& text, const std::string& name) {
-  const YamlFields f = YamlFields::Parse(text, name);
+namespace {
+
+void CheckFormat(const YamlFields& f) {
   const std::string format = f.RequiredString("format");
   if (format != kCalibrationFormat) {
     f.Fail("format", std::string("unknown format version '") + format + "' (expected " + kCalibrationFormat + ")");
   }
+}
+
+std::optional<WheelOdometryParams> ReadOdometry(const YamlFields& f);
+
+}  // namespace
+
+CalibrationBundle CalibrationBundle::ReadCameraOnly(const std::filesystem::path& path, bool* has_rig) {
+  return ParseCameraOnly(ReadTextFile(path), path.string(), has_rig);
+}
+
+CalibrationBundle CalibrationBundle::ParseCameraOnly(const std::string& text, const std::string& name, bool* has_rig) {
+  const YamlFields f = YamlFields::Parse(text, name);
+  CheckFormat(f);
+  CalibrationBundle b;
+  b.camera = CameraFromYaml(f);
+  const bool rig = f.Has("T_base_camera") || f.Has("ground");
+  if (rig) {
+    b.base_from_camera = ReadExtrinsics(f);
+    b.ground = ReadGround(f);
+  }
+  b.odometry = ReadOdometry(f);
+  if (has_rig) *has_rig = rig;
+  b.document = YAML::Clone(f.root());
+  return b;
+}
+
+namespace {
+
+std::optional<WheelOdometryParams> ReadOdometry(const YamlFields& f) {
+  if (!f.Has("odometry")) return std::nullopt;
+  WheelOdometryParams o;
+  o.wheel_radius_left = f.RequiredDouble("odometry.wheel_radius_left");
+  o.wheel_radius_right = f.RequiredDouble("odometry.wheel_radius_right");
+  o.wheel_base = f.RequiredDouble("odometry.wheel_base");
+  if (!(o.wheel_radius_left > 0) || !(o.wheel_radius_right > 0) || !(o.wheel_base > 0)) {
+    f.Fail("odometry", "wheel radii and wheel base must be positive");
+  }
+  return o;
+}
+
+}  // namespace
+
+CalibrationBundle CalibrationBundle::Parse(const std::string& text, const std::string& name) {
+  const YamlFields f = YamlFields::Parse(text, name);
+  CheckFormat(f);
   CalibrationBundle b;
   b.camera = CameraFromYaml(f);
   b.base_from_camera = ReadExtrinsics(f);
   b.ground = ReadGround(f);
-  if (f.Has("odometry")) {
-    WheelOdometryParams o;
-    o.wheel_radius_left = f.RequiredDouble("odometry.wheel_radius_left");
-    o.wheel_radius_right = f.RequiredDouble("odometry.wheel_radius_right");
-    o.wheel_base = f.RequiredDouble("odometry.wheel_base");
-    if (!(o.wheel_radius_left > 0) || !(o.wheel_radius_right > 0) || !(o.wheel_base > 0)) {
-      f.Fail("odometry", "wheel radii and wheel base must be positive");
-    }
-    b.odometry = o;
-  }
+  b.odometry = ReadOdometry(f);
   b.document = YAML::Clone(f.root());
   return b;
 }

@@ -46,6 +46,13 @@ struct CalibrationBundle {
   // Reads and validates; throws FormatError naming the file, line and key.
   static CalibrationBundle Read(const std::filesystem::path& path);
   static CalibrationBundle Parse(const std::string& text, const std::string& name);
+  // A camera-only bundle (format, camera, provenance: what `org calib
+  // intrinsics` writes before the rig is calibrated) or a full one. The
+  // camera is required and checked as by Read(); T_base_camera and ground
+  // are read when either is present (then both are required), odometry when
+  // present. `has_rig` (optional) tells whether they were.
+  static CalibrationBundle ReadCameraOnly(const std::filesystem::path& path, bool* has_rig = nullptr);
+  static CalibrationBundle ParseCameraOnly(const std::string& text, const std::string& name, bool* has_rig = nullptr);
   // Writes atomically (the old file is intact if anything fails).
   void Write(const std::filesystem::path& path) const;
   std::string ToYaml() const;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "detect/scratch_pool.h"
 
 namespace org::detect {
 namespace {
@@ -14,6 +15,43 @@ namespace {
 constexpr std::array<float, 11> kUcmLevelEdges = {0.01f, 0.0114f, 0.0155f, 0.024f, 0.043f, 0.08f,
                                                   0.154f, 0.27f, 0.38f, 0.55f, 1.0f};
 constexpr int kUcmLevels = 10;
+
+// Scratch images of one frame, leased from a pool (scratch_pool.h).
+struct FeatureScratch {
+  cv::Mat bgr_f, hsv;
+  std::vector<cv::Mat> channels;
+  std::array<cv::Mat, 3> sum, sqsum;          // CV_64F integrals of H, S, V and their squares
+  std::array<std::vector<uint16_t>, 3> hist;  // per channel: (H + 1) x (W + 1) x 16 bin counts mod 2^16
+  int stride = 0;                             // W + 1
+};
+
+ScratchPool<FeatureScratch>& FeatureScratchPool() {
+  static ScratchPool<FeatureScratch> pool;
+  return pool;
+}
+
+// Integral image of the 16 bin indicators of one channel (values in [0, 1]),
+// in uint16 arithmetic (wraps modulo 2^16; differences of four corners are
+// exact for rectangles of fewer than 2^16 pixels).
+void BuildBinIntegral(const cv::Mat& channel, std::vector<uint16_t>* data) {
+  constexpr int B = kColourHistogramBins;
+  const int stride = channel.cols + 1;
+  data->resize(static_cast<size_t>(channel.rows + 1) * stride * B);
+  std::fill(data->begin(), data->begin() + static_cast<size_t>(stride) * B, uint16_t{0});
+  for (int r = 0; r < channel.rows; ++r) {
+    const float* v = channel.ptr<float>(r);
+    const uint16_t* above = data->data() + static_cast<size_t>(r) * stride * B;
+    uint16_t* out = data->data() + static_cast<size_t>(r + 1) * stride * B;
+    std::fill(out, out + B, uint16_t{0});
+    uint16_t acc[B] = {};
+    for (int c = 0; c < channel.cols; ++c) {
+      ++acc[std::clamp(static_cast<int>(v[c] * B), 0, B - 1)];
+      above += B;
+      out += B;
+      for (int k = 0; k < B; ++k) out[k] = static_cast<uint16_t>(above[k] + acc[k]);
+    }
+  }
+}
 
 }  // namespace
 
@@ -34,114 +72,80 @@ cv::Rect ToPixelRect(const cv::Rect2f& box, cv::Size size) {
   return cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
 }
 
-BoxFeatureExtractor::BoxFeatureExtractor(const cv::Mat& bgr, const cv::Mat& ucm) : size_(bgr.size()) {
+struct BoxFeatureExtractor::Buffers {
+  ScratchPool<FeatureScratch>::Lease lease = FeatureScratchPool().Acquire();
+};
+
+BoxFeatureExtractor::BoxFeatureExtractor(const cv::Mat& bgr, const cv::Mat& ucm)
+    : size_(bgr.size()), buffers_(std::make_shared<Buffers>()), edges_(bgr.rows) {
   ORG_CHECK(bgr.type() == CV_8UC3) << "box features need an 8-bit BGR image";
   ORG_CHECK(ucm.type() == CV_32F && ucm.size() == bgr.size()) << "ucm must be CV_32F of the image size";
-  cv::integral(ucm, ucm_sum_, CV_64F);
+  FeatureScratch& s = *buffers_->lease;
 
-  // ucm level bins (255 = not counted).
-  cv::Mat level(ucm.size(), CV_8UC1, cv::Scalar(255));
+  // Edge pixels with their level bin (-1 = not counted, ucm <= 0.01).
   for (int r = 0; r < ucm.rows; ++r) {
     const float* u = ucm.ptr<float>(r);
-    uint8_t* l = level.ptr<uint8_t>(r);
     for (int c = 0; c < ucm.cols; ++c) {
-      if (u[c] <= kUcmLevelEdges[0]) continue;
-      int b = 0;
-      while (b < kUcmLevels - 1 && u[c] > kUcmLevelEdges[b + 1]) ++b;
-      l[c] = static_cast<uint8_t>(b);
-    }
-  }
-  levels_.Build(level, kUcmLevels, 1);
-
-  // Column sparse tables for the box maximum.
-  ucm_column_max_.push_back(ucm.clone());
-  for (int k = 1; (1 << k) <= ucm.rows; ++k) {
-    const cv::Mat& prev = ucm_column_max_.back();
-    const int half = 1 << (k - 1);
-    cv::Mat next(ucm.rows - (1 << k) + 1, ucm.cols, CV_32F);
-    for (int r = 0; r < next.rows; ++r) {
-      const float* a = prev.ptr<float>(r);
-      const float* b = prev.ptr<float>(r + half);
-      float* o = next.ptr<float>(r);
-      for (int c = 0; c < next.cols; ++c) o[c] = std::max(a[c], b[c]);
-    }
-    ucm_column_max_.push_back(next);
-  }
-
-  // HSV in [0, 1] and the bins of the three channels (one 3-channel index image).
-  cv::Mat bgr_f, hsv;
-  bgr.convertTo(bgr_f, CV_32F, 1.0 / 255.0);
-  cv::cvtColor(bgr_f, hsv, cv::COLOR_BGR2HSV);
-  std::vector<cv::Mat> channels;
-  cv::split(hsv, channels);
-  channels[0] *= 1.0 / 360.0;
-  cv::Mat bins(bgr.size(), CV_8UC3);
-  for (int ch = 0; ch < 3; ++ch) {
-    cv::integral(channels[ch], hsv_sum_[ch], hsv_sqsum_[ch], CV_64F, CV_64F);
-    for (int r = 0; r < bins.rows; ++r) {
-      const float* v = channels[ch].ptr<float>(r);
-      uint8_t* b = bins.ptr<uint8_t>(r);
-      for (int c = 0; c < bins.cols; ++c) {
-        b[3 * c + ch] = static_cast<uint8_t>(
-            std::clamp(static_cast<int>(v[c] * kColourHistogramBins), 0, kColourHistogramBins - 1));
+      if (!(u[c] > 0.f)) continue;
+      int8_t level = -1;
+      if (u[c] > kUcmLevelEdges[0]) {
+        int b = 0;
+        while (b < kUcmLevels - 1 && u[c] > kUcmLevelEdges[b + 1]) ++b;
+        level = static_cast<int8_t>(b);
       }
+      edges_.Add(r, c, EdgePixel{u[c], level});
     }
   }
-  hist_.Build(bins, kColourHistogramBins, 3);
+  edges_.Finish();
+
+  // HSV in [0, 1]; per channel its moments' integrals and its bin integral.
+  bgr.convertTo(s.bgr_f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(s.bgr_f, s.hsv, cv::COLOR_BGR2HSV);
+  cv::split(s.hsv, s.channels);
+  s.channels[0] *= 1.0 / 360.0;
+  s.stride = bgr.cols + 1;
+  cv::parallel_for_(cv::Range(0, 3), [&](const cv::Range& range) {
+    for (int ch = range.start; ch < range.end; ++ch) {
+      cv::integral(s.channels[ch], s.sum[ch], s.sqsum[ch], CV_64F, CV_64F);
+      BuildBinIntegral(s.channels[ch], &s.hist[ch]);
+    }
+  });
 }
 
-// bin_index: CV_8UC(channels_total); channel j's value b counts in bin
-// j * num_bins + b (values >= num_bins are skipped).
-void BoxFeatureExtractor::BinIntegral::Build(const cv::Mat& bin_index, int num_bins, int channels_total) {
-  bins = num_bins * channels_total;
-  stride = bin_index.cols + 1;
-  data.assign(static_cast<size_t>(bin_index.rows + 1) * stride * bins, 0);
-  std::vector<int32_t> row_acc(bins);
-  for (int r = 0; r < bin_index.rows; ++r) {
-    std::fill(row_acc.begin(), row_acc.end(), 0);
-    const uint8_t* in = bin_index.ptr<uint8_t>(r);
-    const int32_t* above = data.data() + (static_cast<size_t>(r) * stride + 1) * bins;
-    int32_t* out = data.data() + (static_cast<size_t>(r + 1) * stride + 1) * bins;
-    for (int c = 0; c < bin_index.cols; ++c) {
-      for (int j = 0; j < channels_total; ++j) {
-        const int b = in[c * channels_total + j];
-        if (b < num_bins) ++row_acc[j * num_bins + b];
-      }
-      for (int k = 0; k < bins; ++k) out[k] = above[k] + row_acc[k];
-      above += bins;
-      out += bins;
+void BoxFeatureExtractor::HistogramOf(const cv::Rect& r, double* out) const {
+  if (r.area() <= 0) return;
+  constexpr int B = kColourHistogramBins;
+  const FeatureScratch& s = *buffers_->lease;
+  const int max_rows = std::max(1, 65535 / r.width);  // strips of < 2^16 pixels
+  for (int y0 = r.y; y0 < r.y + r.height; y0 += max_rows) {
+    const int y1 = std::min(r.y + r.height, y0 + max_rows);
+    for (int ch = 0; ch < 3; ++ch) {
+      const uint16_t* base = s.hist[ch].data();
+      const uint16_t* a = base + (static_cast<size_t>(y0) * s.stride + r.x) * B;
+      const uint16_t* b = base + (static_cast<size_t>(y0) * s.stride + r.x + r.width) * B;
+      const uint16_t* c = base + (static_cast<size_t>(y1) * s.stride + r.x) * B;
+      const uint16_t* d = base + (static_cast<size_t>(y1) * s.stride + r.x + r.width) * B;
+      for (int k = 0; k < B; ++k) out[ch * B + k] += static_cast<uint16_t>(d[k] - b[k] - c[k] + a[k]);
     }
   }
 }
 
-void BoxFeatureExtractor::BinIntegral::Sum(const cv::Rect& r, double* out) const {
-  const int32_t* a = At(r.y, r.x);
-  const int32_t* b = At(r.y, r.x + r.width);
-  const int32_t* c = At(r.y + r.height, r.x);
-  const int32_t* d = At(r.y + r.height, r.x + r.width);
-  for (int k = 0; k < bins; ++k) out[k] += static_cast<double>(d[k] - b[k] - c[k] + a[k]);
+double BoxFeatureExtractor::Sum(const cv::Mat& integral, const cv::Rect& r) {
+  return integral.at<double>(r.y + r.height, r.x + r.width) - integral.at<double>(r.y, r.x + r.width) -
+         integral.at<double>(r.y + r.height, r.x) + integral.at<double>(r.y, r.x);
 }
 
-double BoxFeatureExtractor::Sum(const cv::Mat& integral, const cv::Rect& r) const {
-  if (integral.depth() == CV_64F) {
-    return integral.at<double>(r.y + r.height, r.x + r.width) - integral.at<double>(r.y, r.x + r.width) -
-           integral.at<double>(r.y + r.height, r.x) + integral.at<double>(r.y, r.x);
-  }
-  return static_cast<double>(integral.at<int>(r.y + r.height, r.x + r.width) -
-                             integral.at<int>(r.y, r.x + r.width) - integral.at<int>(r.y + r.height, r.x) +
-                             integral.at<int>(r.y, r.x));
-}
-
-float BoxFeatureExtractor::MaxUcm(const cv::Rect& r) const {
-  if (r.area() <= 0) return 0.f;
-  int k = 0;
-  while ((2 << k) <= r.height) ++k;
-  const cv::Mat& table = ucm_column_max_[k];
-  const float* top = table.ptr<float>(r.y);
-  const float* bottom = table.ptr<float>(r.y + r.height - (1 << k));
-  float m = 0.f;
-  for (int c = r.x; c < r.x + r.width; ++c) m = std::max({m, top[c], bottom[c]});
-  return m;
+BoxFeatureExtractor::EdgeStats BoxFeatureExtractor::EdgeStatsOf(const cv::Rect& box, const cv::Rect& centre) const {
+  EdgeStats e;
+  edges_.ForEachIn(box, [&](int col, int row, const EdgePixel& p) {
+    e.max = std::max(e.max, p.value);
+    e.sum += p.value;
+    if (p.level >= 0) ++e.levels[p.level];
+    if (col >= centre.x && col < centre.x + centre.width && row >= centre.y && row < centre.y + centre.height) {
+      e.centre_sum += p.value;
+    }
+  });
+  return e;
 }
 
 BoxFeatureVector BoxFeatureExtractor::Appearance(const cv::Rect& box_in, float objectness) const {
@@ -152,19 +156,18 @@ BoxFeatureVector BoxFeatureExtractor::Appearance(const cv::Rect& box_in, float o
   const double area = w * h;
 
   // Edge cue.
-  f[0] = MaxUcm(box);
-  double levels[kUcmLevels] = {};
-  levels_.Sum(box, levels);
-  double level_total = 0, level_max = 0;
-  for (double c : levels) {
+  const int cw = std::max(1, box.width / 2), chh = std::max(1, box.height / 2);
+  const cv::Rect centre(box.x + (box.width - cw) / 2, box.y + (box.height - chh) / 2, cw, chh);
+  const EdgeStats e = EdgeStatsOf(box, centre);
+  f[0] = e.max;
+  int level_total = 0, level_max = 0;
+  for (int c : e.levels) {
     level_total += c;
     level_max = std::max(level_max, c);
   }
-  f[1] = level_total > 0 ? static_cast<float>(level_max / level_total) : 0.f;
-  const int cw = std::max(1, box.width / 2), chh = std::max(1, box.height / 2);
-  const cv::Rect centre(box.x + (box.width - cw) / 2, box.y + (box.height - chh) / 2, cw, chh);
-  f[2] = static_cast<float>(Sum(ucm_sum_, centre) / centre.area());
-  f[3] = static_cast<float>(Sum(ucm_sum_, box) / area);
+  f[1] = level_total > 0 ? static_cast<float>(static_cast<double>(level_max) / level_total) : 0.f;
+  f[2] = static_cast<float>(e.centre_sum / centre.area());
+  f[3] = static_cast<float>(e.sum / area);
 
   // Pseudo-distance.
   f[4] = static_cast<float>(area / (W * H));
@@ -181,11 +184,12 @@ BoxFeatureVector BoxFeatureExtractor::Appearance(const cv::Rect& box_in, float o
   const int gy1 = std::min(size_.height, box.y + box.height + box.height / 2);
   const cv::Rect grown(gx0, gy0, gx1 - gx0, gy1 - gy0);
   double in_box[3 * kColourHistogramBins] = {}, in_grown[3 * kColourHistogramBins] = {};
-  hist_.Sum(box, in_box);
-  hist_.Sum(grown, in_grown);
+  HistogramOf(box, in_box);
+  HistogramOf(grown, in_grown);
+  const FeatureScratch& s = *buffers_->lease;
   for (int ch = 0; ch < 3; ++ch) {
-    const double mean = Sum(hsv_sum_[ch], box) / area;
-    const double var = Sum(hsv_sqsum_[ch], box) / area - mean * mean;
+    const double mean = Sum(s.sum[ch], box) / area;
+    const double var = Sum(s.sqsum[ch], box) / area - mean * mean;
     f[11 + ch] = static_cast<float>(std::sqrt(std::max(0.0, var)));
     double dot = 0, nb = 0, nr = 0;
     for (int k = ch * kColourHistogramBins; k < (ch + 1) * kColourHistogramBins; ++k) {

@@ -20,16 +20,30 @@
 //  17  homography error (mean |a - g| over the edge points in the box, px)
 //  18  deviation angle (mean gamma asin((a_y - g_y) / |a - g|), radians)
 //
-// AR uses features 0..16, AGR all 19. Every region sum comes from an
-// integral image, the box maximum from per-column sparse tables, so a box
-// costs O(w) and the image O(W H (bins)).
+// AR uses features 0..16, AGR all 19.
+//
+// How a box is computed (per frame O(W H), per box O(h log + edge pixels
+// inside), about 35 MB of buffers leased from a pool and reused from frame
+// to frame, so a stream of frames maps no fresh pages):
+//  - edge cues 0..3 from the edge pixels (ucm > 0) grouped by row
+//    (RowBuckets): the box's rows are visited, one binary search each; the
+//    edge map is thin, so this is a few hundred pixels per box;
+//  - colour moments 11..13 from double integral images of H, S, V and their
+//    squares (cv::integral);
+//  - histograms 14..16 from integral images of the 48 bin indicators in
+//    uint16 arithmetic modulo 2^16, exact for any rectangle of fewer than
+//    2^16 pixels; larger rectangles are summed as horizontal strips below
+//    that size.
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "detect/row_buckets.h"
 
 namespace org::detect {
 
@@ -44,7 +58,8 @@ using BoxFeatureVector = std::array<float, kNumBoxFeatures>;
 // Short names, for importance tables and JSON ("max_edge", ..., "deviation_angle").
 const std::array<std::string, kNumBoxFeatures>& BoxFeatureNames();
 
-// Precomputed integral images of one frame (working resolution).
+// Precomputed per-frame structures of one frame (working resolution).
+// Appearance() is const and thread safe.
 class BoxFeatureExtractor {
  public:
   // `bgr`: 8-bit 3-channel; `ucm`: CV_32F in [0, 1], same size.
@@ -57,26 +72,24 @@ class BoxFeatureExtractor {
   cv::Size size() const { return size_; }
 
  private:
-  double Sum(const cv::Mat& integral, const cv::Rect& r) const;
-  float MaxUcm(const cv::Rect& r) const;
-
-  // Interleaved integral images of bin counts: (H + 1) x (W + 1) x bins.
-  struct BinIntegral {
-    int bins = 0, stride = 0;
-    std::vector<int32_t> data;
-    void Build(const cv::Mat& bin_index, int num_bins, int channels_total);
-    const int32_t* At(int row, int col) const { return data.data() + (static_cast<size_t>(row) * stride + col) * bins; }
-    // Counts of every bin in r (added into `out`, size bins).
-    void Sum(const cv::Rect& r, double* out) const;
+  struct Buffers;  // pooled scratch images (box_features.cc)
+  struct EdgePixel {
+    float value;
+    int8_t level;  // ucm level bin, -1 when ucm <= 0.01
   };
+  struct EdgeStats {
+    float max = 0;
+    double sum = 0, centre_sum = 0;
+    int levels[10] = {};
+  };
+  EdgeStats EdgeStatsOf(const cv::Rect& box, const cv::Rect& centre) const;
+  static double Sum(const cv::Mat& integral, const cv::Rect& r);
+  // Counts of the 3 x 16 colour bins in r, added to `out`.
+  void HistogramOf(const cv::Rect& r, double* out) const;
 
   cv::Size size_;
-  cv::Mat ucm_sum_;                       // CV_64F integral of ucm
-  BinIntegral levels_;                    // ucm level bins (10)
-  std::array<cv::Mat, 3> hsv_sum_;        // CV_64F integrals of H, S, V
-  std::array<cv::Mat, 3> hsv_sqsum_;      // CV_64F integrals of squares
-  BinIntegral hist_;                      // 3 channels x 16 bins
-  std::vector<cv::Mat> ucm_column_max_;   // sparse tables: level k holds max over rows [r, r + 2^k)
+  std::shared_ptr<Buffers> buffers_;  // leased from the pool, returned by the destructor
+  RowBuckets<EdgePixel> edges_;       // pixels with ucm > 0
 };
 
 // Pixel rectangle covered by a float box (rounded, clipped to `size`; may be empty).

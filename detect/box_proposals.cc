@@ -1,6 +1,7 @@
 #include "detect/box_proposals.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <sstream>
@@ -167,21 +168,32 @@ int EdgeBoxScorer::GroupCount() const { return state_->groups.count(); }
 // h = (sum_i w_i m_i - sum of edge magnitude in the centre half box) / (bw/2 + bh/2)^kappa,
 // w_i = 1 - max over affinity paths from the groups on the box's sides
 // (product of affinities), for the groups whose representative is inside.
-static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, Box* box,
-                      EdgeBoxScorer::Scratch* scratch) {
+// The box clamped to the image, and the score without the straddling groups
+// (an upper bound of ScoreBox: the weights w_i m_i only subtract); 0 for
+// boxes too small to score. *v_out: the unnormalised bound.
+static double UpperBound(const EdgeBoxScorer::State& s, Box* box, double* v_out = nullptr) {
   box->c0 = std::clamp(box->c0, 0, s.cols - 1);
   box->c1 = std::clamp(box->c1, 0, s.cols - 1);
   box->r0 = std::clamp(box->r0, 0, s.rows - 1);
   box->r1 = std::clamp(box->r1, 0, s.rows - 1);
   const int c0 = box->c0, c1 = box->c1, r0 = box->r0, r1 = box->r1;
   const int bw = (c1 - c0) / 2, bh = (r1 - r0) / 2;
-  box->score = 0.f;
-  if (bw + bh < 1) return 0.f;
+  if (bw + bh < 1) return 0.0;
   double v = RectSum(s.group_iimg, c0, r0, c1, r1);
   const int r0m = r0 + bh / 2, c0m = c0 + bw / 2;
   v -= RectSum(s.edge_iimg, c0m, r0m, c0m + bw, r0m + bh);
-  const float norm = s.scale_norm[bw + bh];
-  if (v * norm < o.min_score) return 0.f;
+  if (v_out) *v_out = v;
+  return v * s.scale_norm[bw + bh];
+}
+
+static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, Box* box,
+                      EdgeBoxScorer::Scratch* scratch, bool* bounded = nullptr) {
+  box->score = 0.f;
+  double v = 0;
+  if (UpperBound(s, box, &v) < o.min_score) return 0.f;
+  if (bounded) *bounded = true;
+  const int c0 = box->c0, c1 = box->c1, r0 = box->r0, r1 = box->r1;
+  const float norm = s.scale_norm[(c1 - c0) / 2 + (r1 - r0) / 2];
 
   const EdgeGroups& g = s.groups;
   EdgeBoxScorer::Scratch& sc = *scratch;
@@ -211,7 +223,13 @@ static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, B
     return box->score;
   }
   auto inside = [&](int j) { return g.rep_x[j] >= c0 && g.rep_x[j] <= c1 && g.rep_y[j] >= r0 && g.rep_y[j] <= r1; };
-  // Strongest connection first (Dijkstra on -log affinity): each weight is final when popped.
+  // Strongest connection first (Dijkstra on -log affinity): each weight is
+  // final when popped, so v minus the popped inside groups' w m is an upper
+  // bound of the score all along: once it falls below min_score the box
+  // scores 0 whatever is left (most windows end so; the margin keeps the
+  // decision independent of the summation order).
+  const double reject_below = (o.min_score - 1e-9) / norm;
+  double bound = v;
   std::make_heap(sc.heap.begin(), sc.heap.end());
   while (!sc.heap.empty()) {
     std::pop_heap(sc.heap.begin(), sc.heap.end());
@@ -219,6 +237,10 @@ static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, B
     sc.heap.pop_back();
     if (w < sc.weight[slot]) continue;
     const int j = sc.ids[slot];
+    if (inside(j)) {
+      bound -= w * g.magnitude[j];
+      if (bound < reject_below) return 0.f;
+    }
     for (int k = g.offset[j]; k < g.offset[j + 1]; ++k) {
       const float wq = w * g.affinity[k];
       if (wq < 0.05f) continue;
@@ -285,6 +307,12 @@ float EdgeBoxScorer::Score(const cv::Rect2f& rect) const {
 }
 
 std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
+  using Clock = std::chrono::steady_clock;
+  auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  auto phase = Clock::now();
+  double screen_ms = 0, refine_ms = 0;
   const State& s = *state_;
   const ProposalOptions& o = options_;
   const float alpha = o.alpha;
@@ -297,9 +325,11 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
   const int scale_count =
       static_cast<int>(std::ceil(std::log(std::max(s.cols, s.rows) / min_size) / std::log(scale_step)));
 
-  // The sliding-window grid: one task per (scale, aspect ratio, column).
+  // The sliding-window grid: one task per (scale, aspect ratio, row); the
+  // windows of a task lie along one row band, so the integral images are
+  // read row by row (cache friendly) rather than down the columns.
   struct Task {
-    int bw, bh, kr, c;
+    int bw, bh, kc, r;
   };
   std::vector<Task> tasks;
   for (int si = 0; si < scale_count; ++si) {
@@ -309,35 +339,40 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
       const int bh = static_cast<int>(size / ar), bw = static_cast<int>(size * ar);
       const int kr = std::max(2, static_cast<int>(bh * step_ratio));
       const int kc = std::max(2, static_cast<int>(bw * step_ratio));
-      for (int c = 0; c < s.cols - bw + kc; c += kc) tasks.push_back({bw, bh, kr, c});
+      for (int r = 0; r < s.rows - bh + kr; r += kr) tasks.push_back({bw, bh, kc, r});
     }
   }
   std::vector<Box> boxes;
   std::mutex mutex;
-  size_t candidates = 0;
+  size_t candidates = 0, bounded = 0;
   const int n = s.groups.count();
   cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
     Scratch scratch(n);
     std::vector<Box> local;
-    size_t local_candidates = 0;
+    size_t local_candidates = 0, local_bounded = 0;
     for (int t = range.start; t < range.end; ++t) {
       const Task& task = tasks[t];
-      for (int r = 0; r < s.rows - task.bh + task.kr; r += task.kr) {
+      for (int c = 0; c < s.cols - task.bw + task.kc; c += task.kc) {
         Box b;
-        b.c0 = task.c;
-        b.r0 = r;
-        b.c1 = task.c + task.bw;
-        b.r1 = r + task.bh;
+        b.c0 = c;
+        b.r0 = task.r;
+        b.c1 = c + task.bw;
+        b.r1 = task.r + task.bh;
         ++local_candidates;
-        if (ScoreBox(s, o, &b, &scratch) <= 0.f) continue;
-        local.push_back(b);
+        bool passed_bound = false;
+        const float score = ScoreBox(s, o, &b, &scratch, &passed_bound);
+        local_bounded += passed_bound;
+        if (score > 0.f) local.push_back(b);
       }
     }
     std::lock_guard<std::mutex> lock(mutex);
     boxes.insert(boxes.end(), local.begin(), local.end());
     candidates += local_candidates;
+    bounded += local_bounded;
   }, 64);
   const size_t scored = boxes.size();
+  screen_ms = ms_since(phase);
+  phase = Clock::now();
   // Refinement of the best windows (all of them when refine_top is 0).
   std::sort(boxes.begin(), boxes.end(), Better);
   const int refine = o.refine_top > 0 ? std::min<int>(o.refine_top, static_cast<int>(boxes.size()))
@@ -346,6 +381,8 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
     Scratch scratch(n);
     for (int i = range.start; i < range.end; ++i) RefineBox(s, o, step_ratio, &boxes[i], &scratch);
   }, 16);
+  refine_ms = ms_since(phase);
+  phase = Clock::now();
   // Size limits of the options, then NMS.
   boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
                              [&](const Box& b) {
@@ -355,8 +392,9 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
               boxes.end());
   std::sort(boxes.begin(), boxes.end(), Better);
 
-  // Greedy NMS (adaptive when eta < 1). Boxes whose areas differ by more than
-  // 1/threshold cannot overlap more than it, so kept boxes are binned by log area.
+  // Greedy NMS (adaptive when eta < 1), stopping at max_boxes. Boxes whose
+  // areas differ by more than 1/threshold cannot overlap more than it, so
+  // kept boxes are binned by log area.
   std::vector<Box> kept;
   float threshold = o.beta;
   if (threshold < 0.999f) {
@@ -388,11 +426,16 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
   } else {
     kept.assign(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.max_boxes));
   }
+  const double nms_ms = ms_since(phase);
   if (stats) {
     stats->candidates = candidates;
     stats->scored = scored;
+    stats->bounded = bounded;
     stats->kept = kept.size();
     stats->groups = n;
+    stats->screen_ms = screen_ms;
+    stats->refine_ms = refine_ms;
+    stats->nms_ms = nms_ms;
   }
   std::vector<BoxProposal> out;
   out.reserve(kept.size());

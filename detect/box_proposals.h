@@ -52,9 +52,12 @@ float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
 
 struct ProposalStats {
   size_t candidates = 0;  // sliding-window boxes looked at
-  size_t scored = 0;      // of them with objectness >= min_score (best refine_top refined)
+  size_t bounded = 0;     // of them with an upper bound >= min_score (searched)
+  size_t scored = 0;      // of those with objectness >= min_score (best refine_top refined)
   size_t kept = 0;        // after size limits and NMS
   int groups = 0;         // edge groups
+  // Wall time of the phases: windows (bounds and scores), refinement, NMS.
+  double screen_ms = 0, refine_ms = 0, nms_ms = 0;
 };
 
 // The scorer behind ProposeBoxes, for callers that also need the objectness
@@ -67,10 +70,17 @@ struct ProposalStats {
 // max_aspect_ratio, positions (1-alpha)/(1+alpha) of the box size apart, so
 // that neighbouring windows overlap by IoU ~ alpha; every window scoring at
 // least min_score (or the refine_top best of them) is refined by coordinate
-// descent on its sides, then
-// greedy NMS at IoU beta keeps at most max_boxes. Parallel over windows.
-// Rectangles: x, y = first column and row covered, width, height = pixels
-// covered (cv::Rect's convention).
+// descent on its sides, then greedy NMS at IoU beta keeps at most max_boxes.
+//
+// Speed, with the same result: a window's score without the straddling
+// groups' weights (which only subtract) is an O(1) upper bound from the
+// integral images; the best-path search over the group affinities (the
+// costly part, needed by ~30 % of the windows at 640 x 360) visits groups
+// in decreasing weight, so the bound keeps falling as it goes and the
+// search stops as soon as it is below min_score (~94 % of the searched
+// windows end so). Callers that need few boxes should set max_boxes (the
+// detector sets it to its max_proposals): NMS then stops early.
+// Parallel over windows.
 class EdgeBoxScorer {
  public:
   EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& options = {});

@@ -145,7 +145,13 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   a.edge_points = SelectEdgePoints(a.edges, options_.points);
   a.timings.edge_points = MsSince(t);
   t = Clock::now();
-  std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, options_.proposals);
+  // Greedy NMS keeps boxes in score order, so stopping it at max_proposals
+  // gives the same boxes as keeping max_boxes and truncating (and is faster).
+  ProposalOptions proposal_options = options_.proposals;
+  if (options_.max_proposals > 0) {
+    proposal_options.max_boxes = std::min(proposal_options.max_boxes, options_.max_proposals);
+  }
+  std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, proposal_options);
   if (options_.max_proposals > 0 && proposals.size() > static_cast<size_t>(options_.max_proposals)) {
     proposals.resize(options_.max_proposals);
   }

@@ -47,6 +47,19 @@ nlohmann::json EvalReport::ToJson() const {
   j["frames_with_pair"] = frames_with_pair;
   j["target_fpr"] = target_fpr;
   j["timings_ms"] = {{"analysis_mean", analysis_ms_mean}, {"metrics_mean", metrics_ms_mean}, {"total_s", total_seconds}};
+  const ConfidenceStats& c = confidence;
+  j["confidence"] = {{"tau_gc", c.tau_gc},
+                     {"points", c.points},
+                     {"tracked", c.tracked},
+                     {"boxes_with_geometry", c.boxes_with_geometry},
+                     {"boxes_below_tau", c.boxes_below_tau},
+                     {"fb_median_px", c.fb_median_px},
+                     {"fb_p90_px", c.fb_p90_px},
+                     {"fb_p99_px", c.fb_p99_px},
+                     {"confidence_p01", c.confidence_p01},
+                     {"confidence_p10", c.confidence_p10},
+                     {"confidence_median", c.confidence_median},
+                     {"lost_share_mean", c.lost_share_mean}};
   j["variants"] = nlohmann::json::array();
   for (const VariantResult& v : variants) {
     nlohmann::json vj;
@@ -71,6 +84,12 @@ nlohmann::json EvalReport::ToJson() const {
                           {"mean_inlier_ratio", h.mean_inlier_ratio},
                           {"mean_ms", h.mean_ms}};
     }
+    const RoutingStats& r = v.routing;
+    vj["routing"] = {{"boxes", r.boxes},
+                     {"by_agr", r.by_agr},
+                     {"ar_no_geometry", r.ar_no_geometry},
+                     {"ar_low_confidence", r.ar_low_confidence},
+                     {"share_ar", r.ShareAR()}};
     j["variants"].push_back(vj);
   }
   if (reference && reference_file) {
@@ -81,7 +100,7 @@ nlohmann::json EvalReport::ToJson() const {
 
 std::string EvalReport::Table() const {
   std::string out;
-  char line[256];
+  char line[512];
   std::snprintf(line, sizeof(line), "%-28s %8s %7s %8s %7s %7s  %s\n", "variant", "ITPR %", "MIFP", "TPR %", "FPR %",
                 "thresh", "frames (with geometry)");
   out += line;
@@ -106,6 +125,25 @@ std::string EvalReport::Table() const {
                   "(floor region), inlier ratio %.2f, %.0f ms per pair\n",
                   v.name.c_str(), h.failures, h.attempts, h.mean_discrepancy_px, h.median_discrepancy_px,
                   h.mean_inlier_ratio, h.mean_ms);
+    out += line;
+  }
+  for (const VariantResult& v : variants) {
+    const RoutingStats& r = v.routing;
+    if (r.boxes == 0) continue;
+    std::snprintf(line, sizeof(line),
+                  "%s: %zu boxes, %.1f%% scored by AR (%zu without geometry, %zu with confidence < tau_gc)\n",
+                  v.name.c_str(), r.boxes, 100 * r.ShareAR(), r.ar_no_geometry, r.ar_low_confidence);
+    out += line;
+  }
+  if (confidence.boxes_with_geometry > 0) {
+    const ConfidenceStats& c = confidence;
+    std::snprintf(line, sizeof(line),
+                  "confidence: %zu of %zu edge points tracked; fb median %.2f, p90 %.2f, p99 %.2f px; boxes with "
+                  "geometry %zu, confidence p1 %.3f, p10 %.3f, median %.3f, %zu below tau_gc %.2f; mean lost share "
+                  "%.3f\n",
+                  c.tracked, c.points, c.fb_median_px, c.fb_p90_px, c.fb_p99_px, c.boxes_with_geometry,
+                  c.confidence_p01, c.confidence_p10, c.confidence_median, c.boxes_below_tau, c.tau_gc,
+                  c.lost_share_mean);
     out += line;
   }
   std::snprintf(line, sizeof(line), "operating point: FPR nearest %.1f%%; MIFP rule: %s; perturbation: %s\n",

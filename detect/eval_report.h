@@ -16,7 +16,11 @@
 //    variants[{name, slug, description, frames, frames_with_geometry,
 //              operating_point{threshold,tpr,fpr,itpr,mifp},
 //              curve[{threshold,tpr,fpr,itpr,mifp} x 201],
-//              timings_ms{score_mean}, homography{...}?}],
+//              timings_ms{score_mean}, homography{...}?,
+//              routing{boxes, by_agr, ar_no_geometry, ar_low_confidence, share_ar}}],
+//    confidence{tau_gc, points, tracked, boxes_with_geometry, boxes_below_tau,
+//               fb_median_px, fb_p90_px, fb_p99_px, confidence_p01,
+//               confidence_p10, confidence_median, lost_share_mean},
 //    reference{file, operating_point}?}
 
 #include <filesystem>
@@ -41,6 +45,27 @@ struct HomographyStats {
   std::vector<double> discrepancies_px; // per success (not written to JSON)
 };
 
+// Which forest scored the boxes of a variant (reference_notes item 7).
+struct RoutingStats {
+  size_t boxes = 0;               // boxes scored, all frames
+  size_t by_agr = 0;              // scored by the geometry forest
+  size_t ar_no_geometry = 0;      // AR: frame without partner or no tracked point in the box
+  size_t ar_low_confidence = 0;   // AR: confidence below tau_gc (AGR+AR only)
+  double ShareAR() const { return boxes > 0 ? 1.0 - static_cast<double>(by_agr) / boxes : 0.0; }
+};
+
+// What the confidence Lambda = 1/sqrt(mean fb) looks like on the evaluated
+// pairs (odometry analysis): why a box is or is not routed to AR.
+struct ConfidenceStats {
+  double tau_gc = 0.1;
+  size_t points = 0, tracked = 0;          // edge points of paired frames / tracked both ways
+  size_t boxes_with_geometry = 0;
+  size_t boxes_below_tau = 0;              // confidence < tau_gc
+  double fb_median_px = 0, fb_p90_px = 0, fb_p99_px = 0;       // tracked points (working px)
+  double confidence_p01 = 0, confidence_p10 = 0, confidence_median = 0;  // boxes with geometry
+  double lost_share_mean = 0;              // mean share of untracked points per box with geometry
+};
+
 struct VariantResult {
   std::string name;         // "AR", "AGR", ..., "AGR+AR", "AGR+AR (feature H)"
   std::string slug;         // file-name form: "ar", "agr-ar", "agr-ar-feature-h"
@@ -51,6 +76,7 @@ struct VariantResult {
   size_t frames_with_geometry = 0;  // frames whose boxes could use AGR
   double score_ms_mean = 0;
   std::optional<HomographyStats> homography;
+  RoutingStats routing;
 };
 
 struct EvalReport {
@@ -67,6 +93,7 @@ struct EvalReport {
   double analysis_ms_mean = 0;
   double metrics_ms_mean = 0;
   double total_seconds = 0;
+  ConfidenceStats confidence;
   std::vector<VariantResult> variants;
   // The reference curve given with --reference-roc (not a variant).
   std::optional<std::string> reference_file;

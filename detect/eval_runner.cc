@@ -4,6 +4,7 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include "capture/dataset/sequence.h"
 #include "core/calibration_bundle.h"
@@ -82,6 +83,69 @@ std::vector<Job> Subsample(const std::vector<Job>& jobs, size_t max_frames) {
   return out;
 }
 
+// 0.2 -> "0.2" (no trailing zeros).
+std::string FormatMetres(double m) {
+  std::ostringstream out;
+  out << m;
+  return out.str();
+}
+
+// q-quantile (0..1) of v by nth_element (0 for an empty v).
+double Quantile(std::vector<float>& v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+// Confidence material of one analysed (odometry) frame with a partner.
+struct ConfidenceSamples {
+  std::vector<float> fb, confidence;
+  double lost_share_sum = 0;
+  ConfidenceStats stats;
+  void Add(const FrameAnalysis& a, double tau_gc) {
+    if (!a.has_pair) return;
+    for (const PointParallax& p : a.parallax) {
+      ++stats.points;
+      if (p.tracked) {
+        ++stats.tracked;
+        fb.push_back(p.fb_error);
+      }
+    }
+    for (const ScoredBox& b : a.boxes) {
+      if (!b.geometry.valid()) continue;
+      ++stats.boxes_with_geometry;
+      stats.boxes_below_tau += b.geometry.confidence < tau_gc;
+      confidence.push_back(b.geometry.confidence);
+      lost_share_sum += 1.0 - static_cast<double>(b.geometry.num_tracked) / b.geometry.num_points;
+    }
+  }
+  ConfidenceStats Finish(double tau_gc) {
+    stats.tau_gc = tau_gc;
+    stats.fb_median_px = Quantile(fb, 0.5);
+    stats.fb_p90_px = Quantile(fb, 0.9);
+    stats.fb_p99_px = Quantile(fb, 0.99);
+    stats.confidence_p01 = Quantile(confidence, 0.01);
+    stats.confidence_p10 = Quantile(confidence, 0.1);
+    stats.confidence_median = Quantile(confidence, 0.5);
+    stats.lost_share_mean = stats.boxes_with_geometry > 0 ? lost_share_sum / stats.boxes_with_geometry : 0;
+    return stats;
+  }
+};
+
+// Counts which forest scored each box of a result.
+void CountRouting(const FrameResult& result, ScoringVariant variant, double tau_gc, RoutingStats* routing) {
+  for (const ScoredBox& b : result.boxes) {
+    ++routing->boxes;
+    if (b.scored_by == ScoredBy::kAGR) {
+      ++routing->by_agr;
+    } else if (variant != ScoringVariant::kAR) {
+      if (!result.has_pair || !b.geometry.valid()) ++routing->ar_no_geometry;
+      else if (b.geometry.confidence < tau_gc) ++routing->ar_low_confidence;
+    }
+  }
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -111,6 +175,9 @@ bool EvalOptions::Check(std::string* why) const {
   else if (output_dir.empty()) *why = "an output folder is required (-o)";
   else if (split.empty()) *why = "the split must not be empty";
   else if (working_width < 0) *why = "working width must be >= 0";
+  else if (!(min_travel_m >= 0)) *why = "min travel must be >= 0 m (0 = the model's)";
+  else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
+  else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
   else if (!perturbation.Check(why)) return false;
   else if (!metrics.Check(why)) return false;
   else if (!feature_homography.Check(why)) return false;
@@ -128,6 +195,11 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   const std::vector<VariantSpec> specs = SelectVariants(options, model);
   DetectorOptions detector_options = DetectorOptions::FromModel(model);
   if (options.working_width > 0) detector_options.working_width = options.working_width;
+  if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
+  if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
+  if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
+  PairingOptions common_pairing = detector_options.pairing;
+  common_pairing.min_travel_m = options.common_pair_travel_m;
   detector_options.variant = ScoringVariant::kAR;  // scoring variants are chosen per call
 
   // Roots, sequences and the labelled frames to evaluate.
@@ -146,8 +218,16 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     for (const SequenceId& id : selection.sequences) {
       if (id.split != options.split) continue;
       OpenedSequence opened{r, Sequence::Open(selection.root, id)};
+      std::vector<std::optional<size_t>> common;
+      if (options.common_pair_travel_m > 0) {
+        std::vector<Rigid3> poses;
+        for (const Frame& frame : opened.sequence.frames()) poses.push_back(frame.odometry.odom_from_base);
+        common = PairSequence(poses, common_pairing);
+      }
       for (size_t f = 0; f < opened.sequence.size(); ++f) {
-        if (opened.sequence.frames()[f].label_path) all_jobs.push_back({sequences.size(), f});
+        if (!opened.sequence.frames()[f].label_path) continue;
+        if (!common.empty() && !common[f]) continue;  // no partner at the common travel
+        all_jobs.push_back({sequences.size(), f});
       }
       sequences.push_back(std::move(opened));
     }
@@ -157,12 +237,20 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                 (roots.size() > 1 ? " (and the other roots)" : ""));
   }
   const std::vector<Job> jobs = Subsample(all_jobs, options.max_frames);
-  Log().info("eval: {} labelled frames ({} in the split), {} sequences, {} variant(s), perturbation: {}", jobs.size(),
-             all_jobs.size(), sequences.size(), specs.size(), options.perturbation.Describe());
+  Log().info("eval: {} labelled frames ({} in the split{}), {} sequences, {} variant(s), min travel {} m, "
+             "perturbation: {}",
+             jobs.size(), all_jobs.size(),
+             options.common_pair_travel_m > 0
+                 ? " with a partner at " + FormatMetres(options.common_pair_travel_m) + " m"
+                 : std::string(),
+             sequences.size(), specs.size(), detector_options.pairing.min_travel_m, options.perturbation.Describe());
 
   std::vector<MetricsAccumulator> accumulators(specs.size(), MetricsAccumulator(options.metrics));
   std::vector<size_t> with_geometry(specs.size(), 0);
   std::vector<double> score_ms(specs.size(), 0);
+  std::vector<RoutingStats> routing(specs.size());
+  ConfidenceSamples confidence_samples;
+  const double tau_gc = detector_options.confidence_threshold;
   HomographyStats feature_stats;
   double inlier_ratio_sum = 0, feature_ms_sum = 0;
   double analysis_ms = 0, metrics_ms = 0;
@@ -207,7 +295,10 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         current.odom_from_base = PerturbOdometry(poses[*s], poses[t], options.perturbation, FrameKey(name));
       }
       std::optional<FrameAnalysis> analysis;
-      if (any_odometry) analysis = detector.Analyze(current, previous);
+      if (any_odometry) {
+        analysis = detector.Analyze(current, previous);
+        confidence_samples.Add(*analysis, tau_gc);
+      }
       analysis_ms += MsSince(analysis_start);
 
       // The baseline's H from feature matches between the two (perturbed) images.
@@ -244,6 +335,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         const auto score_start = Clock::now();
         const FrameResult result = detector.Score(a, specs[v].variant);
         score_ms[v] += MsSince(score_start);
+        CountRouting(result, specs[v].variant, tau_gc, &routing[v]);
         with_geometry[v] += a.has_pair;
         const auto metrics_start = Clock::now();
         accumulators[v].AddFrame(result.probability, label);
@@ -270,6 +362,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   report.frames = jobs.size();
   report.frames_with_pair = frames_with_pair;
   report.analysis_ms_mean = analysis_ms / jobs.size();
+  report.confidence = confidence_samples.Finish(tau_gc);
   report.metrics_ms_mean = metrics_ms / (jobs.size() * std::max<size_t>(1, specs.size()));
   for (size_t v = 0; v < specs.size(); ++v) {
     VariantResult result;
@@ -279,6 +372,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     result.curve = accumulators[v].Curve();
     result.frames_with_geometry = with_geometry[v];
     result.score_ms_mean = score_ms[v] / jobs.size();
+    result.routing = routing[v];
     SetOperatingPoint(&result, options.metrics.target_fpr);
     if (specs[v].feature_homography) {
       HomographyStats stats = feature_stats;

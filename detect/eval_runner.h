@@ -48,6 +48,12 @@ struct EvalOptions {
   FeatureHomographyOptions feature_homography;
   size_t max_frames = 0;                 // labelled frames evaluated, evenly spread (0 = all)
   int working_width = 0;                 // detector working width (0 = the model's)
+  double min_travel_m = 0;               // pairing distance (0 = the model's)
+  // > 0: evaluate only the labelled frames that have a partner at this
+  // travel, so that runs with different min_travel_m score the same frames.
+  double common_pair_travel_m = 0;
+  double lost_fb_error = 0;              // fb error of lost points, 1920-wide px (0 = the default, 300)
+  double confidence_threshold = -1;      // tau_gc (< 0 = the detector's default, 0.1)
   bool quiet = false;                    // no progress lines
   bool Check(std::string* why) const;
 };

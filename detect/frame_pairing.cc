@@ -2,10 +2,19 @@
 
 #include "core/error.h"
 
-// Default min_travel_m: measured on generated sequences (org train + the
-// detector's AGR+AR ITPR at FPR 2% with 0.02 / 0.05 / 0.1 / 0.2 m); see the
-// issue's report. Short baselines give parallax below the LK noise; long
-// ones lose tracks as the view changes.
+// Default min_travel_m = 0.05 m, measured (scripts/eval-heldout, stage
+// "sweep"): a model trained at 0.05 m, evaluated on the 40 held-out frames
+// that have a partner at every setting (AGR+AR at FPR 2%, ITPR / TPR / MIFP):
+//   0.02 m: 34.6 / 47.9 / 1.15    0.05 m: 33.6 / 50.1 / 1.07
+//   0.10 m: 35.5 / 55.5 / 1.32    0.20 m: 31.8 / 52.1 / 0.97
+// The spread (~2 of 110 instances) is within noise, so the shortest
+// baseline that is not worse keeps the most frames paired: of the 80
+// labelled test frames 53 / 51 / 48 / 40 have a partner at 0.02 / 0.05 /
+// 0.1 / 0.2 m, and a frame without one falls back to AR (ITPR 8.9 alone).
+// 0.02 m ties with 0.05 m here (2 more frames paired, ITPR +0.9, TPR -2.3,
+// MIFP +0.08); 0.05 m stays the default, inside the 20..100 mm band the
+// paper's ablation found best. A small test set: rerun the sweep when the
+// stages change.
 
 namespace org::detect {
 

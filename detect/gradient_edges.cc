@@ -6,45 +6,58 @@
 
 #include "core/error.h"
 #include "detect/edge_fragments.h"
+#include "detect/scratch_pool.h"
 
 namespace org::detect {
 namespace {
 
-// 3-channel float image with each channel spanning about [0, 1].
-cv::Mat ToWorkingColour(const cv::Mat& bgr, bool lab) {
-  cv::Mat f;
-  bgr.convertTo(f, CV_32F, 1.0 / 255.0);
-  if (!lab) return f;
-  cv::Mat out;
-  cv::cvtColor(f, out, cv::COLOR_BGR2Lab);  // L in [0, 100], a, b in about [-127, 127]
+// 3-channel float image with each channel spanning about [0, 1], in *out
+// (`bgr_f` is scratch).
+void ToWorkingColour(const cv::Mat& bgr, bool lab, cv::Mat* bgr_f, cv::Mat* out) {
+  if (!lab) {
+    bgr.convertTo(*out, CV_32F, 1.0 / 255.0);
+    return;
+  }
+  bgr.convertTo(*bgr_f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(*bgr_f, *out, cv::COLOR_BGR2Lab);  // L in [0, 100], a, b in about [-127, 127]
   // L/100; a and b over 200 keep saturated colour edges comparable to lightness edges.
-  cv::multiply(out, cv::Scalar(0.01, 1.0 / 200.0, 1.0 / 200.0), out);
-  return out;
+  cv::multiply(*out, cv::Scalar(0.01, 1.0 / 200.0, 1.0 / 200.0), *out);
 }
 
+// One scale's images; reused from frame to frame (see Scratch).
 struct ScaleGradient {
-  cv::Mat magnitude;  // scale-normalised, max over channels
-  cv::Mat tensor;     // CV_32FC3: m^2 (cos 2t, sin 2t, 1) of the chosen channel's direction t
+  cv::Mat smooth, gx, gy;  // scratch
+  cv::Mat magnitude;       // scale-normalised, max over channels
+  cv::Mat tensor;          // CV_32FC3: m^2 (cos 2t, sin 2t, 1) of the chosen channel's direction t
 };
 
-// Scale-normalised max-over-channels gradient at one scale.
-ScaleGradient GradientAtScale(const cv::Mat& colour, double sigma) {
-  cv::Mat smooth;
+// The per-frame images of DenseStrength, leased from a pool so that a stream
+// of frames maps no fresh pages (~30 MB at 640 x 360; scratch_pool.h).
+struct Scratch {
+  cv::Mat bgr_f, colour, sum, tensor;
+  std::vector<ScaleGradient> scales;
+};
+
+ScratchPool<Scratch>& ScratchImages() {
+  static ScratchPool<Scratch> pool;
+  return pool;
+}
+
+// Scale-normalised max-over-channels gradient at one scale, into *out.
+void GradientAtScale(const cv::Mat& colour, double sigma, ScaleGradient* out) {
   const int k = 2 * static_cast<int>(std::ceil(3.0 * sigma)) + 1;
-  cv::GaussianBlur(colour, smooth, cv::Size(k, k), sigma, sigma, cv::BORDER_REFLECT);
-  cv::Mat gx, gy;
-  cv::Sobel(smooth, gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
-  cv::Sobel(smooth, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
-  ScaleGradient out;
-  out.magnitude.create(colour.size(), CV_32F);
-  out.tensor.create(colour.size(), CV_32FC3);
+  cv::GaussianBlur(colour, out->smooth, cv::Size(k, k), sigma, sigma, cv::BORDER_REFLECT);
+  cv::Sobel(out->smooth, out->gx, CV_32F, 1, 0, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
+  cv::Sobel(out->smooth, out->gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REFLECT);
+  out->magnitude.create(colour.size(), CV_32F);
+  out->tensor.create(colour.size(), CV_32FC3);
   const float norm = static_cast<float>(std::sqrt(2.0 * CV_PI) * sigma);
   const int channels = colour.channels();
   for (int y = 0; y < colour.rows; ++y) {
-    const float* px = gx.ptr<float>(y);
-    const float* py = gy.ptr<float>(y);
-    float* m = out.magnitude.ptr<float>(y);
-    cv::Vec3f* t = out.tensor.ptr<cv::Vec3f>(y);
+    const float* px = out->gx.ptr<float>(y);
+    const float* py = out->gy.ptr<float>(y);
+    float* m = out->magnitude.ptr<float>(y);
+    cv::Vec3f* t = out->tensor.ptr<cv::Vec3f>(y);
     for (int x = 0; x < colour.cols; ++x) {
       float best = 0.f, bx = 0.f, by = 0.f;
       for (int c = 0; c < channels; ++c) {
@@ -61,7 +74,6 @@ ScaleGradient GradientAtScale(const cv::Mat& colour, double sigma) {
       t[x] = cv::Vec3f((bx * bx - by * by) * n2, 2.f * bx * by * n2, best * n2);
     }
   }
-  return out;
 }
 
 }  // namespace
@@ -74,13 +86,20 @@ GradientEdgeDetector::GradientEdgeDetector(GradientEdgeOptions options) : option
 cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal) const {
   ORG_CHECK(bgr.type() == CV_8UC3) << "edge detection needs an 8-bit BGR image, got type " << bgr.type();
   ORG_CHECK(bgr.rows >= 3 && bgr.cols >= 3) << "edge detection needs at least 3x3 pixels";
-  const cv::Mat colour = ToWorkingColour(bgr, options_.lab);
-  std::vector<ScaleGradient> scales(options_.sigmas.size());
+  ScratchPool<Scratch>::Lease scratch = ScratchImages().Acquire();
+  ToWorkingColour(bgr, options_.lab, &scratch->bgr_f, &scratch->colour);
+  const cv::Mat& colour = scratch->colour;
+  std::vector<ScaleGradient>& scales = scratch->scales;
+  scales.resize(options_.sigmas.size());
   cv::parallel_for_(cv::Range(0, static_cast<int>(scales.size())), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) scales[i] = GradientAtScale(colour, options_.sigmas[i]);
+    for (int i = r.start; i < r.end; ++i) GradientAtScale(colour, options_.sigmas[i], &scales[i]);
   });
-  cv::Mat sum = cv::Mat::zeros(bgr.size(), CV_32F);
-  cv::Mat tensor = cv::Mat::zeros(bgr.size(), CV_32FC3);
+  cv::Mat& sum = scratch->sum;
+  cv::Mat& tensor = scratch->tensor;
+  sum.create(bgr.size(), CV_32F);
+  tensor.create(bgr.size(), CV_32FC3);
+  sum.setTo(0);
+  tensor.setTo(cv::Scalar::all(0));
   for (const ScaleGradient& g : scales) {
     sum += g.magnitude;
     tensor += g.tensor;
@@ -98,7 +117,7 @@ cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal)
     }
   }
   sum *= -1.0 / (scales.size() * options_.saturation);
-  cv::Mat strength;
+  cv::Mat strength;  // returned: a fresh image
   cv::exp(sum, strength);
   strength = 1.0 - strength;
   return strength;

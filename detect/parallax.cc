@@ -15,6 +15,10 @@ bool ParallaxOptions::Check(std::string* why) const {
     if (why) *why = "parallax.lost_fb_error must be > 0 (px)";
     return false;
   }
+  if (!(reference_width > 0)) {
+    if (why) *why = "parallax.reference_width must be > 0 (px)";
+    return false;
+  }
   return true;
 }
 
@@ -22,14 +26,16 @@ std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& trac
                                            const CameraModel& camera, const Eigen::Matrix3d& H,
                                            int gamma, const ParallaxOptions& options) {
   ORG_CHECK(gamma == 1 || gamma == -1) << "gamma = " << gamma;
+  ORG_CHECK(camera.width > 0) << "the working camera has no width";
   const bool distorted = camera.HasDistortion();
+  const float to_reference = options.reference_width / static_cast<float>(camera.width);
   std::vector<PointParallax> out(tracks.size());
   for (size_t i = 0; i < tracks.size(); ++i) {
     const TrackedPoint& t = tracks[i];
     PointParallax& p = out[i];
     p.x = t.x;
     p.tracked = t.ok;
-    p.fb_error = t.ok ? std::min(t.fb_error, options.lost_fb_error) : options.lost_fb_error;
+    p.fb_error = t.ok ? std::min(t.fb_error * to_reference, options.lost_fb_error) : options.lost_fb_error;
     if (!t.ok) continue;
     Eigen::Vector2d x(t.x.x, t.x.y), a(t.a.x, t.a.y);
     if (distorted) {
@@ -51,44 +57,35 @@ std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& trac
 }
 
 BoxGeometryIndex::BoxGeometryIndex(const std::vector<PointParallax>& points, cv::Size image_size)
-    : size_(image_size) {
-  cv::Mat count(image_size, CV_64F, cv::Scalar(0)), tracked(image_size, CV_64F, cv::Scalar(0));
-  cv::Mat error(image_size, CV_64F, cv::Scalar(0)), angle(image_size, CV_64F, cv::Scalar(0));
-  cv::Mat fb(image_size, CV_64F, cv::Scalar(0));
+    : size_(image_size), points_(image_size.height) {
   for (const PointParallax& p : points) {
     const int c = static_cast<int>(std::lround(p.x.x)), r = static_cast<int>(std::lround(p.x.y));
     if (c < 0 || r < 0 || c >= image_size.width || r >= image_size.height) continue;
-    count.at<double>(r, c) += 1;
-    fb.at<double>(r, c) += p.fb_error;
-    if (!p.tracked) continue;
-    tracked.at<double>(r, c) += 1;
-    error.at<double>(r, c) += p.error;
-    angle.at<double>(r, c) += p.angle;
+    points_.Add(r, c, Point{p.error, p.angle, p.fb_error, p.tracked});
   }
-  cv::integral(count, count_, CV_64F);
-  cv::integral(tracked, tracked_, CV_64F);
-  cv::integral(error, error_, CV_64F);
-  cv::integral(angle, angle_, CV_64F);
-  cv::integral(fb, fb_, CV_64F);
+  points_.Finish();
 }
 
 BoxGeometry BoxGeometryIndex::Of(const cv::Rect& box_in) const {
   BoxGeometry g;
   const cv::Rect r = box_in & cv::Rect(0, 0, size_.width, size_.height);
   if (r.area() <= 0) return g;
-  auto sum = [&](const cv::Mat& m) {
-    return m.at<double>(r.y + r.height, r.x + r.width) - m.at<double>(r.y, r.x + r.width) -
-           m.at<double>(r.y + r.height, r.x) + m.at<double>(r.y, r.x);
-  };
-  g.num_points = static_cast<int>(std::lround(sum(count_)));
-  g.num_tracked = static_cast<int>(std::lround(sum(tracked_)));
+  double error = 0, angle = 0, fb = 0;
+  points_.ForEachIn(r, [&](int, int, const Point& p) {
+    ++g.num_points;
+    fb += p.fb_error;
+    if (!p.tracked) return;
+    ++g.num_tracked;
+    error += p.error;
+    angle += p.angle;
+  });
   if (g.num_points > 0) {
-    g.mean_fb_error = static_cast<float>(sum(fb_) / g.num_points);
+    g.mean_fb_error = static_cast<float>(fb / g.num_points);
     g.confidence = g.mean_fb_error > 1e-12f ? 1.f / std::sqrt(g.mean_fb_error) : 1e6f;
   }
   if (g.num_tracked > 0) {
-    g.homography_error = static_cast<float>(sum(error_) / g.num_tracked);
-    g.deviation_angle = static_cast<float>(sum(angle_) / g.num_tracked);
+    g.homography_error = static_cast<float>(error / g.num_tracked);
+    g.deviation_angle = static_cast<float>(angle / g.num_tracked);
   }
   return g;
 }

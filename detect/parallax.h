@@ -8,11 +8,16 @@
 //   g = H x                       geometric correspondence (x on the floor)
 //   err = |a - g|                 homography error (phi)
 //   angle = gamma asin((a_y - g_y) / err)   deviation angle (theta; 0 if err = 0)
-//   fb = forward-backward error (lambda)
+//   fb = forward-backward error (lambda), in pixels of a reference_width-wide
+//        image (fb_working * reference_width / working width)
 // gamma = +1 moving forward, -1 backward. A box's geometry is the mean of
 // err and angle over the tracked points inside it; its confidence is
 // Lambda = 1 / sqrt(mean fb) (points lost by the tracker count as fb =
 // lost_fb_error). Boxes with no tracked point inside have no geometry.
+// The routing cut tau_gc = 0.1 (reference_notes item 7) is the authors',
+// on 1920-wide images; fb is therefore measured in 1920-wide pixels whatever
+// the working size, so that the cut means the same thing (at 640 px a
+// working-pixel fb of 33 px already gives Lambda = 0.1).
 //
 // Why the sign works: moving forward, a point above the floor is nearer than
 // the floor point it covers, so it moves faster in the image: seen from the
@@ -28,6 +33,7 @@
 
 #include "core/camera_model.h"
 #include "detect/point_tracker.h"
+#include "detect/row_buckets.h"
 
 namespace org::detect {
 
@@ -35,12 +41,14 @@ struct PointParallax {
   cv::Point2f x;          // working pixels in I_t (distorted, as tracked)
   float error = 0;        // |a - g|, px
   float angle = 0;        // radians in [-pi/2, pi/2]
-  float fb_error = 0;     // px, capped at lost_fb_error for lost points
+  float fb_error = 0;     // reference px (see above), lost_fb_error for lost points
   bool tracked = false;   // LK succeeded both ways
 };
 
 struct ParallaxOptions {
-  float lost_fb_error = 100.f;  // fb error assigned to lost points (px)
+  float reference_width = 1920.f;  // fb errors are measured in pixels of an image this wide
+  float lost_fb_error = 300.f;     // fb error of lost points, and its cap (reference px):
+                                   // a box of lost points gets Lambda = 0.058 < tau_gc
   bool Check(std::string* why) const;
 };
 
@@ -61,16 +69,23 @@ struct BoxGeometry {
   bool valid() const { return num_tracked > 0; }
 };
 
-// Box means from per-point values, with integral images over the point grid
-// so that each box costs O(1).
+// Box means from per-point values. The points (at their rounded pixels) are
+// grouped by row and sorted by column (RowBuckets), so a box costs one
+// binary search per row plus the points inside: a few thousand points need
+// no dense per-value integral images (which cost 18 MB of fresh pages per
+// frame at 640 x 360).
 class BoxGeometryIndex {
  public:
   BoxGeometryIndex(const std::vector<PointParallax>& points, cv::Size image_size);
   BoxGeometry Of(const cv::Rect& box) const;
 
  private:
+  struct Point {
+    float error, angle, fb_error;
+    bool tracked;
+  };
   cv::Size size_;
-  cv::Mat count_, tracked_, error_, angle_, fb_;  // CV_64F integrals
+  RowBuckets<Point> points_;
 };
 
 }  // namespace org::detect

@@ -14,6 +14,11 @@
 namespace org::detect {
 
 struct TrackerOptions {
+  // Speed: the cost is points x window^2 x iterations, twice (forward and
+  // backward): ~58 ms at 640 x 360 with these defaults. 15 x 15 windows and
+  // 3000 points take about a quarter of that, but weaken the geometry
+  // features enough to fail the detector's end-to-end test with a model
+  // trained on them; left at the values the shipped model was trained with.
   int window = 21;         // LK window side (OpenCV default 21x21)
   int max_level = 3;       // pyramid levels above the base (OpenCV default 3)
   int max_iterations = 30; // per level (OpenCV default)

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -14,6 +15,7 @@
 #include "core/calibration_bundle.h"
 #include "core/error.h"
 #include "core/logging.h"
+#include "core/yaml_fields.h"
 #include "sim/board_pattern.h"
 #include "sim/renderer.h"
 #include "sim/rig.h"
@@ -68,12 +70,15 @@ bool CheckCommon(int width, int height, double hfov, const std::string& distorti
 
 // A camera pose looking at the board from a random direction, with every
 // target point inside the image (margin 8 px); nullopt after many tries.
-std::optional<Rigid3> RandomBoardView(const CalibrationTarget& target, const CameraModel& camera, SimRng& rng) {
+// corner 0..3 aims the board at an image corner (x right if bit 0, y down if
+// bit 1), as far out as it fits; -1 anywhere near the centre.
+std::optional<Rigid3> RandomBoardView(const CalibrationTarget& target, const CameraModel& camera, int corner,
+                                      SimRng& rng) {
   const TargetRect extent = target.Extent();
   const Eigen::Vector3d centre(0.5 * (extent.min.x() + extent.max.x()), 0.5 * (extent.min.y() + extent.max.y()), 0);
   const double size = std::max(extent.max.x() - extent.min.x(), extent.max.y() - extent.min.y());
   for (int attempt = 0; attempt < 400; ++attempt) {
-    const double frac = rng.Uniform(0.35, 0.85);
+    const double frac = corner < 0 ? rng.Uniform(0.35, 0.7) : rng.Uniform(0.3, 0.45);
     const double dist = camera.fx * size / (frac * camera.width);
     const double tilt = rng.Uniform(0.0, 40.0) * kDeg, azimuth = rng.Uniform(-kPi, kPi);
     const Eigen::Vector3d dir(std::sin(tilt) * std::cos(azimuth), std::sin(tilt) * std::sin(azimuth), std::cos(tilt));
@@ -90,6 +95,21 @@ std::optional<Rigid3> RandomBoardView(const CalibrationTarget& target, const Cam
     r.col(0) = xr;
     r.col(1) = yr;
     r.col(2) = z;
+    // Turn the camera so that the board lands there (the distortion must be
+    // observed out to the image corners).
+    Eigen::Vector2d aim(camera.cx, camera.cy);
+    if (corner < 0) {
+      aim += Eigen::Vector2d(rng.Uniform(-0.3, 0.3) * 0.5 * camera.width, rng.Uniform(-0.3, 0.3) * 0.5 * camera.height);
+    } else {
+      const double reach = 0.85 - 0.6 * attempt / 400.0;
+      aim += Eigen::Vector2d(((corner & 1) ? 1 : -1) * reach * 0.5 * camera.width,
+                             ((corner & 2) ? 1 : -1) * reach * 0.5 * camera.height);
+    }
+    const Eigen::Vector3d d = camera.Unproject(aim).normalized();
+    // q: the camera's new frame from the old one, q * d = z (the board's
+    // direction z in the old frame is seen along d in the new one).
+    const Eigen::Matrix3d q = Eigen::Quaterniond::FromTwoVectors(d, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    r = r * q;
     const Rigid3 target_from_camera(r, pos);
     const Rigid3 camera_from_target = target_from_camera.Inverse();
     bool inside = true;
@@ -113,6 +133,149 @@ double BoardMargin(const CalibrationTarget& target) {
   return 0.5 * std::max(target.checkerboard.row_spacing, target.checkerboard.col_spacing);
 }
 
+
+// Every target point in front of the camera and inside the image.
+bool WholeTargetInView(const CalibrationTarget& target, const CameraModel& camera, const Rigid3& cam_from_target) {
+  for (const Eigen::Vector3d& p : target.points) {
+    const Eigen::Vector3d pc = cam_from_target * p;
+    if (pc.z() < 0.05) return false;
+    const Eigen::Vector2d uv = camera.Project(pc);
+    if (!(uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width - 1 && uv.y() <= camera.height - 1)) return false;
+  }
+  return true;
+}
+
+// Where the calib-odom drive keeps the board: the nominal base-to-board
+// distance (the board spans ~40% of the image width there), how far the
+// heading may swing off the board's bearing, and the height of the board's
+// centre. The drive ranges over [0.85, 1.15] x distance.
+struct BoardDrive {
+  double distance = 2.0;
+  double max_heading_offset = 0.2;  // rad
+  double board_centre_height = 0.5;
+};
+
+BoardDrive PlanBoardDrive(const CameraModel& camera, const BoardPattern& pattern, double cam_h, double forward,
+                          double* pitch) {
+  const double board_w = pattern.rect().max.x() - pattern.rect().min.x();
+  const double board_h = pattern.rect().max.y() - pattern.rect().min.y();
+  const double half_hfov = std::atan(0.5 * camera.width / camera.fx);
+  const double half_vfov = std::atan(0.5 * camera.height / camera.fy);
+  const double margin = 3.0 * kDeg;
+  BoardDrive plan;
+  plan.distance = camera.fx * board_w / (0.4 * camera.width);
+  plan.distance = std::max(plan.distance, 0.5 * board_h / std::tan(half_vfov - 3 * margin) / 0.85 + forward);
+  plan.distance = std::min(plan.distance, 5.0);
+  const double near = 0.85 * plan.distance - forward, far = 1.15 * plan.distance - forward;
+  plan.max_heading_offset = std::max(0.05, half_hfov - std::atan(0.5 * board_w / near) - margin);
+  // Lower the pitch until the board fits vertically over the whole range.
+  for (;; *pitch -= 0.5 * kDeg) {
+    plan.board_centre_height = std::max(0.5 * board_h + 0.05, cam_h - plan.distance * std::tan(*pitch));
+    bool fits = true;
+    for (double dist : {near, far}) {
+      const double top = std::atan((plan.board_centre_height + 0.5 * board_h - cam_h) / dist);
+      const double bottom = std::atan((plan.board_centre_height - 0.5 * board_h - cam_h) / dist);
+      fits = fits && top + *pitch <= half_vfov - margin && bottom + *pitch >= -(half_vfov - margin);
+    }
+    if (fits || *pitch < 2.0 * kDeg) break;
+  }
+  return plan;
+}
+
+// One frame-to-frame step of a differential drive: an arc of length ds
+// turning the heading by dth (the model of calib/wheel_odometry.h).
+struct ArcStep {
+  double ds = 0, dth = 0;
+};
+
+Pose2 ApplyArc(const Pose2& p, const ArcStep& a) {
+  const double half = 0.5 * a.dth;
+  const double sinc = std::abs(half) < 1e-9 ? 1.0 - half * half / 6.0 : std::sin(half) / half;
+  const double fx = a.ds * sinc * std::cos(half), fy = a.ds * sinc * std::sin(half);
+  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  return Pose2{p.x + c * fx - s * fy, p.y + s * fx + c * fy, p.yaw + a.dth};
+}
+
+std::vector<Pose2> IntegrateArcs(const Pose2& start, const std::vector<ArcStep>& arcs) {
+  std::vector<Pose2> poses{start};
+  for (const ArcStep& a : arcs) poses.push_back(ApplyArc(poses.back(), a));
+  return poses;
+}
+
+// The drive in front of the board (frames - 1 arcs), heading always within
+// plan.max_heading_offset of the bearing to the board's centre:
+//  1. in-place turns left and right of the bearing (about a quarter of the
+//     frames, at least one whole swing of 24 frames);
+//  2. arcs driven forwards towards the board and backwards away from it
+//     (distance 1.15 -> 0.85 -> 1.15 x plan.distance, speed ~ sin), the
+//     heading swinging about the bearing at an incommensurate period, so
+//     rotations of both signs come with translations of varied direction.
+std::vector<ArcStep> BoardDriveArcs(const BoardDrive& plan, Pose2 pose, const Eigen::Vector2d& board_xy, double step,
+                                    int frames) {
+  auto bearing = [&](const Pose2& p) { return std::atan2(board_xy.y() - p.y, board_xy.x() - p.x); };
+  auto wrap = [](double a) { return std::remainder(a, 2 * kPi); };
+  const double swing = std::clamp(0.75 * plan.max_heading_offset, 0.05, 0.3);
+  const int turn_period = 24;
+  const int n_turn = std::max(turn_period, (frames / 4) / turn_period * turn_period);
+  const double drive_period = std::max(24.0, 2 * kPi * 0.15 * plan.distance / step);
+  const double heading_period = 0.37 * drive_period;
+  const double max_turn = 0.08;  // rad per frame
+  pose.yaw = bearing(pose);
+  const double yaw0 = pose.yaw;
+  std::vector<ArcStep> arcs;
+  for (int k = 1; k < frames; ++k) {
+    ArcStep a;
+    double want;
+    if (k <= n_turn) {
+      want = yaw0 + swing * std::sin(2 * kPi * k / turn_period);
+    } else {
+      const double j = k - n_turn;
+      a.ds = step * std::sin(2 * kPi * j / drive_period) * (2 * kPi * 0.15 * plan.distance / step / drive_period);
+      want = bearing(pose) + swing * std::sin(2 * kPi * j / heading_period);
+    }
+    a.dth = std::clamp(wrap(want - pose.yaw), -max_turn, max_turn);
+    arcs.push_back(a);
+    pose = ApplyArc(pose, a);
+  }
+  return arcs;
+}
+
+// Cumulative wheel angles (left, right; rad) per frame for the true wheels,
+// with slip (relative noise on each step's travel, and rotation noise sized
+// for the nominal wheels) and encoder quantisation (0 ticks: none).
+std::vector<Eigen::Vector2d> EncoderAngles(const std::vector<ArcStep>& arcs, const WheelOdometryParams& truth,
+                                           const WheelOdometryParams& nominal, double sigma_translation,
+                                           double sigma_rotation, int ticks_per_rev, SimRng& rng) {
+  std::vector<Eigen::Vector2d> angles{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d exact = Eigen::Vector2d::Zero();
+  for (const ArcStep& a : arcs) {
+    double dl = (a.ds - 0.5 * truth.wheel_base * a.dth) / truth.wheel_radius_left;
+    double dr = (a.ds + 0.5 * truth.wheel_base * a.dth) / truth.wheel_radius_right;
+    const double slip = 1.0 + (sigma_translation > 0 ? rng.Normal(0.0, sigma_translation) : 0.0);
+    const double turn = sigma_rotation > 0 ? rng.Normal(0.0, sigma_rotation) : 0.0;
+    dl = dl * slip - 0.5 * nominal.wheel_base * turn / nominal.wheel_radius_left;
+    dr = dr * slip + 0.5 * nominal.wheel_base * turn / nominal.wheel_radius_right;
+    exact += Eigen::Vector2d(dl, dr);
+    Eigen::Vector2d q = exact;
+    if (ticks_per_rev > 0) {
+      const double tick = 2 * kPi / ticks_per_rev;
+      q = (exact / tick).array().round().matrix() * tick;
+    }
+    angles.push_back(q);
+  }
+  return angles;
+}
+
+// The arcs the wheel angles imply for the given wheels.
+std::vector<ArcStep> ArcsFromWheels(const std::vector<Eigen::Vector2d>& angles, const WheelOdometryParams& wheels) {
+  std::vector<ArcStep> arcs;
+  for (size_t i = 1; i < angles.size(); ++i) {
+    const Eigen::Vector2d d = angles[i] - angles[i - 1];
+    arcs.push_back({0.5 * (wheels.wheel_radius_left * d.x() + wheels.wheel_radius_right * d.y()),
+                    (wheels.wheel_radius_right * d.y() - wheels.wheel_radius_left * d.x()) / wheels.wheel_base});
+  }
+  return arcs;
+}
 }  // namespace
 
 bool SimCalibIntrinsicsOptions::Check(std::string* why) const {
@@ -126,7 +289,9 @@ bool SimCalibIntrinsicsOptions::Check(std::string* why) const {
   if (model != "pinhole-radtan" && model != "pinhole-equidistant")
     return fail("model must be pinhole-radtan or pinhole-equidistant, got '" + model + "'");
   if (samples_per_axis < 1 || samples_per_axis > 8) return fail("samples per axis must be in 1..8");
+  if (edge_samples_per_axis < 0 || edge_samples_per_axis > 32) return fail("edge samples per axis must be in 0..32");
   if (!(noise_sigma >= 0)) return fail("noise must be >= 0");
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 5)) return fail("blur must be in [0, 5] px");
   return CheckCommon(width, height, hfov_deg, "none", why);
 }
 
@@ -141,6 +306,9 @@ bool SimCalibOdomOptions::Check(std::string* why) const {
   if (!(speed > 0 && speed < 2)) return fail("speed must be in (0, 2) m/s");
   if (!(frame_rate > 0)) return fail("frame_rate must be > 0");
   if (!(odom_noise_translation >= 0 && odom_noise_rotation >= 0)) return fail("odometry noise must be >= 0");
+  if (!(wheel_param_error >= 0 && wheel_param_error < 0.2)) return fail("wheel parameter error must be in [0, 0.2)");
+  if (encoder_ticks_per_rev < 0) return fail("encoder ticks per revolution must be >= 0");
+  if (edge_samples_per_axis < 0 || edge_samples_per_axis > 32) return fail("edge samples per axis must be in 0..32");
   return CheckCommon(width, height, hfov_deg, distortion, why);
 }
 
@@ -187,11 +355,15 @@ SimRecordingSummary SimulateCalibIntrinsics(const SimCalibIntrinsicsOptions& opt
   json views = json::array();
   Progress progress("sim calib-intrinsics", options.views, options.progress);
   for (int v = 1; v <= options.views; ++v) {
-    const std::optional<Rigid3> pose = RandomBoardView(target, camera, rng);
+    // Two of every three views in an image corner, in turn.
+    const int corner = v % 3 == 0 ? -1 : (v - 1 - (v - 1) / 3) % 4;
+    const std::optional<Rigid3> pose = RandomBoardView(target, camera, corner, rng);
     if (!pose) throw Error("sim calib-intrinsics: found no camera pose that sees the whole board; widen --hfov");
     RenderOptions render;
     render.samples_per_axis = options.samples_per_axis;
+    render.edge_samples_per_axis = options.edge_samples_per_axis;
     render.noise_sigma = options.noise_sigma;
+    render.blur_sigma_px = options.blur_sigma_px;
     render.seed = HashMix(options.seed, static_cast<uint64_t>(v));
     const RenderedView view = RenderView(scene, camera, *pose, render);
     char name[32];
@@ -210,7 +382,8 @@ SimRecordingSummary SimulateCalibIntrinsics(const SimCalibIntrinsicsOptions& opt
   progress.Finish();
   const json truth = {{"generator", "org sim calib-intrinsics"}, {"seed", options.seed}, {"target", target.Describe()},
                       {"camera", CameraJson(camera)}, {"samples_per_axis", options.samples_per_axis},
-                      {"noise_sigma", options.noise_sigma}, {"views", views}};
+                      {"edge_samples_per_axis", options.edge_samples_per_axis},
+                      {"noise_sigma", options.noise_sigma}, {"blur_sigma_px", options.blur_sigma_px}, {"views", views}};
   SimRecordingSummary summary;
   summary.ground_truth = options.out / "ground_truth.json";
   WriteFileAtomic(summary.ground_truth, truth.dump(1) + "\n");
@@ -229,57 +402,56 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   Room room = GenerateEmptyRoom(w, d, h, FloorFamily::kTiles, 0.3, rng);
   Scene& scene = room.scene;
   scene.name = "00_CalibDrive";
-  // The board on the +x wall, facing -x, 6 cm in front of it.
   auto pattern = std::make_shared<BoardPattern>(target, BoardMargin(target));
+
+  // Rig, then the board's distance and height so that the drive keeps it in view.
+  const CameraModel camera = MakeCamera(options.width, options.height, options.hfov_deg * kDeg, options.distortion, rng);
+  const double cam_h = rng.Uniform(0.4, 0.8), roll = rng.Uniform(-2.0, 2.0) * kDeg;
+  double pitch = rng.Uniform(6.0, 16.0) * kDeg;
+  const double forward = rng.Uniform(0.05, 0.15);
+  const BoardDrive drive = PlanBoardDrive(camera, *pattern, cam_h, forward, &pitch);
+  const Rigid3 base_from_camera = BaseFromCamera(cam_h, pitch, roll, forward);
+
+  // The board on the +x wall, facing -x, 6 cm in front of it.
   const TargetRect extent = target.Extent();
   const Eigen::Vector2d board_centre = 0.5 * (extent.min + extent.max);
-  const double board_h = pattern->rect().max.y() - pattern->rect().min.y();
   Eigen::Matrix3d r_world_target;
   r_world_target.col(0) = Eigen::Vector3d(0, -1, 0);
   r_world_target.col(1) = Eigen::Vector3d(0, 0, 1);
   r_world_target.col(2) = Eigen::Vector3d(-1, 0, 0);
-  const Eigen::Vector3d centre_world(w / 2 - 0.06, 0.0, std::max(0.45, 0.5 * board_h + 0.1));
+  const Eigen::Vector3d centre_world(w / 2 - 0.06, 0.0, drive.board_centre_height);
   const Rigid3 odom_from_target(r_world_target,
                                 centre_world - r_world_target * Eigen::Vector3d(board_centre.x(), board_centre.y(), 0));
   AddBoard(&scene, pattern, odom_from_target);
   scene.Build();
 
-  // Rig.
-  const CameraModel camera = MakeCamera(options.width, options.height, options.hfov_deg * kDeg, options.distortion, rng);
-  const double cam_h = rng.Uniform(0.4, 0.8), pitch = rng.Uniform(8.0, 20.0) * kDeg, roll = rng.Uniform(-2.0, 2.0) * kDeg;
-  const Rigid3 base_from_camera = BaseFromCamera(cam_h, pitch, roll, rng.Uniform(0.05, 0.15));
-
-  // Drive: in-place turns facing the board, a turn onto the figure eight,
-  // then figure eights (lemniscate of Gerono) in front of the board.
-  const double xc = w / 2 - 2.4, lat = 1.0, lon = 1.2;
-  std::vector<Pose2> path;
-  const int n_turn = std::max(5, options.frames / 4);
-  for (int k = 0; k < n_turn; ++k) path.push_back(Pose2{xc, 0.0, 0.35 * std::sin(2 * kPi * k / 40.0)});
-  const double heading0 = std::atan2(lat, lon);
-  const double last_yaw = path.back().yaw;
-  const int n_align = 6;
-  for (int k = 1; k <= n_align; ++k) path.push_back(Pose2{xc, 0.0, last_yaw + (heading0 - last_yaw) * k / n_align});
-  double s = 0.0;
+  // Drive (exact arcs), wheel angles and the odometry integrated from them.
   const double step = options.speed / options.frame_rate;
-  while (static_cast<int>(path.size()) < options.frames) {
-    const double dx = lon * std::cos(2 * s), dy = lat * std::cos(s);
-    s += step / std::max(1e-6, std::hypot(dx, dy));
-    const double nx = lon * std::cos(2 * s), ny = lat * std::cos(s);
-    path.push_back(Pose2{xc + 0.5 * lon * std::sin(2 * s), lat * std::sin(s), std::atan2(ny, nx)});
-  }
-  // Keep the heading continuous (no 2 pi jumps) for the noise model.
+  const Pose2 start_pose{centre_world.x() - 1.15 * drive.distance, rng.Uniform(-0.1, 0.1) * drive.distance, 0.0};
+  const std::vector<ArcStep> arcs = BoardDriveArcs(drive, start_pose, Eigen::Vector2d(centre_world.x(), 0.0), step,
+                                                   options.frames);
+  std::vector<Pose2> path = IntegrateArcs(start_pose, arcs);
+  const WheelOdometryParams nominal;
+  WheelOdometryParams wheels = nominal;
+  wheels.wheel_radius_left *= 1.0 + rng.Normal(0.0, options.wheel_param_error);
+  wheels.wheel_radius_right *= 1.0 + rng.Normal(0.0, options.wheel_param_error);
+  wheels.wheel_base *= 1.0 + rng.Normal(0.0, options.wheel_param_error);
+  const std::vector<Eigen::Vector2d> wheel_angles =
+      EncoderAngles(arcs, wheels, nominal, options.odom_noise_translation, options.odom_noise_rotation,
+                    options.encoder_ticks_per_rev, rng);
+  const std::vector<Pose2> measured = IntegrateArcs(start_pose, ArcsFromWheels(wheel_angles, nominal));
+  // Keep the heading continuous (no 2 pi jumps) in the truth.
   for (size_t i = 1; i < path.size(); ++i) {
     while (path[i].yaw - path[i - 1].yaw > kPi) path[i].yaw -= 2 * kPi;
     while (path[i].yaw - path[i - 1].yaw < -kPi) path[i].yaw += 2 * kPi;
   }
-  const std::vector<Pose2> noisy = AddOdometryNoise(path, options.odom_noise_translation, options.odom_noise_rotation, rng);
 
   // Render and write the sequence.
   const SequenceId id{"train", scene.name, "001"};
   std::vector<Rigid3> written;
   std::vector<double> times;
   for (size_t i = 0; i < path.size(); ++i) {
-    written.push_back(noisy[i].ToRigid3());
+    written.push_back(measured[i].ToRigid3());
     times.push_back(static_cast<double>(i) / options.frame_rate);
   }
   const std::vector<OdometryRecord> records = MakeOdometryRecords(id, written, times);
@@ -288,36 +460,46 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   Progress progress("sim calib-odom", path.size(), options.progress);
   json poses = json::array();
   int board_frames = 0;
+  std::string wheel_text =
+      "# org sim calib-odom: wheel angles per image (encoder " + std::to_string(options.encoder_ticks_per_rev) +
+      " ticks/rev)\n# frame time left_wheel_angle_rad right_wheel_angle_rad\n";
   for (size_t i = 0; i < path.size(); ++i) {
     const Rigid3 odom_from_camera = path[i].ToRigid3() * base_from_camera;
     RenderOptions render;
     render.seed = HashMix(options.seed, i, 0x0d0ULL);
+    render.edge_samples_per_axis = options.edge_samples_per_axis;
     const RenderedView view = RenderView(scene, camera, odom_from_camera, render, &rays);
     writer.AddFrame(view.bgr, records[i], TimestampRecord{records[i].frame_name, times[i], times[i]});
-    // Is the whole board in view?
-    const Rigid3 cam_from_target = odom_from_camera.Inverse() * odom_from_target;
-    bool all_in = true;
-    for (const Eigen::Vector3d& p : target.points) {
-      const Eigen::Vector3d pc = cam_from_target * p;
-      const Eigen::Vector2d uv = pc.z() > 0.05 ? camera.Project(pc) : Eigen::Vector2d(-1, -1);
-      all_in = all_in && uv.x() >= 0 && uv.y() >= 0 && uv.x() <= camera.width - 1 && uv.y() <= camera.height - 1;
-    }
+    const bool all_in = WholeTargetInView(target, camera, odom_from_camera.Inverse() * odom_from_target);
     board_frames += all_in ? 1 : 0;
     poses.push_back({records[i].frame_name, times[i], path[i].x, path[i].y, path[i].yaw, all_in});
+    wheel_text += records[i].frame_name + " " + FormatDouble(times[i]) + " " + FormatDouble(wheel_angles[i].x()) + " " +
+                  FormatDouble(wheel_angles[i].y()) + "\n";
     progress.Add(1);
   }
   writer.Finish();
   progress.Finish();
+  // ODOMETRY_DIR/<scene>_<seq>_wheels.txt beside <scene>_<seq>_odom.txt (calib/wheel_odometry.h).
+  const fs::path odom_path = writer.paths().OdometryPath();
+  std::string stem = odom_path.filename().string();
+  if (stem.size() > 9 && stem.compare(stem.size() - 9, 9, "_odom.txt") == 0) stem.resize(stem.size() - 9);
+  const fs::path wheels_path = odom_path.parent_path() / (stem + "_wheels.txt");
+  WriteFileAtomic(wheels_path, wheel_text);
 
   // calibration.yaml: true intrinsics, nominal mount (true height, level, at the base origin).
   CalibrationBundle bundle = MakeRigBundle(camera, BaseFromCamera(cam_h, 0.0, 0.0, 0.0));
+  bundle.odometry = nominal;
   YAML::Node prov;
   prov["generator"] = "org sim calib-odom";
-  prov["note"] = "true intrinsics; T_base_camera is a nominal level mount at the true height: calibrate it";
+  prov["note"] = "true intrinsics; T_base_camera is a nominal level mount at the true height, the odometry section "
+                 "the nominal wheels: calibrate them";
   bundle.AddProvenance("sim", prov);
   bundle.Write(options.out / "calibration.yaml");
   target.Write(options.out / "target.yaml");
-  const WheelOdometryParams wheels;
+  auto wheels_json = [](const WheelOdometryParams& p) {
+    return json{{"wheel_radius_left", p.wheel_radius_left}, {"wheel_radius_right", p.wheel_radius_right},
+                {"wheel_base", p.wheel_base}};
+  };
   const json truth = {{"generator", "org sim calib-odom"},
                       {"seed", options.seed},
                       {"sequence", {{"split", id.split}, {"scene", id.scene}, {"seq", id.seq}}},
@@ -328,11 +510,14 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
                       {"roll_deg", roll / kDeg},
                       {"T_odom_target", RigidJson(odom_from_target)},
                       {"target", target.Describe()},
+                      {"board_distance_m", drive.distance},
                       {"odometry_noise", {{"translation_relative", options.odom_noise_translation},
                                           {"rotation_rad_per_frame", options.odom_noise_rotation}}},
-                      {"wheels", {{"wheel_radius_left", wheels.wheel_radius_left},
-                                  {"wheel_radius_right", wheels.wheel_radius_right},
-                                  {"wheel_base", wheels.wheel_base}}},
+                      {"odometry_note", "the odometry file integrates the written wheel angles with the nominal wheels"},
+                      {"wheels", wheels_json(wheels)},
+                      {"wheels_nominal", wheels_json(nominal)},
+                      {"wheel_angles_file", fs::relative(wheels_path, options.out).generic_string()},
+                      {"encoder_ticks_per_rev", options.encoder_ticks_per_rev},
                       {"frames_with_whole_board", board_frames},
                       {"poses_columns", {"frame", "t", "x", "y", "yaw", "whole_board_in_view"}},
                       {"poses", poses}};
@@ -340,6 +525,7 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   summary.ground_truth = options.out / "ground_truth.json";
   WriteFileAtomic(summary.ground_truth, truth.dump(1) + "\n");
   summary.images = static_cast<int>(path.size());
+  summary.frames_with_target = board_frames;
   summary.seconds = Seconds(start);
   return summary;
 }
@@ -444,8 +630,8 @@ int RunSimCalibIntrinsicsImpl(const SimCalibIntrinsicsOptions& options) {
 
 int RunSimCalibOdomImpl(const SimCalibOdomOptions& options) {
   const SimRecordingSummary s = SimulateCalibOdom(options);
-  Log().info("sim calib-odom: {} frames in {}, ground truth {}", s.images, FormatDuration(s.seconds),
-             s.ground_truth.string());
+  Log().info("sim calib-odom: {} frames ({} see the whole board) in {}, ground truth {}", s.images,
+             s.frames_with_target, FormatDuration(s.seconds), s.ground_truth.string());
   return 0;
 }
 

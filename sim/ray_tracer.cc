@@ -76,20 +76,25 @@ Color Lighting(const Scene& scene, const SurfaceHit& hit, bool shadows) {
     const Eigen::Vector3d dir = to_light / dist;
     const double cos = hit.normal.dot(dir);
     if (cos <= 0) continue;
+    const double e = cos / (1.0 + dist * dist / (l.range * l.range));
+    // A light adding under 1/1000 of full white is not worth a shadow ray.
+    if (e * l.intensity.maxCoeff() < 1e-3) {
+      light += l.intensity * static_cast<float>(e);
+      continue;
+    }
     if (shadows) {
       const Ray shadow{hit.point + 1e-5 * hit.normal, dir};
       if (scene.bvh.Any(scene.shapes, shadow, kEps, dist - 1e-4)) continue;
     }
-    const double e = cos / (1.0 + dist * dist / (l.range * l.range));
     light += l.intensity * static_cast<float>(e);
   }
   return light;
 }
 
-Color ShadeSurface(const Scene& scene, const SurfaceHit& hit, bool shadows) {
+Color ShadeSurface(const Scene& scene, const SurfaceHit& hit, bool shadows, const Decal* decal) {
   const Material& m = MaterialOf(scene, hit);
   if (m.emission > 0) return m.base * m.emission;
-  if (const Decal* decal = DecalAt(scene, hit)) return decal->color;
+  if (decal) return decal->color;
   return Albedo(scene, hit).cwiseProduct(Lighting(scene, hit, shadows));
 }
 
@@ -110,15 +115,21 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
   }
   result.depth = hit.t;
   result.label = hit.shape == -1 ? kLabelFloor : static_cast<uint8_t>(scene.shapes[hit.shape].label);
-  Color surface = ShadeSurface(scene, hit, options.shadows);
+  const Decal* decal = DecalAt(scene, hit);
+  Color surface = ShadeSurface(scene, hit, options.shadows, decal);
   // Decals are flat matte paint: their colour as is, no mirror term.
-  if (hit.shape != -1 || DecalAt(scene, hit) != nullptr || !options.reflections || scene.reflection_strength <= 0) {
+  if (hit.shape != -1 || decal != nullptr || !options.reflections || scene.reflection_strength <= 0) {
     result.color = surface;
     return result;
   }
   // Mirror bounce off the floor (normal +z): reflect the direction's z.
   const double w = ReflectionWeight(scene.reflection_strength, -ray.direction.z());
-  const int samples = scene.gloss_roughness > 0 ? std::max(1, options.glossy_samples) : 1;
+  // Glossy samples in proportion to the mirror weight: a faint reflection
+  // needs fewer rays to look smooth (all of them from weight 0.6 up).
+  const int samples = scene.gloss_roughness > 0
+                          ? std::clamp(static_cast<int>(std::ceil(options.glossy_samples * w / 0.6)), 1,
+                                       std::max(1, options.glossy_samples))
+                          : 1;
   // The jitter is fixed to the floor point (2 mm cells), not to the pixel or
   // frame: the glossy pattern stays on the floor as the camera moves instead
   // of flickering (which optical flow would see as motion).
@@ -137,7 +148,8 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
     }
     const Ray bounce{hit.point + Eigen::Vector3d(0, 0, 1e-6), d};
     const SurfaceHit second = Nearest(scene, bounce, false);
-    reflected += second.shape == -2 ? scene.background : ShadeSurface(scene, second, options.reflection_shadows);
+    reflected += second.shape == -2 ? scene.background
+                                    : ShadeSurface(scene, second, options.reflection_shadows, DecalAt(scene, second));
   }
   reflected /= static_cast<float>(samples);
   result.color = surface * static_cast<float>(1.0 - w) + reflected * static_cast<float>(w);

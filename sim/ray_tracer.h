@@ -5,7 +5,8 @@
 // Primary ray: nearest of the floor plane (t = -o_z / d_z for d_z < 0) and
 // the shapes (BVH). A surface point's colour is
 //   albedo * (ambient + sum_l V_l E_l),  E_l = I_l max(0, n . l) / (1 + r^2 / range^2),
-// V_l the shadow ray's visibility (shapes only; the floor casts none).
+// V_l the shadow ray's visibility (shapes only; the floor casts none; no
+// shadow ray for a light whose E_l is under 1e-3 of white).
 // Emissive materials (light panels) return base * emission unlit.
 // A floor hit adds the mirror reflection (Scene's header gives the weight),
 // traced one level deep, the reflected surface shaded without shadow rays
@@ -24,7 +25,8 @@ struct TraceOptions {
   bool shadows = true;               // shadow rays from primary hits
   bool reflections = true;           // the floor's mirror term
   bool reflection_shadows = false;   // shadow rays from reflected hits too
-  int glossy_samples = 3;            // reflected rays per floor hit when gloss_roughness > 0
+  int glossy_samples = 3;            // reflected rays per floor hit when gloss_roughness > 0,
+                                     // scaled down by the mirror weight below 0.6
 };
 
 struct TraceResult {

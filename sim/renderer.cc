@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 
+#include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -18,7 +21,10 @@ bool RenderOptions::Check(std::string* why) const {
     return false;
   };
   if (samples_per_axis < 1 || samples_per_axis > 8) return fail("samples_per_axis must be in 1..8");
+  if (edge_samples_per_axis < 0 || edge_samples_per_axis > 32) return fail("edge_samples_per_axis must be in 0..32");
+  if (!(edge_threshold >= 0)) return fail("edge_threshold must be >= 0");
   if (!(exposure > 0)) return fail("exposure must be > 0");
+  if (!(blur_sigma_px >= 0)) return fail("blur_sigma_px must be >= 0");
   if (!(noise_sigma >= 0)) return fail("noise_sigma must be >= 0");
   if (trace.glossy_samples < 1) return fail("glossy_samples must be >= 1");
   return true;
@@ -59,6 +65,31 @@ inline float GammaEncode(float linear) {
 
 uint8_t ToByte(float linear) { return static_cast<uint8_t>(std::lround(GammaEncode(linear))); }
 
+namespace {
+
+// Box filter of the pixel (x, y), [x - 0.5, x + 0.5] x [y - 0.5, y + 0.5], on
+// an m x m grid of rays; *spread (optional) gets the largest difference
+// between two samples (any channel).
+Color PixelAverage(const Scene& scene, const CameraModel& camera, const Eigen::Matrix3d& r,
+                   const Eigen::Vector3d& origin, const TraceOptions& trace, uint64_t key, int x, int y, int m,
+                   float* spread) {
+  Color sum(0, 0, 0), lo(1e9f, 1e9f, 1e9f), hi(-1e9f, -1e9f, -1e9f);
+  for (int sy = 0; sy < m; ++sy) {
+    for (int sx = 0; sx < m; ++sx) {
+      const Eigen::Vector2d sub(x - 0.5 + (sx + 0.5) / m, y - 0.5 + (sy + 0.5) / m);
+      const Ray ray{origin, r * camera.Unproject(sub).normalized()};
+      const Color c = TraceRay(scene, ray, trace, HashMix(key, sx + 16 * m, sy)).color;
+      sum += c;
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+  }
+  if (spread) *spread = (hi - lo).maxCoeff();
+  return Color(sum / static_cast<float>(m * m));
+}
+
+}  // namespace
+
 RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rigid3& world_from_camera,
                         const RenderOptions& options, const CameraRays* rays) {
   std::string why;
@@ -70,36 +101,74 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
     rays = own.get();
   }
   RenderedView view;
-  view.bgr.create(camera.height, camera.width, CV_8UC3);
-  view.label.create(camera.height, camera.width, CV_8UC1);
-  view.depth.create(camera.height, camera.width, CV_32FC1);
+  const int w = camera.width, h = camera.height;
+  view.bgr.create(h, w, CV_8UC3);
+  view.label.create(h, w, CV_8UC1);
+  view.depth.create(h, w, CV_32FC1);
   const Eigen::Matrix3d r = world_from_camera.RotationMatrix();
   const Eigen::Vector3d origin = world_from_camera.translation;
-  const int n = options.samples_per_axis;
-  tbb::parallel_for(tbb::blocked_range<int>(0, camera.height), [&](const tbb::blocked_range<int>& rows) {
+  const int n = options.samples_per_axis, m = options.edge_samples_per_axis;
+  auto key_of = [&](int x, int y) { return HashMix(options.seed, static_cast<uint64_t>(x), static_cast<uint64_t>(y)); };
+  // Pass 1: the centre ray (label, depth, colour) or the n x n average,
+  // refined at once where its samples disagree.
+  std::vector<Color> linear(static_cast<size_t>(w) * h);
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
-      auto* bgr = view.bgr.ptr<cv::Vec3b>(y);
       auto* label = view.label.ptr<uint8_t>(y);
       auto* depth = view.depth.ptr<float>(y);
-      for (int x = 0; x < camera.width; ++x) {
-        const uint64_t key = HashMix(options.seed, static_cast<uint64_t>(x), static_cast<uint64_t>(y));
-        const Ray centre{origin, r * rays->At(x, y)};
-        TraceResult res = TraceRay(scene, centre, options.trace, key);
+      for (int x = 0; x < w; ++x) {
+        const uint64_t key = key_of(x, y);
+        const TraceResult res = TraceRay(scene, Ray{origin, r * rays->At(x, y)}, options.trace, key);
         label[x] = res.label;
         depth[x] = static_cast<float>(res.depth);
         Color colour = res.color;
         if (n > 1) {
-          colour.setZero();
-          for (int sy = 0; sy < n; ++sy) {
-            for (int sx = 0; sx < n; ++sx) {
-              const Eigen::Vector2d sub(x - 0.5 + (sx + 0.5) / n, y - 0.5 + (sy + 0.5) / n);
-              const Ray ray{origin, r * camera.Unproject(sub).normalized()};
-              colour += TraceRay(scene, ray, options.trace, HashMix(key, sx, sy)).color;
-            }
+          float spread = 0;
+          colour = PixelAverage(scene, camera, r, origin, options.trace, key, x, y, n, &spread);
+          if (m > n && spread > options.edge_threshold) {
+            colour = PixelAverage(scene, camera, r, origin, options.trace, key, x, y, m, nullptr);
           }
-          colour /= static_cast<float>(n * n);
         }
-        colour *= static_cast<float>(options.exposure);
+        linear[static_cast<size_t>(y) * w + x] = colour;
+      }
+    }
+  });
+  // Pass 2 (one ray per pixel): pixels that differ from a 4-neighbour by
+  // more than the threshold are averaged over m x m rays.
+  if (n == 1 && m > 1) {
+    std::vector<Color> refined = linear;
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+      for (int y = rows.begin(); y < rows.end(); ++y) {
+        for (int x = 0; x < w; ++x) {
+          const Color& c = linear[static_cast<size_t>(y) * w + x];
+          bool edge = false;
+          for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+            const int u = x + dx, v = y + dy;
+            if (u < 0 || v < 0 || u >= w || v >= h) continue;
+            edge = edge || (linear[static_cast<size_t>(v) * w + u] - c).cwiseAbs().maxCoeff() > options.edge_threshold;
+          }
+          if (edge) {
+            refined[static_cast<size_t>(y) * w + x] =
+                PixelAverage(scene, camera, r, origin, options.trace, key_of(x, y), x, y, m, nullptr);
+          }
+        }
+      }
+    });
+    linear.swap(refined);
+  }
+  if (options.blur_sigma_px > 0) {
+    static_assert(sizeof(Color) == 3 * sizeof(float), "Color must be 3 packed floats");
+    cv::Mat image(h, w, CV_32FC3, linear.data());
+    cv::GaussianBlur(image.clone(), image, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
+                     cv::BORDER_REPLICATE);
+  }
+  // Exposure, gamma, sensor noise.
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      auto* bgr = view.bgr.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < w; ++x) {
+        const uint64_t key = key_of(x, y);
+        const Color colour = linear[static_cast<size_t>(y) * w + x] * static_cast<float>(options.exposure);
         for (int c = 0; c < 3; ++c) {
           float v = GammaEncode(colour[c]);
           if (options.noise_sigma > 0) {

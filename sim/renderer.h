@@ -13,7 +13,8 @@
 // sensor noise N(0, noise_sigma) in 8-bit units hashed from (seed, pixel),
 // so the image does not depend on thread scheduling. With
 // samples_per_axis = n > 1 the colour averages an n x n grid of sub-pixel
-// rays (calibration boards, where corner accuracy matters); the label then
+// rays (calibration boards, where corner accuracy matters), refined on
+// edges with edge_samples_per_axis; the label then
 // comes from the centre ray only and is not pixel-exact at edges, so the
 // dataset renderer keeps n = 1 (one ray per pixel for both).
 // Rows are rendered in parallel (TBB); the result is the same for any
@@ -35,6 +36,16 @@ struct RenderOptions {
   TraceOptions trace;
   // Sub-pixel rays per axis for the colour (1 = one ray per pixel).
   int samples_per_axis = 1;
+  // Edge refinement (0 = none): a pixel an edge crosses is averaged over
+  // edge_samples_per_axis^2 rays, so edges get a fine box filter at the cost
+  // of the few pixels they cross. With samples_per_axis > 1 a pixel whose
+  // samples differ by more than edge_threshold (linear colour, any channel)
+  // is refined; with one ray per pixel, a pixel that differs that much from
+  // one of its 4 neighbours (a second pass; the label stays the centre ray's).
+  int edge_samples_per_axis = 0;
+  float edge_threshold = 0.02f;
+  // Lens blur: Gaussian of this sigma (px) on the linear colour (0 = none).
+  double blur_sigma_px = 0.0;
   // Multiplies the linear colour before gamma.
   double exposure = 1.0;
   // Gaussian sensor noise in 8-bit grey levels (0 = none).

@@ -96,33 +96,43 @@ std::optional<ShapeHit> IntersectSphere(const Shape& s, const Eigen::Vector3d& o
   return hit;
 }
 
+// Where the ray enters the lateral surface x^2 + y^2 = r^2, |z| <= hh (local
+// frame) of a cylinder or a capsule, within (t_min, t_max):
+//   (dx^2 + dy^2) t^2 + 2 (ox dx + oy dy) t + ox^2 + oy^2 - r^2 = 0, the smaller root.
+std::optional<double> LateralEntry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double r, double hh,
+                                   double t_min, double t_max) {
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a <= 1e-15) return std::nullopt;
+  const double b = o.x() * d.x() + o.y() * d.y();
+  const double c = o.x() * o.x() + o.y() * o.y() - r * r;
+  const double disc = b * b - a * c;
+  if (disc < 0) return std::nullopt;
+  const double t = (-b - std::sqrt(disc)) / a;
+  if (!(t > t_min && t < t_max) || std::abs(o.z() + t * d.z()) > hh) return std::nullopt;
+  return t;
+}
+
+ShapeHit LateralHit(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t) {
+  const double r = s.radius;
+  ShapeHit hit;
+  hit.t = t;
+  hit.local_point = o + t * d;
+  const Eigen::Vector3d& p = hit.local_point;
+  hit.normal = s.r_world_local * Eigen::Vector3d(p.x() / r, p.y() / r, 0);
+  return hit;
+}
+
 std::optional<ShapeHit> IntersectCylinder(const Shape& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                           double t_min, double t_max) {
   const double r = s.radius, hh = s.half_height;
   std::optional<ShapeHit> best;
   double best_t = t_max;
-  // Side: (ox + t dx)^2 + (oy + t dy)^2 = r^2.
-  const double a = d.x() * d.x() + d.y() * d.y();
-  if (a > 1e-15) {
-    const double b = o.x() * d.x() + o.y() * d.y();
-    const double c = o.x() * o.x() + o.y() * o.y() - r * r;
-    const double disc = b * b - a * c;
-    if (disc >= 0) {
-      const double t = (-b - std::sqrt(disc)) / a;
-      if (t > t_min && t < best_t) {
-        const Eigen::Vector3d p = o + t * d;
-        if (std::abs(p.z()) <= hh) {
-          ShapeHit hit;
-          hit.t = t;
-          hit.local_point = p;
-          hit.normal = s.r_world_local * Eigen::Vector3d(p.x() / r, p.y() / r, 0);
-          const double ang = std::atan2(p.y(), p.x());
-          hit.tex = {(ang + kPi) * r, p.z() + hh, 2 * kPi * r, 2 * hh, 0};
-          best = hit;
-          best_t = t;
-        }
-      }
-    }
+  if (const std::optional<double> t = LateralEntry(o, d, r, hh, t_min, best_t)) {
+    ShapeHit hit = LateralHit(s, o, d, *t);
+    const Eigen::Vector3d& p = hit.local_point;
+    hit.tex = {(std::atan2(p.y(), p.x()) + kPi) * r, p.z() + hh, 2 * kPi * r, 2 * hh, 0};
+    best = hit;
+    best_t = *t;
   }
   // Caps.
   if (std::abs(d.z()) > 1e-15) {
@@ -151,25 +161,12 @@ std::optional<ShapeHit> IntersectCapsule(const Shape& s, const Eigen::Vector3d& 
   const double r = s.radius, hh = s.half_height;
   std::optional<ShapeHit> best;
   double best_t = t_max;
-  const double a = d.x() * d.x() + d.y() * d.y();
-  if (a > 1e-15) {
-    const double b = o.x() * d.x() + o.y() * d.y();
-    const double c = o.x() * o.x() + o.y() * o.y() - r * r;
-    const double disc = b * b - a * c;
-    if (disc >= 0) {
-      const double t = (-b - std::sqrt(disc)) / a;
-      const Eigen::Vector3d p = o + t * d;
-      if (t > t_min && t < best_t && std::abs(p.z()) <= hh) {
-        ShapeHit hit;
-        hit.t = t;
-        hit.local_point = p;
-        hit.normal = s.r_world_local * Eigen::Vector3d(p.x() / r, p.y() / r, 0);
-        const double ang = std::atan2(p.y(), p.x());
-        hit.tex = {p.z() + hh + r, (ang + kPi) * r, 2 * (hh + r), 2 * kPi * r, 0};
-        best = hit;
-        best_t = t;
-      }
-    }
+  if (const std::optional<double> t = LateralEntry(o, d, r, hh, t_min, best_t)) {
+    ShapeHit hit = LateralHit(s, o, d, *t);
+    const Eigen::Vector3d& p = hit.local_point;
+    hit.tex = {p.z() + hh + r, (std::atan2(p.y(), p.x()) + kPi) * r, 2 * (hh + r), 2 * kPi * r, 0};
+    best = hit;
+    best_t = *t;
   }
   for (double zc : {-hh, hh}) {
     const Eigen::Vector3d oc = o - Eigen::Vector3d(0, 0, zc);

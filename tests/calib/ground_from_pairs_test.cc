@@ -1,5 +1,8 @@
 #include "calib/ground_from_pairs.h"
 
+#include <cmath>
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -52,6 +55,46 @@ TEST(GroundFromPairs, EightNoisyPairsWithinTolerance) {
     EXPECT_EQ(r.residual_px.size(), 8u);
     EXPECT_LT(r.rms_px, 2.0);
   }
+}
+
+// The reported sigmas must describe the spread of the estimates: over many
+// seeds of +-1 px uniform marking noise (sigma 1/sqrt(3) px), the estimated
+// pixel noise, the RMS errors of n and d and the 2-sigma coverage.
+TEST(GroundFromPairs, ReportedSigmaCoversTheSpreadOverSeeds) {
+  const int kSeeds = 120;
+  double sum_s2 = 0, sum_angle2 = 0, sum_sigma_angle2 = 0, sum_d2 = 0, sum_sigma_d2 = 0;
+  int angle_covered = 0, d_covered = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const auto g = MakeGroundPairs(GroundRig(), kPoseA, kPoseB, 8, 1.0, 1000 + seed);
+    ASSERT_EQ(g.input.pairs.size(), 8u);
+    const GroundFromPairsResult r = EstimateGroundFromPairs(g.input, GroundFromPairsOptions{});
+    ASSERT_GT(r.normal_sigma_deg, 0.0) << "seed " << seed;
+    ASSERT_GT(r.distance_sigma_m, 0.0) << "seed " << seed;
+    ASSERT_GT(r.pixel_sigma_px, 0.0) << "seed " << seed;
+    EXPECT_EQ(r.sigma_dof, 2 * r.num_inliers - 3);
+    const double angle = NormalAngle(r.ground, g.truth) / kDeg;
+    const double d_err = r.ground.distance - g.truth.distance;
+    sum_s2 += r.pixel_sigma_px * r.pixel_sigma_px;
+    sum_angle2 += angle * angle;
+    sum_sigma_angle2 += r.normal_sigma_deg * r.normal_sigma_deg;
+    sum_d2 += d_err * d_err;
+    sum_sigma_d2 += r.distance_sigma_m * r.distance_sigma_m;
+    angle_covered += angle <= 2 * r.normal_sigma_deg;
+    d_covered += std::abs(d_err) <= 2 * r.distance_sigma_m;
+  }
+  const double pixel_sigma = std::sqrt(sum_s2 / kSeeds);
+  const double angle_ratio = std::sqrt(sum_angle2 / sum_sigma_angle2);
+  const double d_ratio = std::sqrt(sum_d2 / sum_sigma_d2);
+  std::printf("%d seeds: pixel sigma %.3f px (uniform +-1 px: %.3f); RMS error / RMS reported sigma: normal %.2f, "
+              "d %.2f; within 2 sigma: normal %d, d %d\n",
+              kSeeds, pixel_sigma, 1 / std::sqrt(3.0), angle_ratio, d_ratio, angle_covered, d_covered);
+  EXPECT_NEAR(pixel_sigma, 1 / std::sqrt(3.0), 0.1);
+  EXPECT_GT(angle_ratio, 0.7);
+  EXPECT_LT(angle_ratio, 1.4);
+  EXPECT_GT(d_ratio, 0.7);
+  EXPECT_LT(d_ratio, 1.4);
+  EXPECT_GE(angle_covered, 0.85 * kSeeds);
+  EXPECT_GE(d_covered, 0.85 * kSeeds);
 }
 
 TEST(GroundFromPairs, DecompositionMatchesOdometry) {

@@ -13,49 +13,17 @@
 namespace org::calib {
 namespace {
 
-CalibrationTarget Grid() {
-  AprilgridParams p;
-  p.tag_cols = 6;
-  p.tag_rows = 5;
-  p.tag_size = 0.05;
-  p.tag_spacing = 0.3;
-  return CalibrationTarget::Aprilgrid(p);
-}
-
-CameraModel TrueRadtan() {
-  CameraModel c;
-  c.type = CameraModelType::kPinholeRadtan;
-  c.width = 1280;
-  c.height = 720;
-  c.fx = 902.0;
-  c.fy = 898.5;
-  c.cx = 645.2;
-  c.cy = 357.9;
-  c.distortion = {-0.21, 0.05, 0.0009, -0.0006};
-  return c;
-}
-
-CameraModel TrueEquidistant() {
-  CameraModel c = TrueRadtan();
-  c.type = CameraModelType::kPinholeEquidistant;
-  c.distortion = {0.04, -0.015, 0.004, -0.001};
-  return c;
-}
+CalibrationTarget Grid() { return SyntheticAprilgrid(); }
+CameraModel TrueRadtan() { return SyntheticCamera(CameraModelType::kPinholeRadtan); }
+CameraModel TrueEquidistant() { return SyntheticCamera(CameraModelType::kPinholeEquidistant); }
 
 std::vector<TargetView> Views(const CameraModel& camera, double noise_px, unsigned seed, int n = 20) {
-  const CalibrationTarget target = Grid();
   SyntheticViewOptions o;
   o.num_views = n;
   o.seed = seed;
   o.look_at_jitter = 0.7;  // the board reaches the image corners
   o.max_tilt_deg = 45;
-  std::mt19937 rng(seed + 100);
-  std::vector<TargetView> views;
-  for (const Rigid3& pose : SyntheticViewPoses(target, camera, o)) {
-    views.push_back(ProjectTargetView(target, camera, pose, noise_px, &rng));
-    views.back().name = "view" + std::to_string(views.size());
-  }
-  return views;
+  return SyntheticTargetViews(Grid(), camera, o, noise_px, seed + 100);
 }
 
 // Largest difference of the two distortion mappings, in pixels of the true

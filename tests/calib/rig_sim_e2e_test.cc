@@ -52,11 +52,18 @@ TEST(RigSimE2E, GroundPlaneFromRenderedPairs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "ground_report" / "ground_pairs.png"));
 }
 
-// Disabled for now: with `sim calib-odom`'s default 120-frame drive the board
-// is in view only during the in-place turns (35 of 120 frames), so the yaw is
-// not observable and odom-camera refuses, correctly; 240 frames take over a
-// minute to render on two cores (at 480 x 360 the board is too small to
-// detect). Run with --gtest_also_run_disabled_tests.
+// Disabled: the sim's calib-odom drive now keeps the whole board in view
+// (160 of 160 frames) and writes the wheel angles, but on it (default
+// options, seed 1, checked 2026-12-13 with `org sim calib-odom` then
+// `org calib odom-camera`) pitch (+0.005 deg), roll (+0.007 deg), y (+0.6 mm)
+// and the left/right wheel radii (-0.01 %, -0.22 %) meet the issue's
+// tolerances, but yaw (+0.36 deg, reported sigma 0.16 deg), x (+13 mm, sigma
+// 4.9 mm) and the wheel base (+2.8 %, sigma 0.5 %) do not: keeping the board
+// in view limits the heading swings, so yaw and x are weakly determined, and
+// the wheel-base bias (5 sigma) is not yet explained (a model difference
+// between the sim's wheel slip and calib/wheel_odometry.h is the suspect).
+// Rendering 160 frames also takes over a minute on two cores. Run with
+// --gtest_also_run_disabled_tests.
 TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
   org::testing::TestDir dir;
   AprilgridParams grid;
@@ -68,7 +75,6 @@ TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
   sim::SimCalibOdomOptions so;
   so.target = dir / "target.yaml";
   so.out = dir / "drive";
-  so.frames = 240;  // the in-place turns are a quarter; the figure eights must reach the board too
   so.progress.quiet = true;
   sim::SimulateCalibOdom(so);
   const nlohmann::json truth = nlohmann::json::parse(ReadTextFile(dir / "drive" / "ground_truth.json"));
@@ -96,6 +102,14 @@ TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
   // The height is not observable: it stays the bundle's ground.distance (the true height here).
   EXPECT_NEAR(b.base_from_camera.translation.z(), true_x.translation.z(), 1e-9);
   EXPECT_NE(r.summary.find("not observable"), std::string::npos);
+  // The recording has wheel angles: the wheel parameters within 0.5 %.
+  ASSERT_TRUE(b.odometry.has_value());
+  const nlohmann::json& w = truth.at("wheels");
+  EXPECT_NEAR(b.odometry->wheel_radius_left, w.at("wheel_radius_left").get<double>(),
+              0.005 * w.at("wheel_radius_left").get<double>());
+  EXPECT_NEAR(b.odometry->wheel_radius_right, w.at("wheel_radius_right").get<double>(),
+              0.005 * w.at("wheel_radius_right").get<double>());
+  EXPECT_NEAR(b.odometry->wheel_base, w.at("wheel_base").get<double>(), 0.005 * w.at("wheel_base").get<double>());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // wall target, wheel-encoder noise, corner pixels projected with core's
 // CameraModel plus Gaussian noise; and floor point pairs seen from two poses.
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -176,7 +177,8 @@ inline SyntheticGround MakeGroundPairs(const SyntheticRig& rig, const Rigid3& od
   // (Laid out for 640 x 480 and scaled to the camera's size.)
   std::vector<Eigen::Vector2d> grid = {{90, 190}, {550, 195}, {570, 440}, {60, 445}};
   std::uniform_real_distribution<double> u_dist(60, 580), v_dist(180, 450);
-  for (int i = 0; i < 40; ++i) grid.emplace_back(u_dist(rng), v_dist(rng));
+  const int candidates = std::max(40, 3 * num_pairs);  // 40 keeps the small cases' random streams
+  for (int i = 0; i < candidates; ++i) grid.emplace_back(u_dist(rng), v_dist(rng));
   for (Eigen::Vector2d& p : grid) p = p.cwiseProduct(Eigen::Vector2d(rig.camera.width / 640.0, rig.camera.height / 480.0));
   for (const Eigen::Vector2d& pa : grid) {
     if (static_cast<int>(g.input.pairs.size()) >= num_pairs) break;

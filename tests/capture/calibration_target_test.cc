@@ -12,15 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using org::testing::ErrorOf;
 
 TEST(Aprilgrid, PointsFollowKalibrNumbering) {
   // 2x2 tags of 0.1 m with spacing 0.3 (gap 0.03 m): Kalibr's example grid.

@@ -13,15 +13,7 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using ::org::testing::ErrorOf;
 
 GroundPairs TestPairs(const fs::path& folder) {
   GroundPairs g;

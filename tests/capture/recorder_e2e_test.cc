@@ -28,13 +28,21 @@ nlohmann::json ReadJson(const std::filesystem::path& path) {
   return nlohmann::json::parse(in);
 }
 
-// Stands still for 0.5 s (the driver connects then: the odometry origin is
+// Stands still for 0.52 s (the driver connects then: the odometry origin is
 // the trajectory's), then drives straight, arcs left and drives on.
+//
+// Every 13th packet (k = 12, 25, ..., 90, ...) is corrupted. The script's
+// velocity steps (t = 0.52, 1.82, 3.32 s: packets 26, 91, 166) fall on packets
+// that arrive: a packet lost exactly at a step of w (e.g. the step at 1.80 s,
+// packet 90, that an earlier script had) leaves up to w h / 4 = 0.34 deg
+// between its neighbours 40 ms apart, which no interpolation can recover (a
+// real base accelerates gradually; recorder_sync_test pins that bound). The
+// recorder counts such frames (frames_across_lost_base_packet).
 constexpr const char* kTrajectory =
     "initial_time_stamp_ms: 64500\n"
     "initial_ticks: [65400, 100]\n"
     "segments:\n"
-    "  - {duration: 0.5, v: 0.0}\n"
+    "  - {duration: 0.52, v: 0.0}\n"
     "  - {duration: 1.3, v: 0.2}\n"
     "  - {duration: 1.5, v: 0.15, w: 0.6}\n"
     "  - {duration: 5.0, v: 0.2}\n"
@@ -56,11 +64,10 @@ size_t ExpectPosesMatchScript(const std::filesystem::path& root, const SequenceI
     EXPECT_NEAR(p.x(), truth.x, 1e-3) << f.name << " at " << t;
     EXPECT_NEAR(p.y(), truth.y, 1e-3) << f.name << " at " << t;
     EXPECT_NEAR(p.z(), 0.0, 1e-12);
-    // Issue 7 asks for 0.1 deg; measured on an idle 2-core machine: up to
-    // 0.14 deg during the 0.6 rad/s arc (a ~4 ms image-time offset). Held at
-    // 0.2 deg until the clock alignment is fixed (see the issue note).
+    // Issue 7: 0.1 deg. Measured (2 cores, load 12-14, 10 runs): <= 0.017 deg
+    // (encoder tick quantisation) and <= 0.08 mm.
     EXPECT_NEAR(std::remainder(YawOf(f.odometry.odom_from_base.rotation) - truth.yaw, 2 * M_PI), 0.0,
-                0.2 * M_PI / 180)
+                0.1 * M_PI / 180)
         << f.name << " at " << t;
     EXPECT_TRUE(f.timestamp && std::abs(f.timestamp->image_time - f.odometry.time) < 1e-6);
   }
@@ -113,6 +120,9 @@ TEST(RecordE2e, SimulatedBaseAndCameraPassDatasetCheck) {
   EXPECT_EQ(m["counters"]["odometry_tick_jumps"].get<int>(), 0);
   EXPECT_EQ(m["counters"]["frames_dropped_queue_full"].get<int>(), 0);
   EXPECT_EQ(m["counters"]["frames_flagged_no_odometry"].get<int>(), 0);
+  // 10 fps against 1 packet in 13 lost: some frames lie between packets 40 ms apart.
+  EXPECT_GT(m["counters"]["frames_across_lost_base_packet"].get<int>(), 0);
+  EXPECT_LT(m["counters"]["frames_across_lost_base_packet"].get<int>(), 10);
   const size_t n = ExpectPosesMatchScript(root, id, ReadSimulatorFile(dir / "traj.yaml").segments);
   EXPECT_GE(n, 25u);
   EXPECT_LE(n, 31u);

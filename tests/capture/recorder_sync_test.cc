@@ -97,6 +97,33 @@ TEST(PoseInterpolator, FlagsInsteadOfStalePoses) {
   EXPECT_NEAR(q.pose.x, 1.01, 1e-12);
 }
 
+// The bound the e2e script is built around: the angular rate steps from 0 to
+// w at t0 and the packet at t0 is lost, so the neighbours are h = 40 ms apart.
+// The linear heading errs by w h / 4 at t0 (0.34 deg for 0.6 rad/s), and the
+// query says the span was two packet periods.
+TEST(PoseInterpolator, LostPacketAtAStepOfTheRateErrsByWHOverFour) {
+  const double w = 0.6, t0 = 1.80, h = 0.04;
+  auto truth = [&](double t) { return t <= t0 ? 0.0 : w * (t - t0); };
+  PoseInterpolator interp;
+  interp.Add(Sample(t0 - 0.04, 0, truth(t0 - 0.04)));
+  interp.Add(Sample(t0 - 0.02, 0, truth(t0 - 0.02)));
+  // (t0 lost)
+  interp.Add(Sample(t0 + 0.02, 0, truth(t0 + 0.02)));
+  interp.Add(Sample(t0 + 0.04, 0, truth(t0 + 0.04)));
+  const PoseQuery at_step = interp.Query(t0);
+  ASSERT_EQ(at_step.status, PoseStatus::kOk);
+  EXPECT_NEAR(at_step.span_s, h, 1e-12);
+  EXPECT_NEAR(at_step.pose.yaw - truth(t0), w * h / 4, 1e-12);
+  EXPECT_GT((at_step.pose.yaw - truth(t0)) * 180 / M_PI, 0.3);
+  // One packet period on either side of the lost one: exact, span 20 ms.
+  for (double t : {t0 - 0.03, t0 + 0.03}) {
+    const PoseQuery q = interp.Query(t);
+    ASSERT_EQ(q.status, PoseStatus::kOk);
+    EXPECT_NEAR(q.span_s, 0.02, 1e-12);
+    EXPECT_NEAR(q.pose.yaw, truth(t), 1e-12) << t;
+  }
+}
+
 TEST(PoseInterpolator, RejectsTimeGoingBackwards) {
   PoseInterpolator interp;
   EXPECT_TRUE(interp.Add(Sample(1.0, 0, 0)));

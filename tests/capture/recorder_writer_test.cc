@@ -55,7 +55,7 @@ TEST(FrameWriter, FullQueueDropsAndCountsNeverBlocks) {
   FrameWriterOptions o;
   o.threads = 1;
   o.queue_capacity = 2;
-  o.png_compression = 9;
+  o.png.zlib_level = 9;
   FrameWriter writer(paths, o);
   int accepted = 0;
   for (int i = 0; i < 40; ++i) accepted += writer.TryPush(Job(i, 640, 480));

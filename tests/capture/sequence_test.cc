@@ -70,15 +70,7 @@ std::string LineOf(const fs::path& path, int line_number) {
   return line;
 }
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using org::testing::ErrorOf;
 
 TEST(FrameName, FormatsAndParses) {
   EXPECT_EQ(FrameName("19_Hall", "001", 42), "19_Hall_001_0000042");

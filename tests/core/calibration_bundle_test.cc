@@ -12,15 +12,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using org::testing::ErrorOf;
 
 CalibrationBundle TestBundle() {
   CalibrationBundle b;

@@ -127,5 +127,45 @@ TEST_F(EvalE2E, RobustnessOptionsAndAuthorsRule) {
   EXPECT_THROW(RunEvalImpl({dir_->path() / "data"}, bad), UsageError);
 }
 
+// The real pipeline's confidences on rendered data reach both forests of
+// AGR+AR once the cut lies inside their range; with the defaults (lost
+// points at fb 100 px, tau_gc 0.1) none can fall below the cut, since
+// Lambda = 1/sqrt(mean fb) >= 1/sqrt(100).
+TEST_F(EvalE2E, ConfidenceRoutingReachesBothForests) {
+  EvalOptions options;
+  options.model_path = dir_->path() / "model.orgmodel";
+  options.output_dir = dir_->path() / "eval-routing";
+  options.quiet = true;
+  const EvalReport base = RunEvalImpl({dir_->path() / "data"}, options);
+  ASSERT_EQ(base.variants.size(), 1u);
+  const RoutingStats& r0 = base.variants[0].routing;
+  EXPECT_GT(r0.boxes, 0u);
+  EXPECT_GT(r0.by_agr, 0u);
+  EXPECT_EQ(r0.by_agr + r0.ar_low_confidence + r0.ar_no_geometry, r0.boxes);
+  EXPECT_GT(base.confidence.boxes_with_geometry, 0u);
+  EXPECT_GT(base.confidence.tracked, 0u);
+
+  options.confidence_threshold = base.confidence.confidence_median;
+  options.output_dir = dir_->path() / "eval-routing-median";
+  const EvalReport median = RunEvalImpl({dir_->path() / "data"}, options);
+  const RoutingStats& r1 = median.variants[0].routing;
+  EXPECT_GT(r1.ar_low_confidence, r1.boxes / 10) << "about half the boxes with geometry go to AR";
+  EXPECT_GT(r1.by_agr, r1.boxes / 10);
+  EXPECT_EQ(r1.by_agr + r1.ar_low_confidence + r1.ar_no_geometry, r1.boxes);
+}
+
+// --common-pair-travel keeps only the frames with a partner that far back.
+TEST_F(EvalE2E, CommonPairTravelSelectsPairedFrames) {
+  EvalOptions options;
+  options.model_path = dir_->path() / "model.orgmodel";
+  options.output_dir = dir_->path() / "eval-common";
+  options.common_pair_travel_m = 0.2;  // 0.06 m per frame: frames 4, 6, 8 of the labelled 0, 2, .., 8
+  options.min_travel_m = 0.1;
+  options.quiet = true;
+  const EvalReport report = RunEvalImpl({dir_->path() / "data"}, options);
+  EXPECT_EQ(report.frames, 3u);
+  EXPECT_EQ(report.frames_with_pair, report.frames);
+}
+
 }  // namespace
 }  // namespace org::detect

@@ -72,13 +72,29 @@ TEST(Parallax, ConstructedFlowGivesExactErrorAndAngle) {
   const auto forward = ComputeParallax({track}, camera, Eigen::Matrix3d::Identity(), 1).front();
   EXPECT_NEAR(forward.error, 5.0, 1e-5);
   EXPECT_NEAR(forward.angle, std::asin(-4.0 / 5.0), 1e-6);
-  EXPECT_NEAR(forward.fb_error, 0.25, 1e-6);
+  // fb is measured in pixels of a 1920-wide image: 0.25 working px at 640 px.
+  EXPECT_NEAR(forward.fb_error, 0.25 * 1920.0 / 640.0, 1e-6);
   const auto backward = ComputeParallax({track}, camera, Eigen::Matrix3d::Identity(), -1).front();
   EXPECT_NEAR(backward.angle, -std::asin(-4.0 / 5.0), 1e-6);
   const TrackedPoint lost{cv::Point2f(5, 5), cv::Point2f(0, 0), INFINITY, false};
   const auto l = ComputeParallax({lost}, camera, Eigen::Matrix3d::Identity(), 1).front();
   EXPECT_FALSE(l.tracked);
   EXPECT_EQ(l.fb_error, ParallaxOptions().lost_fb_error);
+}
+
+// tau_gc = 0.1 must be reachable: a box whose points were all lost by the
+// tracker, or whose points drift by ~34 working px at 640 px, goes to AR.
+TEST(Parallax, LostOrDriftingBoxesFallBelowTheRoutingCut) {
+  const Rig rig;
+  std::vector<TrackedPoint> tracks;
+  for (int i = 0; i < 4; ++i) tracks.push_back({cv::Point2f(10.f + i, 10.f), cv::Point2f(0, 0), INFINITY, false});
+  for (int i = 0; i < 4; ++i) tracks.push_back({cv::Point2f(100.f + i, 100.f), cv::Point2f(100.f + i, 100.f), 34.f, true});
+  for (int i = 0; i < 4; ++i) tracks.push_back({cv::Point2f(200.f + i, 200.f), cv::Point2f(200.f + i, 200.f), 0.3f, true});
+  const auto points = ComputeParallax(tracks, rig.camera, Eigen::Matrix3d::Identity(), 1);
+  const BoxGeometryIndex index(points, cv::Size(640, 480));
+  EXPECT_LT(index.Of(cv::Rect(5, 5, 20, 10)).confidence, 0.1f);
+  EXPECT_LT(index.Of(cv::Rect(95, 95, 20, 10)).confidence, 0.1f);
+  EXPECT_GT(index.Of(cv::Rect(195, 195, 20, 10)).confidence, 0.5f);
 }
 
 TEST(Parallax, BoxMeansAndConfidence) {
@@ -98,6 +114,49 @@ TEST(Parallax, BoxMeansAndConfidence) {
   EXPECT_FALSE(lost.valid());
   EXPECT_NEAR(lost.confidence, 0.1, 1e-6);
   EXPECT_FALSE(index.Of(cv::Rect(0, 6, 3, 3)).valid());
+}
+
+}  // namespace
+}  // namespace org::detect
+
+namespace org::detect {
+namespace {
+
+TEST(Parallax, BoxGeometrySameAsBruteForceOnRandomBoxes) {
+  cv::RNG rng(3);
+  const cv::Size size(120, 90);
+  std::vector<PointParallax> points(800);
+  for (PointParallax& p : points) {
+    p.x = cv::Point2f(rng.uniform(-2.f, 122.f), rng.uniform(-2.f, 92.f));
+    p.error = rng.uniform(0.f, 5.f);
+    p.angle = rng.uniform(-1.5f, 1.5f);
+    p.fb_error = rng.uniform(0.f, 3.f);
+    p.tracked = rng.uniform(0, 4) != 0;
+  }
+  const BoxGeometryIndex index(points, size);
+  for (int k = 0; k < 200; ++k) {
+    const cv::Rect box(rng.uniform(-5, 110), rng.uniform(-5, 80), rng.uniform(1, 60), rng.uniform(1, 60));
+    const cv::Rect clipped = box & cv::Rect(cv::Point(0, 0), size);
+    int n = 0, nt = 0;
+    double err = 0, ang = 0, fb = 0;
+    for (const PointParallax& p : points) {
+      const cv::Point q(static_cast<int>(std::lround(p.x.x)), static_cast<int>(std::lround(p.x.y)));
+      if (!clipped.contains(q)) continue;
+      ++n;
+      fb += p.fb_error;
+      if (p.tracked) ++nt, err += p.error, ang += p.angle;
+    }
+    const BoxGeometry g = index.Of(box);
+    ASSERT_EQ(g.num_points, n) << box;
+    ASSERT_EQ(g.num_tracked, nt) << box;
+    if (n > 0) {
+      EXPECT_NEAR(g.mean_fb_error, fb / n, 1e-5);
+    }
+    if (nt > 0) {
+      EXPECT_NEAR(g.homography_error, err / nt, 1e-5);
+      EXPECT_NEAR(g.deviation_angle, ang / nt, 1e-5);
+    }
+  }
 }
 
 }  // namespace

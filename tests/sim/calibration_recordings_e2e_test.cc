@@ -2,7 +2,10 @@
 
 #include "sim/calibration_recordings.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -108,6 +111,52 @@ TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
   EXPECT_EQ(truth["T_base_camera"]["rotation"].size(), 9u);
   const CalibrationBundle nominal = CalibrationBundle::Read(dir / "drive" / "calibration.yaml");
   EXPECT_NEAR(nominal.ground.distance, truth["camera_height"].get<double>(), 1e-12);
+  // The drive keeps the whole board in view and turns both ways about its bearing.
+  EXPECT_GE(truth["frames_with_whole_board"].get<int>(), 13);
+  double yaw_min = 1e9, yaw_max = -1e9;
+  for (const auto& p : truth["poses"]) {
+    yaw_min = std::min(yaw_min, p[4].get<double>());
+    yaw_max = std::max(yaw_max, p[4].get<double>());
+  }
+  const double yaw0 = truth["poses"][0][4].get<double>();
+  EXPECT_LT(yaw_min, yaw0 - 0.05);
+  EXPECT_GT(yaw_max, yaw0 + 0.05);
+
+  // Wheel angles: one row per image, in order; integrated with the nominal
+  // wheels (the arc model) they give the written odometry.
+  const std::filesystem::path wheels_path =
+      dir / "drive" / "odometry" / "train" / "00_CalibDrive" / "00_CalibDrive_001_wheels.txt";
+  EXPECT_EQ(truth["wheel_angles_file"].get<std::string>(), "odometry/train/00_CalibDrive/00_CalibDrive_001_wheels.txt");
+  std::ifstream in(wheels_path);
+  ASSERT_TRUE(in.good()) << wheels_path;
+  std::vector<Eigen::Vector2d> angles;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string name;
+    double t, l, r;
+    ASSERT_TRUE(static_cast<bool>(fields >> name >> t >> l >> r)) << line;
+    EXPECT_EQ(name, seq.frames()[angles.size()].name);
+    angles.emplace_back(l, r);
+  }
+  ASSERT_EQ(angles.size(), seq.size());
+  const WheelOdometryParams w = *nominal.odometry;
+  double x = seq.frames()[0].odometry.odom_from_base.translation.x();
+  double y = seq.frames()[0].odometry.odom_from_base.translation.y();
+  double th = truth["poses"][0][4].get<double>();
+  for (size_t i = 1; i < angles.size(); ++i) {
+    const Eigen::Vector2d d = angles[i] - angles[i - 1];
+    const double ds = 0.5 * (w.wheel_radius_left * d.x() + w.wheel_radius_right * d.y());
+    const double dth = (w.wheel_radius_right * d.y() - w.wheel_radius_left * d.x()) / w.wheel_base;
+    const double half = 0.5 * dth, sinc = std::abs(half) < 1e-9 ? 1.0 : std::sin(half) / half;
+    x += ds * sinc * std::cos(th + half);
+    y += ds * sinc * std::sin(th + half);
+    th += dth;
+    const Eigen::Vector3d written = seq.frames()[i].odometry.odom_from_base.translation;
+    EXPECT_NEAR(written.x(), x, 1e-5) << i;
+    EXPECT_NEAR(written.y(), y, 1e-5) << i;
+  }
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 #pragma once
 
 // Test support shared by every test binary: temporary folders, the path of
-// the built `org` command, and running it.
+// the built `org` command, running it, and the message an expression throws.
 
+#include <exception>
 #include <filesystem>
 #include <string>
 
@@ -30,6 +31,18 @@ class TestDir {
 std::string OrgBinary();
 // Runs a shell command; returns its exit status, stdout+stderr in *output.
 int RunCommand(const std::string& command, std::string* output);
+
+// The message of the exception `f()` throws, or "(no error)" when it throws
+// none: EXPECT_THAT(ErrorOf([&] { Parse(text); }), HasSubstr("line 3")).
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 
 }  // namespace org::testing
 
