@@ -152,9 +152,6 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     proposal_options.max_boxes = std::min(proposal_options.max_boxes, options_.max_proposals);
   }
   std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, proposal_options);
-  if (options_.max_proposals > 0 && proposals.size() > static_cast<size_t>(options_.max_proposals)) {
-    proposals.resize(options_.max_proposals);
-  }
   a.timings.proposals = MsSince(t);
 
   a.has_pair = previous != nullptr;

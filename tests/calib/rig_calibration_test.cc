@@ -35,11 +35,7 @@ void WriteRecording(const org::testing::TestDir& dir, const SyntheticRig& rig, c
     writer.AddFrame(blank, o, t);
   }
   writer.Finish();
-  CalibrationBundle bundle;
-  bundle.camera = rig.camera;
-  bundle.base_from_camera = Rigid3(BaseFromCameraRotation({}), Eigen::Vector3d(0, 0, 0.5));
-  bundle.ground = GroundPlaneFromExtrinsics(bundle.base_from_camera);
-  bundle.document = YAML::Node(YAML::NodeType::Map);
+  CalibrationBundle bundle = testing::NominalRigBundle(rig);
   bundle.document["custom_key"] = 42;
   bundle.Write(dir / "calibration.yaml");
 }

@@ -183,11 +183,7 @@ fs::path WriteRenderedDrive(const org::testing::TestDir& dir, const testing::Syn
     }
     writer.Finish();
   }
-  CalibrationBundle bundle;
-  bundle.camera = rig.camera;
-  bundle.base_from_camera = Rigid3(BaseFromCameraRotation({}), Eigen::Vector3d(0, 0, 0.5));
-  bundle.ground = GroundPlaneFromExtrinsics(bundle.base_from_camera);
-  bundle.document = YAML::Node(YAML::NodeType::Map);
+  CalibrationBundle bundle = testing::NominalRigBundle(rig);
   bundle.document["custom_section"]["kept"] = "yes";
   bundle.Write(dir / "calibration.yaml");
   return dir.path() / "drive" / "image" / kDriveId.split / kDriveId.scene / kDriveId.seq;

@@ -60,6 +60,18 @@ struct SyntheticRig {
   Rigid3 BaseFromCamera() const { return Rigid3(BaseFromCameraRotation(angles), translation); }
 };
 
+// The bundle a user has before `org calib odom-camera`: the rig's camera, a
+// nominal mount (level, 0.5 m above the base) and the floor it implies, with
+// an empty document for the caller's own keys.
+inline CalibrationBundle NominalRigBundle(const SyntheticRig& rig) {
+  CalibrationBundle bundle;
+  bundle.camera = rig.camera;
+  bundle.base_from_camera = Rigid3(BaseFromCameraRotation({}), Eigen::Vector3d(0, 0, 0.5));
+  bundle.ground = GroundPlaneFromExtrinsics(bundle.base_from_camera);
+  bundle.document = YAML::Node(YAML::NodeType::Map);
+  return bundle;
+}
+
 struct DriveOptions {
   int frames = 300;
   double dt = 0.1;
