@@ -132,6 +132,16 @@ TEST_F(CalibIntrinsicsE2E, WrongTargetTypeFindsNothingAndWritesNothing) {
   EXPECT_FALSE(fs::exists(o.output));
 }
 
+// Options for a run on dir/images with dir/target.yaml, writing dir/calibration.yaml.
+CalibIntrinsicsOptions OptionsIn(const fs::path& dir) {
+  CalibIntrinsicsOptions o;
+  o.input = dir / "images";
+  o.target = dir / "target.yaml";
+  o.output = dir / "calibration.yaml";
+  o.quiet = true;
+  return o;
+}
+
 TEST(CalibIntrinsicsBadInput, FolderWithoutTargetIsAClearError) {
   org::testing::TestDir dir;
   WriteFileAtomic(dir / "target.yaml", kGridYaml);
@@ -140,11 +150,7 @@ TEST(CalibIntrinsicsBadInput, FolderWithoutTargetIsAClearError) {
     cv::circle(img, {100 + 10 * i, 120}, 30, cv::Scalar(255), -1);
     WriteImageAtomic(dir / "images" / ("img" + std::to_string(i) + ".png"), img);
   }
-  CalibIntrinsicsOptions o;
-  o.input = dir / "images";
-  o.target = dir / "target.yaml";
-  o.output = dir / "calibration.yaml";
-  o.quiet = true;
+  const CalibIntrinsicsOptions o = OptionsIn(dir.path());
   try {
     RunCalibIntrinsicsImpl(o);
     FAIL() << "expected an error";
@@ -159,10 +165,7 @@ TEST(CalibIntrinsicsBadInput, MalformedTargetYamlNamesTheKey) {
   org::testing::TestDir dir;
   WriteFileAtomic(dir / "target.yaml", "target_type: aprilgrid\ntagCols: 5\ntagRows: -4\ntagSize: 0.04\n");
   fs::create_directories(dir / "images");
-  CalibIntrinsicsOptions o;
-  o.input = dir / "images";
-  o.target = dir / "target.yaml";
-  o.output = dir / "calibration.yaml";
+  const CalibIntrinsicsOptions o = OptionsIn(dir.path());
   EXPECT_THROW(RunCalibIntrinsicsImpl(o), Error);
   EXPECT_FALSE(fs::exists(o.output));
 }
@@ -171,10 +174,7 @@ TEST(CalibIntrinsicsBadInput, EmptyFolderIsAClearError) {
   org::testing::TestDir dir;
   WriteFileAtomic(dir / "target.yaml", kGridYaml);
   fs::create_directories(dir / "images");
-  CalibIntrinsicsOptions o;
-  o.input = dir / "images";
-  o.target = dir / "target.yaml";
-  o.output = dir / "calibration.yaml";
+  const CalibIntrinsicsOptions o = OptionsIn(dir.path());
   EXPECT_THROW(RunCalibIntrinsicsImpl(o), Error);
   EXPECT_FALSE(fs::exists(o.output));
 }

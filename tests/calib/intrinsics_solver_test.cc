@@ -103,7 +103,9 @@ TEST(IntrinsicsSolver, RejectsCorruptedCornersAndReportsThem) {
   EXPECT_GE(s.views[2].num_rejected, 1);
   EXPECT_GE(s.views[7].num_rejected, 2);
   for (const CornerResidual& r : s.residuals) {
-    if (r.view == 7 && (r.corner == 10 || r.corner == 11)) EXPECT_FALSE(r.inlier);
+    if (r.view == 7 && (r.corner == 10 || r.corner == 11)) {
+      EXPECT_FALSE(r.inlier);
+    }
   }
   EXPECT_NEAR(s.camera.fx, truth.fx, 1e-3 * truth.fx);
   EXPECT_LT(s.rms_px, 0.2);

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -17,9 +18,17 @@
 namespace org {
 namespace {
 
+// The samples a driver delivers, from its reader thread.
 struct Collected {
   std::mutex mutex;
   std::vector<BaseSample> samples;
+
+  std::function<void(const BaseSample&)> Sink() {
+    return [this](const BaseSample& s) {
+      std::lock_guard lock(mutex);
+      samples.push_back(s);
+    };
+  }
 };
 
 KobukiDriverOptions DriverFor(const KobukiSimulator& sim) {
@@ -40,10 +49,7 @@ TEST(KobukiSimulator, DriverFollowsScriptedTrajectoryThroughFaults) {
   KobukiSimulator sim(so);
   sim.Start();
   Collected got;
-  KobukiDriver driver(DriverFor(sim), [&](const BaseSample& s) {
-    std::lock_guard lock(got.mutex);
-    got.samples.push_back(s);
-  });
+  KobukiDriver driver(DriverFor(sim), got.Sink());
   driver.Start();
   ASSERT_TRUE(driver.WaitForData(3.0));
   Sleep(1.5);
@@ -71,7 +77,9 @@ TEST(KobukiSimulator, DriverFollowsScriptedTrajectoryThroughFaults) {
     ASSERT_NEAR(s.state.y, truth.y, 1e-3) << "at " << t;
     ASSERT_NEAR(s.state.yaw, truth.yaw, 0.1 * M_PI / 180) << "at " << t;
     // The clock model maps the firmware clock onto the host's within a few ms.
-    if (t > 0.8) ASSERT_NEAR(s.time, sim.start_time() + t, 0.005) << "at " << t;
+    if (t > 0.8) {
+      ASSERT_NEAR(s.time, sim.start_time() + t, 0.005) << "at " << t;
+    }
   }
 }
 
@@ -85,10 +93,7 @@ TEST(KobukiSimulator, SilenceAndUnplugAreGaps) {
   KobukiSimulator sim(so);
   sim.Start();
   Collected got;
-  KobukiDriver driver(DriverFor(sim), [&](const BaseSample& s) {
-    std::lock_guard lock(got.mutex);
-    got.samples.push_back(s);
-  });
+  KobukiDriver driver(DriverFor(sim), got.Sink());
   driver.Start();
   ASSERT_TRUE(driver.WaitForData(3.0));
   Sleep(0.6 - (MonotonicSeconds() - sim.start_time()));
