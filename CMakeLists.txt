@@ -33,6 +33,13 @@ endif()
 if(ORG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen assumes glibc's 16-byte-aligned malloc except when __SANITIZE_ADDRESS__
+  # is defined; then our instrumented code allocates dynamic matrices with
+  # Eigen's handmade aligned malloc (pointer shifted into the block), while
+  # Debian's uninstrumented libceres.a frees them with plain free(): ASan's
+  # "bad-free" in ceres::Covariance (issue 6). ASan's malloc is 16-byte aligned
+  # on x86-64 too, so keep Eigen's allocation the same in both.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs highgui video videoio calib3d features2d ximgproc)

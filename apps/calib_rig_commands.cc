@@ -70,6 +70,9 @@ void AddOdomCameraCommand(CLI::App& calib) {
   cmd->add_option("--odom-sigma-rotation", options->refine.odom_sigma_rotation_rad,
                   "Refinement: odometry rotation noise per step (rad)")
       ->capture_default_str();
+  cmd->add_flag("--wheel-noise-in-angles", options->refine.wheel_rotation_in_wheel_units,
+                "Refinement: weigh the wheels' rotation residual in wheel-angle units (when the wheels' rotation "
+                "noise per frame is large against the rotation per frame; removes the wheel base's bias then)");
   cmd->add_option("--max-iterations", options->refine.max_iterations, "Refinement: Ceres iterations")
       ->capture_default_str();
   cmd->add_option("--decimate", options->aprilgrid.quad_decimate, "AprilGrid: quad detection decimation")

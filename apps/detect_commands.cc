@@ -110,6 +110,7 @@ void AddBenchCommand(CLI::App& root) {
   struct Args {
     std::string model = "data/models/default.orgmodel", root;
     int width = 1920, height = 1080, repeats = 5, working_width = 0, max_proposals = -1;
+    int tracker_points = -1, tracker_window = -1, tracker_iterations = -1;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = root.add_subcommand(
@@ -127,11 +128,22 @@ void AddBenchCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
       ->capture_default_str();
+  cmd->add_option("--tracker-points", args->tracker_points,
+                  "Most edge points tracked (-1 = the default, 0 = all)")
+      ->capture_default_str();
+  cmd->add_option("--tracker-window", args->tracker_window, "LK window side in px, odd (-1 = the default)")
+      ->capture_default_str();
+  cmd->add_option("--tracker-iterations", args->tracker_iterations,
+                  "LK iterations per pyramid level (-1 = the default)")
+      ->capture_default_str();
   cmd->callback([args] {
     const detect::ObstacleModel model = detect::ObstacleModel::Load(args->model);
     detect::DetectorOptions options = detect::DetectorOptions::FromModel(model);
     if (args->working_width > 0) options.working_width = args->working_width;
     if (args->max_proposals >= 0) options.max_proposals = args->max_proposals;
+    if (args->tracker_points >= 0) options.tracker.max_points = args->tracker_points;
+    if (args->tracker_window >= 0) options.tracker.window = args->tracker_window;
+    if (args->tracker_iterations >= 0) options.tracker.max_iterations = args->tracker_iterations;
     cv::Mat image_s, image_t;
     Rigid3 pose_s, pose_t;
     CalibrationBundle calibration;

@@ -35,6 +35,7 @@ int RunEval(const EvalCommand& cmd) {
   std::vector<std::filesystem::path> roots(cmd.roots.begin(), cmd.roots.end());
   const detect::EvalReport report = detect::RunEvalImpl(roots, options);
   std::fputs(report.Table().c_str(), stdout);
+  if (report.diagnosis) std::printf("\n%s", report.diagnosis_table.c_str());
   std::printf("wrote %s, %s and roc_<variant>.csv\n", (options.output_dir / "report.json").string().c_str(),
               (options.output_dir / "roc.png").string().c_str());
   return 0;
@@ -116,6 +117,11 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--feature-ransac-px", o.feature_homography.ransac_threshold_px,
                    "RANSAC reprojection threshold of the baseline (px)")
       ->capture_default_str();
+  eval->add_flag("--diagnose", o.diagnose,
+                 "Also say where ground-truth obstacles are lost (no proposal at IoU 0.5, low forest score,\n"
+                 "dropped by NMS / top-50, or map below the operating threshold), by size, and where the\n"
+                 "false blobs lie (near an obstacle, at a wall, on the floor); writes OUTDIR/diagnosis.json.\n"
+                 "Diagnoses --variant, or AGR+AR with --variants; keeps every frame's map in memory");
   eval->callback([cmd] { RunEval(*cmd); });
 }
 

@@ -1,16 +1,20 @@
 // Speed of detector stages 1-3 (edge map, edge points, box proposals) at
 // 1920x1080 and at working resolutions, on a rendered frame (sim renderer at
 // 960x540, resized; a corridor with tiles, a strong reflection and three
-// obstacles), with OpenCV's EdgeBoxes on the same edge map for reference.
+// obstacles), with OpenCV's EdgeBoxes on the same edge map for reference,
+// and of stage 5 (forward-backward LK) on a rendered pair at 640x360.
 //
 //   detect_stages_bench [--benchmark_filter=...]
 //
 // Counters: boxes = proposals returned, points = edge points, groups = edge
-// groups, candidates = sliding windows looked at, bounded = of them with an
-// upper bound >= min_score (searched), scored = of those >= min_score (the
+// groups, candidates = sliding windows looked at, bounded = of them with
+// O(1) upper bounds >= their threshold (searched), scored = of those >= it (the
 // best refine_top refined), *_ms = wall time of the phases, cpu_ms = CPU time of
-// all threads (robust when the machine is shared). BM_Proposals/W/N: width W,
-// max_boxes N (the detector uses 3000).
+// all threads (robust when the machine is shared), threshold = the screening
+// threshold of rank pruning, retried = 1 when it had to screen again.
+// BM_Proposals/W/N/R/P: width W, max_boxes N (the detector uses 3000),
+// refine_top R (-1 = the default), rank pruning P (1 = on, the default).
+// BM_Tracking/P/W/I: see there.
 
 #include <benchmark/benchmark.h>
 
@@ -23,6 +27,7 @@
 #include "detect/box_proposals.h"
 #include "detect/edge_map.h"
 #include "detect/edge_points.h"
+#include "detect/point_tracker.h"
 #include "sim/sim_sequence.h"
 
 namespace {
@@ -50,6 +55,91 @@ cv::Mat FrameAt(int width) {
   cv::Mat out;
   cv::resize(RenderedFrame(), out, cv::Size(width, height), 0, 0, width < 960 ? cv::INTER_AREA : cv::INTER_CUBIC);
   return out;
+}
+
+// Two frames 8 cm apart (960 x 540, resized to 640 x 360, grey) and the
+// edge points of the later one.
+struct TrackingPair {
+  cv::Mat gray_s, gray_t;
+  std::vector<cv::Point2f> points;
+};
+const TrackingPair& RenderedPair() {
+  static const TrackingPair pair = [] {
+    sim::SimSequenceSpec spec;
+    spec.width = 960;
+    spec.height = 540;
+    spec.frames = 2;
+    spec.step = 0.08;
+    spec.kind = sim::SceneKind::kCorridor;
+    spec.floor = sim::FloorFamily::kTiles;
+    spec.reflection_strength = 0.6;
+    spec.obstacles = {sim::ObstacleType::kBox, sim::ObstacleType::kBottle, sim::ObstacleType::kStool};
+    spec.obstacle_distance = 1.8;
+    const sim::SimSequence seq = sim::RenderSimSequence(spec);
+    TrackingPair p;
+    cv::Mat small;
+    cv::resize(seq.images[0], small, cv::Size(640, 360), 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small, p.gray_s, cv::COLOR_BGR2GRAY);
+    cv::resize(seq.images[1], small, cv::Size(640, 360), 0, 0, cv::INTER_AREA);
+    cv::cvtColor(small, p.gray_t, cv::COLOR_BGR2GRAY);
+    for (const auto& e : detect::SelectEdgePoints(detect::CreateEdgeDetector({})->Detect(small))) {
+      p.points.push_back(e.pixel);
+    }
+    return p;
+  }();
+  return pair;
+}
+
+// BM_Tracking/P/W/I: forward-backward LK of at most P edge points (evenly
+// subsampled), window W, I iterations per level, at 640 x 360. Agreement
+// with the reference (all points, 21 px, 30 iterations) on the same points:
+// ok = share tracked both ways, dev_px = mean |a - a_ref| over points
+// tracked in both, far = share of those more than 1 px apart.
+void BM_Tracking(benchmark::State& state) {
+  const TrackingPair& pair = RenderedPair();
+  auto track = [&](int max_points, int window, int iterations) {
+    detect::TrackerOptions o;
+    o.max_points = max_points;
+    o.window = window;
+    o.max_iterations = iterations;
+    const auto keep = detect::SubsampleIndices(pair.points.size(), o.max_points);
+    std::vector<cv::Point2f> points;
+    for (size_t i : keep) points.push_back(pair.points[i]);
+    const auto t = detect::BuildTrackingImage(pair.gray_t, o), s = detect::BuildTrackingImage(pair.gray_s, o);
+    return std::make_pair(keep, detect::TrackPoints(t, s, points, o));
+  };
+  static const auto reference = track(0, 21, 30).second;
+  detect::TrackerOptions o;
+  o.max_points = static_cast<int>(state.range(0));
+  o.window = static_cast<int>(state.range(1));
+  o.max_iterations = static_cast<int>(state.range(2));
+  const auto t_img = detect::BuildTrackingImage(pair.gray_t, o), s_img = detect::BuildTrackingImage(pair.gray_s, o);
+  const auto keep = detect::SubsampleIndices(pair.points.size(), o.max_points);
+  std::vector<cv::Point2f> points;
+  for (size_t i : keep) points.push_back(pair.points[i]);
+  std::vector<detect::TrackedPoint> tracks;
+  double cpu = 0;
+  for (auto _ : state) {
+    const std::clock_t cpu_start = std::clock();
+    tracks = detect::TrackPoints(t_img, s_img, points, o);
+    cpu += 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    benchmark::DoNotOptimize(tracks.data());
+  }
+  double ok = 0, both = 0, dev = 0, far = 0;
+  for (size_t k = 0; k < keep.size(); ++k) {
+    const detect::TrackedPoint& r = reference[keep[k]];
+    ok += tracks[k].ok;
+    if (!tracks[k].ok || !r.ok) continue;
+    const double d = cv::norm(tracks[k].a - r.a);
+    ++both;
+    dev += d;
+    far += d > 1.0;
+  }
+  state.counters["cpu_ms"] = cpu / static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(points.size());
+  state.counters["ok"] = ok / std::max<size_t>(1, keep.size());
+  state.counters["dev_px"] = dev / std::max(1.0, both);
+  state.counters["far"] = far / std::max(1.0, both);
 }
 
 void BM_Downscale1080p(benchmark::State& state) {
@@ -91,6 +181,8 @@ void BM_Proposals(benchmark::State& state) {
     const auto start = std::chrono::steady_clock::now();
     detect::ProposalOptions options;
     options.max_boxes = static_cast<int>(state.range(1));  // the detector passes its max_proposals (3000)
+    if (state.range(2) >= 0) options.refine_top = static_cast<int>(state.range(2));
+    options.rank_pruning = state.range(3) != 0;
     const detect::EdgeBoxScorer scorer(edges, options);
     setup += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     boxes = scorer.Propose(&stats).size();
@@ -110,7 +202,9 @@ void BM_Proposals(benchmark::State& state) {
   state.counters["groups"] = stats.groups;
   state.counters["candidates"] = static_cast<double>(stats.candidates);
   state.counters["bounded"] = static_cast<double>(stats.bounded);  // windows with bound >= min_score
-  state.counters["scored"] = static_cast<double>(stats.scored);    // of them >= min_score
+  state.counters["scored"] = static_cast<double>(stats.scored);    // of them >= the threshold
+  state.counters["threshold"] = stats.threshold;
+  state.counters["retried"] = stats.retried;
 }
 
 void BM_Stages123(benchmark::State& state) {
@@ -142,10 +236,22 @@ BENCHMARK(BM_Downscale1080p)->Arg(640)->Arg(960)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeMap)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgePoints)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Proposals)
-    ->Args({640, 3000})
-    ->Args({640, 10000})
-    ->Args({960, 10000})
-    ->Args({1920, 10000})
+    ->Args({640, 3000, -1, 1})
+    ->Args({640, 3000, -1, 0})
+    ->Args({640, 3000, 1, 1})
+    ->Args({640, 10000, -1, 1})
+    ->Args({960, 10000, -1, 1})
+    ->Args({1920, 10000, -1, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Tracking)
+    ->Args({0, 21, 30})
+    ->Args({6000, 21, 30})
+    ->Args({3000, 21, 30})
+    ->Args({3000, 21, 20})
+    ->Args({3000, 21, 10})
+    ->Args({3000, 15, 30})
+    ->Args({3000, 17, 30})
+    ->Args({2000, 21, 30})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Stages123)->Arg(640)->Arg(960)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvEdgeBoxes)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);

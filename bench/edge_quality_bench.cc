@@ -13,7 +13,9 @@
 //    (and 0.5) among the top 100 and top 1000;
 //  - milliseconds per stage (this machine, 2 cores shared).
 //
-// Usage: edge_quality_bench [frames_per_config=1] [width=960]
+// Usage: edge_quality_bench [frames_per_config=1] [width=960] [only=all]
+//   only: "default" runs the default variant (multi-scale Lab 1,2,4) at 640
+//   px alone (the proposal recall the speed work must keep).
 
 #include <chrono>
 #include <cstdio>
@@ -199,6 +201,7 @@ void Report(const std::string& name, int width, const Tally& t) {
 int main(int argc, char** argv) {
   const int per_config = argc > 1 ? std::atoi(argv[1]) : 1;
   const int render_width = argc > 2 ? std::atoi(argv[2]) : 960;
+  const bool default_only = argc > 3 && std::string(argv[3]) == "default";
   const auto t0 = Clock::now();
   const std::vector<RenderedFrame> frames = RenderFrames(render_width, per_config);
   std::printf("rendered %zu frames at %d px wide in %.1f s\n", frames.size(), render_width, Ms(t0, Clock::now()) / 1000);
@@ -231,7 +234,8 @@ int main(int argc, char** argv) {
     v.options.gradient.nms_along_gradient = false;
     variants.push_back(v);
   }
-  const std::vector<int> widths = {640, render_width};
+  if (default_only) variants = {{"multi-scale Lab 1,2,4", {}}};
+  const std::vector<int> widths = default_only ? std::vector<int>{640} : std::vector<int>{640, render_width};
   for (int width : widths) {
     std::vector<RenderedFrame> scaled;
     for (const RenderedFrame& f : frames) {

@@ -6,6 +6,8 @@
 //   build-*/bench/sim_bench [--benchmark_filter=...]
 // Set ORG_SIM_BENCH_PNG=/path/prefix to also write the rendered frames.
 
+#include <sys/resource.h>
+
 #include <cstdlib>
 #include <string>
 
@@ -19,6 +21,14 @@
 namespace {
 
 using namespace org::sim;
+
+// CPU seconds of this process, all threads (user + system): per frame it is
+// less sensitive than the wall clock to other processes sharing the cores.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 struct BenchScene {
   Scene scene;
@@ -54,11 +64,15 @@ void RenderBench(benchmark::State& state, SceneKind kind, int width, int height,
   const CameraRays rays(b.rig.camera);
   RenderOptions options;
   RenderedView view;
+  const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
     view = RenderView(b.scene, b.rig.camera, b.odom_from_camera, options, &rays);
     benchmark::DoNotOptimize(view.bgr.data);
   }
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  const double frames = static_cast<double>(state.iterations());
+  state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  // All threads' CPU time per frame; on 2 idle cores wall ~ cpu_s_per_frame / 2.
+  state.counters["cpu_s_per_frame"] = (ProcessCpuSeconds() - cpu_start) / frames;
   if (const char* prefix = std::getenv("ORG_SIM_BENCH_PNG")) {
     cv::imwrite(std::string(prefix) + "_" + SceneKindToString(kind) + "_" + std::to_string(width) + ".png", view.bgr);
   }

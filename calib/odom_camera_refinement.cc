@@ -92,9 +92,24 @@ struct OdometryCost {
   double inv_x, inv_y, inv_r;
 };
 
+// With wheel_rotation_in_wheel_units, the rotation residual is in units of
+// wheel angle: (b / r) (th_base -
+// th_wheels) = (b th_base - (rr dr - rl dl)) / r, r = (rl + rr) / 2, times
+// the constant r_ref / b_ref of the initial wheels so that its scale is that
+// of a rotation. The noise is in the wheel angles, and the camera pins
+// th_base far better than the wheels measure it, so this regresses the
+// wheels on the camera. The plain th_base - th_wheels would regress the
+// camera on noisy wheel angles and shrink 1/b by var(noise) / var(rotation
+// per step): with 0.002 rad of rotation noise per frame against ~0.01 rad
+// turned per frame, b came out ~3 % too large (errors in variables). (Only
+// b / r may scale the residual: scaling rl, rr and b together leaves the
+// wheel odometry's rotation unchanged and must not shrink the residual.)
 struct WheelOdometryCost {
-  WheelOdometryCost(std::vector<Eigen::Vector2d> steps, const Eigen::Vector3d& sigma)
-      : steps(std::move(steps)), inv_x(1.0 / sigma.x()), inv_y(1.0 / sigma.y()), inv_r(1.0 / sigma.z()) {}
+  WheelOdometryCost(std::vector<Eigen::Vector2d> steps, const Eigen::Vector3d& sigma, const WheelOdometryParams& ref,
+                    bool in_wheel_units)
+      : steps(std::move(steps)), inv_x(1.0 / sigma.x()), inv_y(1.0 / sigma.y()), inv_r(1.0 / sigma.z()),
+        ref_r_over_b(0.5 * (ref.wheel_radius_left + ref.wheel_radius_right) / ref.wheel_base),
+        in_wheel_units(in_wheel_units) {}
   template <typename T>
   bool operator()(const T* bi, const T* bj, const T* wheels, T* residual) const {
     T rel[3], x, y, th;
@@ -103,10 +118,12 @@ struct WheelOdometryCost {
     residual[0] = (rel[0] - x) * T(inv_x);
     residual[1] = (rel[1] - y) * T(inv_y);
     residual[2] = WrapAngle(rel[2] - th) * T(inv_r);
+    if (in_wheel_units) residual[2] *= wheels[2] / (T(0.5) * (wheels[0] + wheels[1])) * T(ref_r_over_b);
     return true;
   }
   std::vector<Eigen::Vector2d> steps;
-  double inv_x, inv_y, inv_r;
+  double inv_x, inv_y, inv_r, ref_r_over_b;
+  bool in_wheel_units;
 };
 
 Eigen::Vector3d Planar(const Rigid3& pose) {
@@ -213,7 +230,7 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
                                 gap * options.odom_sigma_rotation_rad + options.odom_sigma_rotation_rel * std::abs(measured[k].z()));
     if (use_wheels) {
       auto* cost = new ceres::AutoDiffCostFunction<WheelOdometryCost, 3, 3, 3, 3>(
-          new WheelOdometryCost(std::move(steps), sigma));
+          new WheelOdometryCost(std::move(steps), sigma, w0, options.wheel_rotation_in_wheel_units));
       problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_odometry), bases[k].data(), bases[k + 1].data(), wheels);
     } else {
       auto* cost = new ceres::AutoDiffCostFunction<OdometryCost, 3, 3, 3>(new OdometryCost(measured[k], sigma));

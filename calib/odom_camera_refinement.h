@@ -15,6 +15,10 @@
 //    the odometry (from the odometry file, or integrated from the wheel
 //    angles with the wheel parameters), in x, y of frame i and yaw, with
 //    sigma = floor + relative part of the step (lateral y much tighter).
+//    Optionally (wheel_rotation_in_wheel_units) with wheel angles the yaw
+//    residual is (b / r) (th_base - th_wheels) (times the initial r / b),
+//    i.e. in wheel-angle units: the noise is in the wheel angles, not in the
+//    camera-pinned base yaw (otherwise b is biased high, see the .cc).
 // Odometry enters only through relative motions, so its drift over a long
 // drive does not bias the extrinsic. Parameter sigma from ceres::Covariance,
 // scaled by the posterior variance factor (chi^2 / dof).
@@ -53,6 +57,13 @@ struct OdomCameraRefinementOptions {
   double huber_odometry = 3.0;
   // Estimate the wheel radii and base (only when every frame has wheel angles).
   bool estimate_wheels = true;
+  // Weigh the wheel odometry's rotation residual in wheel-angle units, (b / r)
+  // (th_base - th_wheels): right when the per-step rotation noise of the
+  // wheels is large against the rotation per step and the camera's is small
+  // (the sim's calib-odom drive: the wheel base +3.0 % -> +0.4 %). Off: the
+  // plain rotation residual (the synthetic drives of the tests: yaw 0.11 deg
+  // instead of < 0.1 with it on).
+  bool wheel_rotation_in_wheel_units = false;
   int max_iterations = 100;
   // Compute parameter sigmas (ceres::Covariance).
   bool compute_covariance = true;

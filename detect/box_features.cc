@@ -82,7 +82,28 @@ BoxFeatureExtractor::BoxFeatureExtractor(const cv::Mat& bgr, const cv::Mat& ucm)
   ORG_CHECK(ucm.type() == CV_32F && ucm.size() == bgr.size()) << "ucm must be CV_32F of the image size";
   FeatureScratch& s = *buffers_->lease;
 
-  // Edge pixels with their level bin (-1 = not counted, ucm <= 0.01).
+  // HSV in [0, 1]; then, in parallel: per channel its moments' integrals
+  // and its bin integral, and the edge pixels.
+  bgr.convertTo(s.bgr_f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(s.bgr_f, s.hsv, cv::COLOR_BGR2HSV);
+  cv::split(s.hsv, s.channels);
+  s.channels[0] *= 1.0 / 360.0;
+  s.stride = bgr.cols + 1;
+  cv::parallel_for_(cv::Range(0, 7), [&](const cv::Range& range) {
+    for (int task = range.start; task < range.end; ++task) {
+      if (task < 3) {
+        cv::integral(s.channels[task], s.sum[task], s.sqsum[task], CV_64F, CV_64F);
+      } else if (task < 6) {
+        BuildBinIntegral(s.channels[task - 3], &s.hist[task - 3]);
+      } else {
+        CollectEdgePixels(ucm);
+      }
+    }
+  }, 7);
+}
+
+// Edge pixels with their level bin (-1 = not counted, ucm <= 0.01).
+void BoxFeatureExtractor::CollectEdgePixels(const cv::Mat& ucm) {
   for (int r = 0; r < ucm.rows; ++r) {
     const float* u = ucm.ptr<float>(r);
     for (int c = 0; c < ucm.cols; ++c) {
@@ -97,19 +118,6 @@ BoxFeatureExtractor::BoxFeatureExtractor(const cv::Mat& bgr, const cv::Mat& ucm)
     }
   }
   edges_.Finish();
-
-  // HSV in [0, 1]; per channel its moments' integrals and its bin integral.
-  bgr.convertTo(s.bgr_f, CV_32F, 1.0 / 255.0);
-  cv::cvtColor(s.bgr_f, s.hsv, cv::COLOR_BGR2HSV);
-  cv::split(s.hsv, s.channels);
-  s.channels[0] *= 1.0 / 360.0;
-  s.stride = bgr.cols + 1;
-  cv::parallel_for_(cv::Range(0, 3), [&](const cv::Range& range) {
-    for (int ch = range.start; ch < range.end; ++ch) {
-      cv::integral(s.channels[ch], s.sum[ch], s.sqsum[ch], CV_64F, CV_64F);
-      BuildBinIntegral(s.channels[ch], &s.hist[ch]);
-    }
-  });
 }
 
 void BoxFeatureExtractor::HistogramOf(const cv::Rect& r, double* out) const {
@@ -198,7 +206,9 @@ BoxFeatureVector BoxFeatureExtractor::Appearance(const cv::Rect& box_in, float o
       nb += in_box[k] * in_box[k];
       nr += ring * ring;
     }
-    f[14 + ch] = (nb > 0 && nr > 0) ? static_cast<float>(1.0 - dot / std::sqrt(nb * nr)) : 1.f;
+    // An empty ring (the box covers the image) gives no contrast evidence:
+    // 0, as the authors' code (0/0 = NaN, NaN features set to 0).
+    f[14 + ch] = (nb > 0 && nr > 0) ? static_cast<float>(1.0 - dot / std::sqrt(nb * nr)) : 0.f;
   }
   return f;
 }

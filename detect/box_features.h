@@ -16,7 +16,8 @@
 //  11..13  standard deviation of H, S, V in the box
 //  14..16  1 - cosine similarity of the box's and the ring's histograms of
 //      H, S, V (16 bins each; ring = the box grown to 2w x 2h about its
-//      centre, clipped to the image, minus the box; 1 when the ring is empty)
+//      centre, clipped to the image, minus the box; 0 when the ring is
+//      empty, as the authors' code, whose 0/0 = NaN becomes 0)
 //  17  homography error (mean |a - g| over the edge points in the box, px)
 //  18  deviation angle (mean gamma asin((a_y - g_y) / |a - g|), radians)
 //
@@ -82,6 +83,7 @@ class BoxFeatureExtractor {
     double sum = 0, centre_sum = 0;
     int levels[10] = {};
   };
+  void CollectEdgePixels(const cv::Mat& ucm);  // fills edges_
   EdgeStats EdgeStatsOf(const cv::Rect& box, const cv::Rect& centre) const;
   static double Sum(const cv::Mat& integral, const cv::Rect& r);
   // Counts of the 3 x 16 colour bins in r, added to `out`.

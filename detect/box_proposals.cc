@@ -1,8 +1,11 @@
 #include "detect/box_proposals.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -59,6 +62,14 @@ float IoU(const Box& a, const Box& b) {
   return inter / (static_cast<float>(a.Width()) * a.Height() + static_cast<float>(b.Width()) * b.Height() - inter);
 }
 
+// Rank pruning: one task in kSampleStride is screened fully to estimate the
+// threshold, set kRankOversample times deeper than the boxes needed (then
+// deeper when that was too shallow, then min_score).
+constexpr int kSampleStride = 8;
+// Screening bounds blocks of this many neighbouring windows of a row first.
+constexpr int kBlockWindows = 8;
+constexpr std::array<double, 2> kRankOversample = {1.3, 2.6};
+
 // Deterministic order: score, then position and size.
 bool Better(const Box& a, const Box& b) {
   if (a.score != b.score) return a.score > b.score;
@@ -78,6 +89,9 @@ struct EdgeBoxScorer::State {
   int rows = 0, cols = 0;
   EdgeGroups groups;
   cv::Mat group_iimg, edge_iimg;              // CV_64F, (rows+1) x (cols+1)
+  // Integral images of group magnitudes at the four corners of each
+  // group's bounding box (top left, top right, bottom left, bottom right).
+  std::array<cv::Mat, 4> corner_iimg;
   std::vector<int> row_run_offset, row_runs;  // runs of row r: row_runs[row_run_offset[r] ..]
   std::vector<int> col_run_offset, col_runs;
   cv::Mat row_run_index, col_run_index;       // CV_32S: index of the pixel's run within its row / column
@@ -93,31 +107,50 @@ struct EdgeBoxScorer::Scratch {
   int token = 0;
 };
 
-EdgeBoxScorer::EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& options)
-    : options_(options), state_(std::make_shared<State>()) {
-  std::string why;
-  if (!options.Check(&why)) throw UsageError("proposal options: " + why);
-  ORG_CHECK(edges.strength.type() == CV_32FC1 && edges.orientation.type() == CV_32FC1)
-      << "edge map must be CV_32F";
-  ORG_CHECK(edges.strength.size() == edges.orientation.size()) << "edge strength/orientation sizes differ";
-  State& s = *state_;
-  s.rows = edges.strength.rows;
-  s.cols = edges.strength.cols;
-  EdgeGroupOptions group_options;
-  group_options.edge_min_mag = options.edge_min_mag;
-  group_options.edge_merge_thr = options.edge_merge_thr;
-  group_options.cluster_min_mag = options.cluster_min_mag;
-  group_options.gamma = options.gamma;
-  s.groups = GroupEdges(edges, group_options);
+// Integral images of group magnitudes at their representative pixels and
+// of the edge magnitudes above edge_min_mag.
+static void BuildMagnitudeIntegrals(const EdgeMap& edges, const ProposalOptions& options, EdgeBoxScorer::State* state) {
+  EdgeBoxScorer::State& s = *state;
   const EdgeGroups& g = s.groups;
-
   cv::Mat group_mag = cv::Mat::zeros(s.rows, s.cols, CV_64F);
   for (int j = 1; j <= g.count(); ++j) group_mag.at<double>(g.rep_y[j], g.rep_x[j]) += g.magnitude[j];
   cv::integral(group_mag, s.group_iimg, CV_64F);
   cv::Mat edge_mag;
   cv::threshold(edges.strength, edge_mag, options.edge_min_mag, 0.0, cv::THRESH_TOZERO);
   cv::integral(edge_mag, s.edge_iimg, CV_64F);
+}
 
+// Integral images of group magnitudes at each corner of their bounding box.
+static void BuildCornerIntegrals(EdgeBoxScorer::State* state) {
+  EdgeBoxScorer::State& s = *state;
+  const EdgeGroups& g = s.groups;
+  const int n = g.count();
+  std::vector<int> x0(n + 1, s.cols), y0(n + 1, s.rows), x1(n + 1, -1), y1(n + 1, -1);
+  for (int r = 0; r < s.rows; ++r) {
+    const int* id = g.ids.ptr<int>(r);
+    for (int c = 0; c < s.cols; ++c) {
+      const int j = id[c];
+      if (j <= 0) continue;
+      x0[j] = std::min(x0[j], c);
+      x1[j] = std::max(x1[j], c);
+      y0[j] = std::min(y0[j], r);
+      y1[j] = std::max(y1[j], r);
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    cv::Mat corner_mag = cv::Mat::zeros(s.rows, s.cols, CV_64F);
+    for (int j = 1; j <= n; ++j) {
+      if (x1[j] < 0) continue;
+      corner_mag.at<double>(k < 2 ? y0[j] : y1[j], k % 2 == 0 ? x0[j] : x1[j]) += g.magnitude[j];
+    }
+    cv::integral(corner_mag, s.corner_iimg[k], CV_64F);
+  }
+}
+
+// The runs of group ids along each row, and each pixel's run index.
+static void BuildRowRuns(EdgeBoxScorer::State* state) {
+  EdgeBoxScorer::State& s = *state;
+  const EdgeGroups& g = s.groups;
   s.row_run_index.create(s.rows, s.cols, CV_32S);
   s.row_run_offset.assign(s.rows + 1, 0);
   for (int r = 0; r < s.rows; ++r) {
@@ -135,10 +168,14 @@ EdgeBoxScorer::EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& option
     }
   }
   s.row_run_offset[s.rows] = static_cast<int>(s.row_runs.size());
+}
+
+// The same along each column (built column by column for contiguous storage).
+static void BuildColumnRuns(EdgeBoxScorer::State* state) {
+  EdgeBoxScorer::State& s = *state;
+  const EdgeGroups& g = s.groups;
   s.col_run_index.create(s.rows, s.cols, CV_32S);
   s.col_run_offset.assign(s.cols + 1, 0);
-  std::vector<int> current(s.cols, 0);
-  // Column runs, built column by column for contiguous storage.
   for (int c = 0; c < s.cols; ++c) {
     s.col_run_offset[c] = static_cast<int>(s.col_runs.size());
     int cur = 0;
@@ -153,6 +190,34 @@ EdgeBoxScorer::EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& option
     }
   }
   s.col_run_offset[s.cols] = static_cast<int>(s.col_runs.size());
+}
+
+EdgeBoxScorer::EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& options)
+    : options_(options), state_(std::make_shared<State>()) {
+  std::string why;
+  if (!options.Check(&why)) throw UsageError("proposal options: " + why);
+  ORG_CHECK(edges.strength.type() == CV_32FC1 && edges.orientation.type() == CV_32FC1)
+      << "edge map must be CV_32F";
+  ORG_CHECK(edges.strength.size() == edges.orientation.size()) << "edge strength/orientation sizes differ";
+  State& s = *state_;
+  s.rows = edges.strength.rows;
+  s.cols = edges.strength.cols;
+  EdgeGroupOptions group_options;
+  group_options.edge_min_mag = options.edge_min_mag;
+  group_options.edge_merge_thr = options.edge_merge_thr;
+  group_options.cluster_min_mag = options.cluster_min_mag;
+  group_options.gamma = options.gamma;
+  s.groups = GroupEdges(edges, group_options);
+
+  // Four independent tables, built in parallel.
+  cv::parallel_for_(cv::Range(0, 4), [&](const cv::Range& range) {
+    for (int task = range.start; task < range.end; ++task) {
+      if (task == 0) BuildMagnitudeIntegrals(edges, options, &s);
+      if (task == 1) BuildCornerIntegrals(&s);
+      if (task == 2) BuildRowRuns(&s);
+      if (task == 3) BuildColumnRuns(&s);
+    }
+  }, 4);
   s.scale_norm.resize(s.rows + s.cols + 2);
   s.scale_norm[0] = 0.f;
   for (size_t i = 1; i < s.scale_norm.size(); ++i) {
@@ -168,34 +233,65 @@ int EdgeBoxScorer::GroupCount() const { return state_->groups.count(); }
 // h = (sum_i w_i m_i - sum of edge magnitude in the centre half box) / (bw/2 + bh/2)^kappa,
 // w_i = 1 - max over affinity paths from the groups on the box's sides
 // (product of affinities), for the groups whose representative is inside.
-// The box clamped to the image, and the score without the straddling groups
-// (an upper bound of ScoreBox: the weights w_i m_i only subtract); 0 for
-// boxes too small to score. *v_out: the unnormalised bound.
-static double UpperBound(const EdgeBoxScorer::State& s, Box* box, double* v_out = nullptr) {
+//
+// UpperBound clamps the box to the image and returns v (*v_out, unnormalised:
+// all inside groups' magnitude minus the centre's edge magnitude, where the
+// exact score starts) and an O(1) upper bound of the score (0 for boxes too
+// small to score). Groups on the sides have weight 0 and the others inside
+// lie wholly in the box's interior (groups are 8-connected, the sides
+// separate the interior from the outside), so only groups whose bounding
+// box lies in the interior count: each of the sums of the groups with one
+// given corner of their bounding box in the interior is an upper bound,
+// as is v; the bound takes the least, evaluated lazily against `reject`.
+static void ClampBox(const EdgeBoxScorer::State& s, Box* box) {
   box->c0 = std::clamp(box->c0, 0, s.cols - 1);
   box->c1 = std::clamp(box->c1, 0, s.cols - 1);
   box->r0 = std::clamp(box->r0, 0, s.rows - 1);
   box->r1 = std::clamp(box->r1, 0, s.rows - 1);
+}
+
+static double UpperBound(const EdgeBoxScorer::State& s, Box* box, double reject, double* v_out) {
+  ClampBox(s, box);
   const int c0 = box->c0, c1 = box->c1, r0 = box->r0, r1 = box->r1;
   const int bw = (c1 - c0) / 2, bh = (r1 - r0) / 2;
   if (bw + bh < 1) return 0.0;
-  double v = RectSum(s.group_iimg, c0, r0, c1, r1);
   const int r0m = r0 + bh / 2, c0m = c0 + bw / 2;
-  v -= RectSum(s.edge_iimg, c0m, r0m, c0m + bw, r0m + bh);
-  if (v_out) *v_out = v;
-  return v * s.scale_norm[bw + bh];
+  const double centre = RectSum(s.edge_iimg, c0m, r0m, c0m + bw, r0m + bh);
+  const double v = RectSum(s.group_iimg, c0, r0, c1, r1) - centre;
+  *v_out = v;
+  const double norm = s.scale_norm[bw + bh];
+  double bound = v * norm;
+  if (bound < reject) return bound;
+  if (c1 - c0 < 2 || r1 - r0 < 2) return -centre * norm;  // no interior
+  for (const cv::Mat& corner : s.corner_iimg) {
+    bound = std::min(bound, (RectSum(corner, c0 + 1, r0 + 1, c1 - 1, r1 - 1) - centre) * norm);
+    if (bound < reject) return bound;
+  }
+  return bound;
 }
 
-static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, Box* box,
+// Relative margin of the early rejections: a box is rejected only when its
+// bound is below thr (1 - 1e-6), so that rounding (the bound and the score
+// are summed in different orders, then rounded to float) never rejects a box
+// whose score would reach thr.
+constexpr double kRejectMargin = 1.0 - 1e-6;
+
+// The exact objectness of *box when it is >= keep_at_least, else 0 (the
+// work stops as soon as a bound says so). Screening passes the score
+// threshold, refinement the score to beat.
+static float ScoreBox(const EdgeBoxScorer::State& s, Box* box, float keep_at_least,
                       EdgeBoxScorer::Scratch* scratch, bool* bounded = nullptr) {
   box->score = 0.f;
   double v = 0;
-  if (UpperBound(s, box, &v) < o.min_score) return 0.f;
+  const double reject = keep_at_least * kRejectMargin;
+  if (UpperBound(s, box, reject, &v) < reject) return 0.f;
   if (bounded) *bounded = true;
   const int c0 = box->c0, c1 = box->c1, r0 = box->r0, r1 = box->r1;
   const float norm = s.scale_norm[(c1 - c0) / 2 + (r1 - r0) / 2];
+  const double reject_below = reject / norm;  // in unnormalised units
 
   const EdgeGroups& g = s.groups;
+  auto inside = [&](int j) { return g.rep_x[j] >= c0 && g.rep_x[j] <= c1 && g.rep_y[j] >= r0 && g.rep_y[j] <= r1; };
   EdgeBoxScorer::Scratch& sc = *scratch;
   const int token = ++sc.token;
   sc.ids.clear();
@@ -208,36 +304,54 @@ static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, B
     sc.weight.push_back(w);
     sc.heap.emplace_back(w, sc.slot[j]);
   };
+  // Seeds: the groups on the four sides (weight 1: they straddle the box).
+  // The inside ones lose all their magnitude, so v minus them is a tighter
+  // bound, checked after each side before any path is searched.
+  double bound = v;
   auto add_runs = [&](const std::vector<int>& runs, int offset, int first, int last) {
     for (int i = first; i <= last; ++i) {
       const int j = runs[offset + i];
-      if (j > 0 && sc.stamp[j] != token) add(j, 1.f);
+      if (j > 0 && sc.stamp[j] != token) {
+        add(j, 1.f);
+        if (inside(j)) bound -= g.magnitude[j];
+      }
     }
+    return bound >= reject_below;
   };
-  add_runs(s.row_runs, s.row_run_offset[r0], s.row_run_index.at<int>(r0, c0), s.row_run_index.at<int>(r0, c1));
-  add_runs(s.row_runs, s.row_run_offset[r1], s.row_run_index.at<int>(r1, c0), s.row_run_index.at<int>(r1, c1));
-  add_runs(s.col_runs, s.col_run_offset[c0], s.col_run_index.at<int>(r0, c0), s.col_run_index.at<int>(r1, c0));
-  add_runs(s.col_runs, s.col_run_offset[c1], s.col_run_index.at<int>(r0, c1), s.col_run_index.at<int>(r1, c1));
+  if (!add_runs(s.row_runs, s.row_run_offset[r0], s.row_run_index.at<int>(r0, c0), s.row_run_index.at<int>(r0, c1)) ||
+      !add_runs(s.row_runs, s.row_run_offset[r1], s.row_run_index.at<int>(r1, c0), s.row_run_index.at<int>(r1, c1)) ||
+      !add_runs(s.col_runs, s.col_run_offset[c0], s.col_run_index.at<int>(r0, c0), s.col_run_index.at<int>(r1, c0)) ||
+      !add_runs(s.col_runs, s.col_run_offset[c1], s.col_run_index.at<int>(r0, c1), s.col_run_index.at<int>(r1, c1))) {
+    return 0.f;
+  }
   if (sc.ids.empty()) {
-    box->score = static_cast<float>(v * norm);
+    const float score = static_cast<float>(v * norm);
+    box->score = score < keep_at_least ? 0.f : score;
     return box->score;
   }
-  auto inside = [&](int j) { return g.rep_x[j] >= c0 && g.rep_x[j] <= c1 && g.rep_y[j] >= r0 && g.rep_y[j] <= r1; };
-  // Strongest connection first (Dijkstra on -log affinity): each weight is
-  // final when popped, so v minus the popped inside groups' w m is an upper
-  // bound of the score all along: once it falls below min_score the box
-  // scores 0 whatever is left (most windows end so; the margin keeps the
-  // decision independent of the summation order).
-  const double reject_below = (o.min_score - 1e-9) / norm;
-  double bound = v;
-  std::make_heap(sc.heap.begin(), sc.heap.end());
-  while (!sc.heap.empty()) {
-    std::pop_heap(sc.heap.begin(), sc.heap.end());
-    const auto [w, slot] = sc.heap.back();
-    sc.heap.pop_back();
+  // Then the strongest connections first (Dijkstra on -log affinity): each
+  // weight is final when popped, so the bound keeps falling as inside
+  // groups are popped; once below the threshold the box is rejected
+  // whatever is left (many windows end so). Seeds were subtracted above.
+  // Entries are popped in decreasing (weight, slot): the seeds, (1, slot)
+  // in decreasing slot, are merged in from their list rather than through
+  // the heap, which holds the others (the same order as one heap of all).
+  const int seeds = static_cast<int>(sc.ids.size());
+  sc.heap.clear();
+  int next_seed = seeds - 1;
+  while (next_seed >= 0 || !sc.heap.empty()) {
+    std::pair<float, int> top;
+    if (next_seed >= 0 && (sc.heap.empty() || sc.heap.front() < std::make_pair(1.f, next_seed))) {
+      top = {1.f, next_seed--};
+    } else {
+      std::pop_heap(sc.heap.begin(), sc.heap.end());
+      top = sc.heap.back();
+      sc.heap.pop_back();
+    }
+    const auto [w, slot] = top;
     if (w < sc.weight[slot]) continue;
     const int j = sc.ids[slot];
-    if (inside(j)) {
+    if (slot >= seeds && inside(j)) {
       bound -= w * g.magnitude[j];
       if (bound < reject_below) return 0.f;
     }
@@ -262,11 +376,13 @@ static float ScoreBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, B
     if (inside(sc.ids[i])) v -= sc.weight[i] * g.magnitude[sc.ids[i]];
   }
   const float score = static_cast<float>(v * norm);
-  box->score = score < o.min_score ? 0.f : score;
+  box->score = score < keep_at_least ? 0.f : score;
   return box->score;
 }
 
 // Coordinate descent on the four sides with halving steps (EdgeBoxes' refinement).
+// A move is taken only when it scores more than the box, so each trial is
+// scored with the box's score as its threshold: most end at a bound.
 static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, float step_ratio, Box* box,
                       EdgeBoxScorer::Scratch* scratch) {
   int r_step = static_cast<int>((box->r1 - box->r0) * step_ratio);
@@ -274,11 +390,12 @@ static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, f
   auto try_side = [&](int Box::*side, int step) {
     Box b = *box;
     b.*side -= step;
-    ScoreBox(s, o, &b, scratch);
+    const float to_beat = std::max(o.min_score, box->score);
+    ScoreBox(s, &b, to_beat, scratch);
     if (b.score <= box->score) {
       b = *box;
       b.*side += step;
-      ScoreBox(s, o, &b, scratch);
+      ScoreBox(s, &b, to_beat, scratch);
     }
     if (b.score > box->score) *box = b;
   };
@@ -295,7 +412,9 @@ static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, f
   }
 }
 
-float EdgeBoxScorer::Score(const cv::Rect2f& rect) const {
+float EdgeBoxScorer::Score(const cv::Rect2f& rect) const { return Score(rect, options_.min_score); }
+
+float EdgeBoxScorer::Score(const cv::Rect2f& rect, float keep_at_least) const {
   Scratch scratch(state_->groups.count());
   Box b;
   b.c0 = static_cast<int>(std::lround(rect.x));
@@ -303,35 +422,28 @@ float EdgeBoxScorer::Score(const cv::Rect2f& rect) const {
   b.c1 = static_cast<int>(std::lround(rect.x + rect.width)) - 1;
   b.r1 = static_cast<int>(std::lround(rect.y + rect.height)) - 1;
   if (b.c1 < b.c0 || b.r1 < b.r0) return 0.f;
-  return ScoreBox(*state_, options_, &b, &scratch);
+  return ScoreBox(*state_, &b, std::max(keep_at_least, options_.min_score), &scratch);
 }
 
-std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
-  using Clock = std::chrono::steady_clock;
-  auto ms_since = [](Clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-  };
-  auto phase = Clock::now();
-  double screen_ms = 0, refine_ms = 0;
-  const State& s = *state_;
-  const ProposalOptions& o = options_;
+namespace {
+
+// One row band of sliding windows: size bw x bh, column step kc, top row r.
+struct WindowTask {
+  int bw, bh, kc, r;
+};
+
+// The sliding-window grid (EdgeBoxes section 3.3): one task per (scale,
+// aspect ratio, row); the windows of a task lie along one row band, so the
+// integral images are read row by row (cache friendly).
+std::vector<WindowTask> WindowGrid(const ProposalOptions& o, int rows, int cols, float step_ratio) {
   const float alpha = o.alpha;
   const float scale_step = std::sqrt(1.f / alpha);
   const float ar_step = (1.f + alpha) / (2.f * alpha);
-  const float step_ratio = (1.f - alpha) / (1.f + alpha);
-  const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
+  const float min_area = MinBoxArea(o, cv::Size(cols, rows));
   const float min_size = std::sqrt(std::max(min_area, 4.f));
   const int ar_radius = static_cast<int>(std::log(o.max_aspect_ratio) / std::log(ar_step * ar_step));
-  const int scale_count =
-      static_cast<int>(std::ceil(std::log(std::max(s.cols, s.rows) / min_size) / std::log(scale_step)));
-
-  // The sliding-window grid: one task per (scale, aspect ratio, row); the
-  // windows of a task lie along one row band, so the integral images are
-  // read row by row (cache friendly) rather than down the columns.
-  struct Task {
-    int bw, bh, kc, r;
-  };
-  std::vector<Task> tasks;
+  const int scale_count = static_cast<int>(std::ceil(std::log(std::max(cols, rows) / min_size) / std::log(scale_step)));
+  std::vector<WindowTask> tasks;
   for (int si = 0; si < scale_count; ++si) {
     for (int a = 0; a <= 2 * ar_radius; ++a) {
       const float ar = std::pow(ar_step, static_cast<float>(a - ar_radius));
@@ -339,51 +451,81 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
       const int bh = static_cast<int>(size / ar), bw = static_cast<int>(size * ar);
       const int kr = std::max(2, static_cast<int>(bh * step_ratio));
       const int kc = std::max(2, static_cast<int>(bw * step_ratio));
-      for (int r = 0; r < s.rows - bh + kr; r += kr) tasks.push_back({bw, bh, kc, r});
+      for (int r = 0; r < rows - bh + kr; r += kr) tasks.push_back({bw, bh, kc, r});
     }
   }
+  return tasks;
+}
+
+}  // namespace
+
+// Screening of the windows of tasks[i] for the i listed in `task_ids`: the
+// windows scoring >= threshold, with their exact scores. Parallel over tasks.
+static std::vector<Box> ScreenWindows(const EdgeBoxScorer::State& s, const std::vector<WindowTask>& tasks,
+                                      const std::vector<int>& task_ids, float threshold, ProposalStats* counts) {
   std::vector<Box> boxes;
   std::mutex mutex;
-  size_t candidates = 0, bounded = 0;
   const int n = s.groups.count();
-  cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
-    Scratch scratch(n);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(task_ids.size())), [&](const cv::Range& range) {
+    EdgeBoxScorer::Scratch scratch(n);
     std::vector<Box> local;
     size_t local_candidates = 0, local_bounded = 0;
     for (int t = range.start; t < range.end; ++t) {
-      const Task& task = tasks[t];
-      for (int c = 0; c < s.cols - task.bw + task.kc; c += task.kc) {
-        Box b;
-        b.c0 = c;
-        b.r0 = task.r;
-        b.c1 = c + task.bw;
-        b.r1 = task.r + task.bh;
-        ++local_candidates;
-        bool passed_bound = false;
-        const float score = ScoreBox(s, o, &b, &scratch, &passed_bound);
-        local_bounded += passed_bound;
-        if (score > 0.f) local.push_back(b);
+      const WindowTask& task = tasks[task_ids[t]];
+      const int windows = (s.cols - task.bw + task.kc + task.kc - 1) / task.kc;  // c = 0, kc, .. < cols - bw + kc
+      const int r1 = std::min(task.r + task.bh, s.rows - 1);
+      for (int first = 0; first < windows; first += kBlockWindows) {
+        const int last = std::min(windows, first + kBlockWindows) - 1;
+        local_candidates += last - first + 1;
+        // All groups in the block's union bound each window's v; the last
+        // window, the most clipped by the image's right side, has the
+        // largest normalisation.
+        const int c_last = last * task.kc, c1_last = std::min(c_last + task.bw, s.cols - 1);
+        const int half_sum = (c1_last - c_last) / 2 + (r1 - task.r) / 2;
+        if (half_sum >= 1 && RectSum(s.group_iimg, first * task.kc, task.r, c1_last, r1) * s.scale_norm[half_sum] <
+                                 threshold * kRejectMargin) {
+          continue;
+        }
+        for (int i = first; i <= last; ++i) {
+          Box b;
+          b.c0 = i * task.kc;
+          b.r0 = task.r;
+          b.c1 = b.c0 + task.bw;
+          b.r1 = task.r + task.bh;
+          bool passed_bound = false;
+          const float score = ScoreBox(s, &b, threshold, &scratch, &passed_bound);
+          local_bounded += passed_bound;
+          if (score > 0.f) local.push_back(b);
+        }
       }
     }
     std::lock_guard<std::mutex> lock(mutex);
     boxes.insert(boxes.end(), local.begin(), local.end());
-    candidates += local_candidates;
-    bounded += local_bounded;
+    counts->candidates += local_candidates;
+    counts->bounded += local_bounded;
   }, 64);
-  const size_t scored = boxes.size();
-  screen_ms = ms_since(phase);
-  phase = Clock::now();
-  // Refinement of the best windows (all of them when refine_top is 0).
+  return boxes;
+}
+
+// Refinement of the refine_top best windows, size limits, greedy NMS at
+// beta (adaptive when eta < 1) stopping at max_boxes. *complete: NMS
+// stopped at max_boxes (rather than running out of boxes).
+static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const ProposalOptions& o, float step_ratio,
+                                          std::vector<Box> boxes, bool* complete, ProposalStats* stats) {
+  using Clock = std::chrono::steady_clock;
+  auto phase = Clock::now();
+  auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
   std::sort(boxes.begin(), boxes.end(), Better);
   const int refine = o.refine_top > 0 ? std::min<int>(o.refine_top, static_cast<int>(boxes.size()))
                                       : static_cast<int>(boxes.size());
+  const int n = s.groups.count();
   cv::parallel_for_(cv::Range(0, refine), [&](const cv::Range& range) {
-    Scratch scratch(n);
+    EdgeBoxScorer::Scratch scratch(n);
     for (int i = range.start; i < range.end; ++i) RefineBox(s, o, step_ratio, &boxes[i], &scratch);
   }, 16);
-  refine_ms = ms_since(phase);
+  stats->refine_ms += ms_since(phase);
   phase = Clock::now();
-  // Size limits of the options, then NMS.
+  const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
   boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
                              [&](const Box& b) {
                                const float w = static_cast<float>(b.Width()), h = static_cast<float>(b.Height());
@@ -392,10 +534,10 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
               boxes.end());
   std::sort(boxes.begin(), boxes.end(), Better);
 
-  // Greedy NMS (adaptive when eta < 1), stopping at max_boxes. Boxes whose
-  // areas differ by more than 1/threshold cannot overlap more than it, so
-  // kept boxes are binned by log area.
+  // Boxes whose areas differ by more than 1/threshold cannot overlap more
+  // than it, so kept boxes are binned by log area.
   std::vector<Box> kept;
+  *complete = false;
   float threshold = o.beta;
   if (threshold < 0.999f) {
     const float log_step = std::log(1.f / o.beta);
@@ -426,17 +568,76 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
   } else {
     kept.assign(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.max_boxes));
   }
-  const double nms_ms = ms_since(phase);
-  if (stats) {
-    stats->candidates = candidates;
-    stats->scored = scored;
-    stats->bounded = bounded;
-    stats->kept = kept.size();
-    stats->groups = n;
-    stats->screen_ms = screen_ms;
-    stats->refine_ms = refine_ms;
-    stats->nms_ms = nms_ms;
+  *complete = static_cast<int>(kept.size()) >= o.max_boxes;
+  stats->nms_ms += ms_since(phase);
+  return kept;
+}
+
+std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
+  using Clock = std::chrono::steady_clock;
+  auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  const State& s = *state_;
+  const ProposalOptions& o = options_;
+  const float step_ratio = (1.f - o.alpha) / (1.f + o.alpha);
+  const std::vector<WindowTask> tasks = WindowGrid(o, s.rows, s.cols, step_ratio);
+  ProposalStats st;
+  st.groups = s.groups.count();
+  st.threshold = o.min_score;
+
+  // Rank pruning (exact): only the windows ranked high enough to be
+  // refined or to reach NMS before it stops matter. Every kSampleStride-th
+  // task is screened at min_score; the score of rank k / kSampleStride in
+  // that sample estimates T, the score of the k-th window (k = 1.3
+  // max(max_boxes, refine_top)). The rest is screened at T. The result is
+  // the one of screening everything at min_score when at least refine_top
+  // windows reach T and NMS stops at max_boxes (every box it looked at
+  // scores >= T, all of them present); otherwise the rest is screened
+  // again, at the estimate for 2.6 k, then at min_score.
+  auto phase = Clock::now();
+  std::vector<int> sample_ids, rest_ids;
+  for (int i = 0; i < static_cast<int>(tasks.size()); ++i) {
+    (o.rank_pruning && i % kSampleStride == 0 ? sample_ids : rest_ids).push_back(i);
   }
+  std::vector<Box> sample = ScreenWindows(s, tasks, sample_ids, o.min_score, &st);
+  // Thresholds to try, decreasing, ending at min_score.
+  std::vector<float> thresholds;
+  if (o.rank_pruning) {
+    const double needed =
+        std::max(o.max_boxes, o.refine_top > 0 ? o.refine_top : std::numeric_limits<int>::max() / 4);
+    std::vector<float> scores(sample.size());
+    for (size_t i = 0; i < sample.size(); ++i) scores[i] = sample[i].score;
+    std::sort(scores.begin(), scores.end(), std::greater<float>());
+    for (double oversample : kRankOversample) {
+      const size_t k = static_cast<size_t>(oversample * needed / kSampleStride);
+      if (k < scores.size() && scores[k] > o.min_score &&
+          (thresholds.empty() || scores[k] < thresholds.back())) {
+        thresholds.push_back(scores[k]);
+      }
+    }
+  }
+  thresholds.push_back(o.min_score);
+  const int refine_needed = o.refine_top > 0 ? o.refine_top : std::numeric_limits<int>::max();
+  std::vector<Box> boxes, kept;
+  float threshold = o.min_score;
+  for (size_t attempt = 0; attempt < thresholds.size(); ++attempt) {
+    threshold = thresholds[attempt];
+    st.retried = attempt > 0;
+    boxes = ScreenWindows(s, tasks, rest_ids, threshold, &st);
+    for (const Box& b : sample) {
+      if (b.score >= threshold) boxes.push_back(b);
+    }
+    st.screen_ms += ms_since(phase);
+    bool complete = false;
+    kept = RefineAndSuppress(s, o, step_ratio, boxes, &complete, &st);
+    phase = Clock::now();
+    // Exact when NMS filled max_boxes from boxes >= T and the refined ones
+    // were the best refine_top of all; otherwise try the next threshold.
+    if (threshold <= o.min_score || (complete && static_cast<int>(boxes.size()) >= refine_needed)) break;
+  }
+  st.threshold = threshold;
+  st.scored = boxes.size();
+  st.kept = kept.size();
+  if (stats) *stats = st;
   std::vector<BoxProposal> out;
   out.reserve(kept.size());
   for (const Box& b : kept) {

@@ -41,6 +41,10 @@ struct ProposalOptions {
   // Only the refine_top best windows are refined (0 = all, as the original;
   // refining tens of thousands of windows is what makes it slow).
   int refine_top = 1000;
+  // Screen most windows against the estimated score of the last box that
+  // can matter instead of min_score (same result, see EdgeBoxScorer;
+  // false screens every window at min_score, for tests and comparisons).
+  bool rank_pruning = true;
   bool Check(std::string* why) const;
 };
 
@@ -51,11 +55,13 @@ std::vector<BoxProposal> ProposeBoxes(const EdgeMap& edges, const ProposalOption
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
 
 struct ProposalStats {
-  size_t candidates = 0;  // sliding-window boxes looked at
-  size_t bounded = 0;     // of them with an upper bound >= min_score (searched)
-  size_t scored = 0;      // of those with objectness >= min_score (best refine_top refined)
+  size_t candidates = 0;  // sliding-window boxes looked at (twice when retried)
+  size_t bounded = 0;     // of them with O(1) upper bounds >= their threshold (searched)
+  size_t scored = 0;      // windows with objectness >= threshold (best refine_top refined)
   size_t kept = 0;        // after size limits and NMS
   int groups = 0;         // edge groups
+  float threshold = 0;    // the screening threshold T of rank pruning (min_score without)
+  bool retried = false;   // T was too high: the windows were screened again at min_score
   // Wall time of the phases: windows (bounds and scores), refinement, NMS.
   double screen_ms = 0, refine_ms = 0, nms_ms = 0;
 };
@@ -72,15 +78,29 @@ struct ProposalStats {
 // least min_score (or the refine_top best of them) is refined by coordinate
 // descent on its sides, then greedy NMS at IoU beta keeps at most max_boxes.
 //
-// Speed, with the same result: a window's score without the straddling
-// groups' weights (which only subtract) is an O(1) upper bound from the
-// integral images; the best-path search over the group affinities (the
-// costly part, needed by ~30 % of the windows at 640 x 360) visits groups
-// in decreasing weight, so the bound keeps falling as it goes and the
-// search stops as soon as it is below min_score (~94 % of the searched
-// windows end so). Callers that need few boxes should set max_boxes (the
-// detector sets it to its max_proposals): NMS then stops early.
-// Parallel over windows.
+// Speed, with the same result as scoring every window exactly:
+//  - bounds: the groups cut by a window's sides have weight 0 and, groups
+//    being 8-connected, every other group inside lies in the window's
+//    interior, so the score is at most the magnitude of the groups whose
+//    bounding box lies in the interior, minus the centre's edge magnitude:
+//    O(1) relaxations of it from integral images (groups by representative
+//    pixel, by each corner of their bounding box) reject most windows;
+//    then the cut groups are listed side by side (subtracting them is that
+//    bound exactly), and the best-path search over the group affinities
+//    (the costly part) visits groups in decreasing weight, so the bound
+//    keeps falling and the search stops once it is below the threshold;
+//  - rank pruning: only windows that can be among the refine_top refined or
+//    among the boxes NMS looks at before it has max_boxes matter (~3500
+//    windows for 3000 boxes at 640 x 360). One task in 8 is screened at
+//    min_score; from it T = the estimated score of the k-th window, k = 1.3
+//    max(max_boxes, refine_top), and the others are screened at T. When at
+//    least refine_top windows reach T and NMS fills max_boxes, the windows
+//    below T could not have changed anything (they come after every box
+//    NMS looked at); otherwise the rest is screened again at the estimate
+//    for 2.6 k, then at min_score (ProposalStats::retried);
+//  - refinement moves are scored with the current score as threshold.
+// Callers that need few boxes should set max_boxes (the detector sets it to
+// its max_proposals). Parallel over windows.
 class EdgeBoxScorer {
  public:
   EdgeBoxScorer(const EdgeMap& edges, const ProposalOptions& options = {});
@@ -88,6 +108,9 @@ class EdgeBoxScorer {
   // Objectness of one box (rounded to whole pixels, clamped to the image);
   // 0 below min_score.
   float Score(const cv::Rect2f& box) const;
+  // The same objectness when it is >= keep_at_least, else 0, stopping at
+  // the first bound below it (what screening and refinement do).
+  float Score(const cv::Rect2f& box, float keep_at_least) const;
   std::vector<BoxProposal> Propose(ProposalStats* stats = nullptr) const;
   int GroupCount() const;
 

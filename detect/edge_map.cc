@@ -107,21 +107,25 @@ inline float Bilinear(const cv::Mat& m, float x, float y) {
 
 }  // namespace
 
-cv::Mat ComputeEdgeOrientation(const cv::Mat& strength) {
+cv::Mat ComputeEdgeOrientation(const cv::Mat& strength, const cv::Mat& where) {
   ORG_CHECK(strength.type() == CV_32FC1) << "edge strength must be CV_32F";
+  ORG_CHECK(where.empty() || (where.type() == CV_32FC1 && where.size() == strength.size()))
+      << "orientation mask must be CV_32F of the strength's size";
   cv::Mat smooth = TriangleSmooth(strength, 4);
   cv::Mat ox, oy, oxx, unused, oxy, oyy;
   CentralGradient(smooth, &ox, &oy);
   CentralGradient(ox, &oxx, &unused);
   CentralGradient(oy, &oxy, &oyy);
-  cv::Mat orientation(strength.size(), CV_32F);
+  cv::Mat orientation(strength.size(), CV_32F, cv::Scalar(0));
   const float pi = static_cast<float>(CV_PI);
   for (int y = 0; y < strength.rows; ++y) {
     const float* pxx = oxx.ptr<float>(y);
     const float* pxy = oxy.ptr<float>(y);
     const float* pyy = oyy.ptr<float>(y);
+    const float* mask = where.empty() ? nullptr : where.ptr<float>(y);
     float* o = orientation.ptr<float>(y);
     for (int x = 0; x < strength.cols; ++x) {
+      if (mask && !(mask[x] > 0.f)) continue;
       const float sign = -pxy[x] < 0.f ? -1.f : 1.f;
       float a = std::atan(pyy[x] * sign / (pxx[x] + 1e-5f));
       a = std::fmod(a, pi);
@@ -133,10 +137,11 @@ cv::Mat ComputeEdgeOrientation(const cv::Mat& strength) {
   return orientation;
 }
 
-cv::Mat SuppressNonMaxima(const cv::Mat& strength, const cv::Mat& orientation, int radius, float margin) {
+cv::Mat SuppressNonMaxima(const cv::Mat& strength, const cv::Mat& orientation, int radius, float margin,
+                          float min_strength) {
   ORG_CHECK(strength.type() == CV_32FC1 && orientation.type() == CV_32FC1) << "NMS needs CV_32F inputs";
   ORG_CHECK(strength.size() == orientation.size()) << "NMS: strength and orientation sizes differ";
-  cv::Mat out = strength.clone();
+  cv::Mat out(strength.size(), CV_32F);
   cv::parallel_for_(cv::Range(0, strength.rows), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       const float* e = strength.ptr<float>(y);
@@ -144,7 +149,12 @@ cv::Mat SuppressNonMaxima(const cv::Mat& strength, const cv::Mat& orientation, i
       float* dst = out.ptr<float>(y);
       for (int x = 0; x < strength.cols; ++x) {
         const float v = e[x];
+        dst[x] = v;
         if (v <= 0.f) continue;
+        if (v <= min_strength) {
+          dst[x] = 0.f;
+          continue;
+        }
         const float c = std::cos(o[x]), s = std::sin(o[x]);
         for (int d = -radius; d <= radius; ++d) {
           if (d == 0) continue;

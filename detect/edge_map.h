@@ -92,14 +92,19 @@ std::unique_ptr<EdgeDetector> CreateEdgeDetector(const EdgeOptions& options);
 // Dollar's toolbox computes it: E smoothed by a triangle filter of radius 4,
 // first and second derivatives, O = mod(atan(Oyy * sign(-Oxy) / (Oxx + 1e-5)), pi)
 // (sign(0) taken as +1 so that exactly horizontal edges get pi/2).
-cv::Mat ComputeEdgeOrientation(const cv::Mat& strength);
+// `where` (optional, CV_32F of the same size): the orientation is computed
+// only at its pixels > 0 and is 0 elsewhere (the detectors pass their thin
+// edges: the later stages read the orientation nowhere else).
+cv::Mat ComputeEdgeOrientation(const cv::Mat& strength, const cv::Mat& where = cv::Mat());
 
 // Non-maximum suppression of `strength` along the normal `orientation`
 // (both CV_32F): a pixel is kept when strength * margin >= the bilinear
 // samples at +-1..radius pixels along the normal (strictly greater than
 // those on the - side, so a two-pixel plateau keeps one); others become 0.
+// Pixels with 0 < strength <= min_strength become 0 untested (what a later
+// threshold at min_strength does; the orientation there is not read).
 cv::Mat SuppressNonMaxima(const cv::Mat& strength, const cv::Mat& orientation, int radius = 1,
-                          float margin = 1.01f);
+                          float margin = 1.01f, float min_strength = 0.f);
 
 std::string EdgeMethodName(EdgeMethod method);
 

@@ -177,6 +177,11 @@ void EvalReport::Write(const std::filesystem::path& output_dir) const {
                (perturbation == "none" ? std::string() : ", " + perturbation);
   WriteImageAtomic(output_dir / "roc.png", DrawRocPlot(series, plot));
   WriteFileAtomic(output_dir / "report.json", ToJson().dump(1) + "\n");
+  if (diagnosis) {
+    nlohmann::json d = *diagnosis;
+    d["variant"] = diagnosis_variant;
+    WriteFileAtomic(output_dir / "diagnosis.json", d.dump(1) + "\n");
+  }
 }
 
 }  // namespace org::detect

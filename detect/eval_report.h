@@ -4,7 +4,9 @@
 // feature-homography baseline) the 201-row ROC curve, the operating point at
 // FPR ~ 2% (threshold, TPR, FPR, ITPR, MIFP), frame counts and timings; as
 // OUTDIR/report.json, OUTDIR/roc_<slug>.csv (the authors' CSV columns),
-// OUTDIR/roc.png, and a table like the paper's Table 4:
+// OUTDIR/roc.png (with --diagnose also OUTDIR/diagnosis.json: the
+// DiagnosisSummary of miss_diagnosis.h plus "variant"), and a table like the
+// paper's Table 4:
 //
 //   variant                     ITPR %   MIFP   TPR %   FPR %   thresh
 //   AR                           64.47   1.86   61.39    2.00    0.515
@@ -98,6 +100,11 @@ struct EvalReport {
   // The reference curve given with --reference-roc (not a variant).
   std::optional<std::string> reference_file;
   std::optional<RocCurve> reference;
+  // --diagnose: where the diagnosed variant loses instances (miss_diagnosis.h),
+  // written as OUTDIR/diagnosis.json; its table is printed after the main one.
+  std::optional<nlohmann::json> diagnosis;
+  std::string diagnosis_variant;
+  std::string diagnosis_table;
 
   nlohmann::json ToJson() const;
   // The paper-style table (one row per variant, then the reference).

@@ -181,6 +181,7 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!perturbation.Check(why)) return false;
   else if (!metrics.Check(why)) return false;
   else if (!feature_homography.Check(why)) return false;
+  else if (!diagnosis.Check(why)) return false;
   else return true;
   return false;
 }
@@ -257,6 +258,17 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   size_t frames_with_pair = 0;
   const bool any_feature = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return s.feature_homography; });
   const bool any_odometry = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return !s.feature_homography; });
+
+  // The diagnosed variant: the single one, or AGR+AR (odometry H) of the table.
+  size_t diagnosed = specs.size();
+  if (options.diagnose) {
+    const std::string wanted = options.variants ? std::string("AGR+AR") : specs.front().name;
+    for (size_t v = 0; v < specs.size(); ++v) {
+      if (specs[v].name == wanted && !specs[v].feature_homography) diagnosed = v;
+    }
+    if (diagnosed == specs.size()) diagnosed = 0;
+  }
+  MissDiagnosis diagnosis(options.diagnosis, detector_options.map.min_score);
 
   ProgressOptions progress_options;
   progress_options.quiet = options.quiet;
@@ -340,6 +352,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         const auto metrics_start = Clock::now();
         accumulators[v].AddFrame(result.probability, label);
         metrics_ms += MsSince(metrics_start);
+        if (v == diagnosed) diagnosis.AddFrame(result, label);
       }
       progress.Add(1, name);
       // Keep only frames a later partner can still need.
@@ -390,6 +403,12 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (!options.reference_roc.empty()) {
     report.reference_file = options.reference_roc.string();
     report.reference = ReadRocCsv(options.reference_roc);
+  }
+  if (diagnosed < specs.size()) {
+    const DiagnosisSummary d = diagnosis.Finish(report.variants[diagnosed].operating.threshold);
+    report.diagnosis = d.ToJson();
+    report.diagnosis_variant = specs[diagnosed].name;
+    report.diagnosis_table = specs[diagnosed].name + ": " + d.Table();
   }
   report.total_seconds = MsSince(run_start) / 1000.0;
   report.Write(options.output_dir);

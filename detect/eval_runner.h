@@ -31,6 +31,7 @@
 #include "detect/eval_report.h"
 #include "detect/evaluation.h"
 #include "detect/feature_homography.h"
+#include "detect/miss_diagnosis.h"
 #include "detect/perturbation.h"
 
 namespace org::detect {
@@ -54,6 +55,10 @@ struct EvalOptions {
   double common_pair_travel_m = 0;
   double lost_fb_error = 0;              // fb error of lost points, 1920-wide px (0 = the default, 300)
   double confidence_threshold = -1;      // tau_gc (< 0 = the detector's default, 0.1)
+  // Where instances are lost and false blobs lie (miss_diagnosis.h), for
+  // `variant` (or AGR+AR with `variants`), at its operating point.
+  bool diagnose = false;
+  DiagnosisOptions diagnosis;
   bool quiet = false;                    // no progress lines
   bool Check(std::string* why) const;
 };

@@ -76,6 +76,17 @@ void GradientAtScale(const cv::Mat& colour, double sigma, ScaleGradient* out) {
   }
 }
 
+// Thin edges only: the one-pixel image border carries no reliable normal;
+// edges at most min_strength are dropped.
+void ZeroBorderAndWeak(cv::Mat* strength, float min_strength) {
+  cv::Mat& s = *strength;
+  s.row(0).setTo(0);
+  s.row(s.rows - 1).setTo(0);
+  s.col(0).setTo(0);
+  s.col(s.cols - 1).setTo(0);
+  cv::threshold(s, s, min_strength, 0.0, cv::THRESH_TOZERO);
+}
+
 }  // namespace
 
 GradientEdgeDetector::GradientEdgeDetector(GradientEdgeOptions options) : options_(std::move(options)) {
@@ -83,7 +94,7 @@ GradientEdgeDetector::GradientEdgeDetector(GradientEdgeOptions options) : option
   if (!options_.Check(&why)) throw UsageError("gradient edge options: " + why);
 }
 
-cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal) const {
+cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal, float normal_above) const {
   ORG_CHECK(bgr.type() == CV_8UC3) << "edge detection needs an 8-bit BGR image, got type " << bgr.type();
   ORG_CHECK(bgr.rows >= 3 && bgr.cols >= 3) << "edge detection needs at least 3x3 pixels";
   ScratchPool<Scratch>::Lease scratch = ScratchImages().Acquire();
@@ -91,9 +102,15 @@ cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal)
   const cv::Mat& colour = scratch->colour;
   std::vector<ScaleGradient>& scales = scratch->scales;
   scales.resize(options_.sigmas.size());
-  cv::parallel_for_(cv::Range(0, static_cast<int>(scales.size())), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) GradientAtScale(colour, options_.sigmas[i], &scales[i]);
-  });
+  // Coarsest scale (longest blur) first: on two cores it then runs beside
+  // the finer two rather than after them.
+  const int n = static_cast<int>(scales.size());
+  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      const int k = n - 1 - i;
+      GradientAtScale(colour, options_.sigmas[k], &scales[k]);
+    }
+  }, n);
   cv::Mat& sum = scratch->sum;
   cv::Mat& tensor = scratch->tensor;
   sum.create(bgr.size(), CV_32F);
@@ -104,39 +121,50 @@ cv::Mat GradientEdgeDetector::DenseStrength(const cv::Mat& bgr, cv::Mat* normal)
     sum += g.magnitude;
     tensor += g.tensor;
   }
+  sum *= -1.0 / (scales.size() * options_.saturation);
+  cv::Mat strength;  // returned: a fresh image
+  cv::exp(sum, strength);
+  strength = 1.0 - strength;
   if (normal) {
     normal->create(bgr.size(), CV_32F);
     for (int y = 0; y < bgr.rows; ++y) {
       const cv::Vec3f* t = tensor.ptr<cv::Vec3f>(y);
+      const float* e = strength.ptr<float>(y);
       float* o = normal->ptr<float>(y);
       for (int x = 0; x < bgr.cols; ++x) {
+        if (!(e[x] > normal_above)) {
+          o[x] = 0.f;
+          continue;
+        }
         float a = 0.5f * std::atan2(t[x][1], t[x][0]);
         if (a < 0.f) a += static_cast<float>(CV_PI);
         o[x] = a;
       }
     }
   }
-  sum *= -1.0 / (scales.size() * options_.saturation);
-  cv::Mat strength;  // returned: a fresh image
-  cv::exp(sum, strength);
-  strength = 1.0 - strength;
   return strength;
 }
 
 EdgeMap GradientEdgeDetector::Detect(const cv::Mat& bgr) const {
-  cv::Mat gradient_normal;
-  const cv::Mat dense = DenseStrength(bgr, &gradient_normal);
+  // Speed: pixels at most min_strength end as 0 whatever NMS says, so
+  // neither the normal nor the test is computed there; with NMS along the
+  // gradient, the orientation is needed at the thin edges only.
+  const float min_strength = static_cast<float>(options_.min_strength);
+  const float margin = static_cast<float>(options_.nms_margin);
   EdgeMap edges;
-  edges.orientation = ComputeEdgeOrientation(dense);
-  const cv::Mat& nms_normal = options_.nms_along_gradient ? gradient_normal : edges.orientation;
-  edges.strength = SuppressNonMaxima(dense, nms_normal, options_.nms_radius, static_cast<float>(options_.nms_margin));
-  // Thin edges only: the one-pixel image border carries no reliable normal.
+  if (options_.nms_along_gradient) {
+    cv::Mat gradient_normal;
+    const cv::Mat dense = DenseStrength(bgr, &gradient_normal, min_strength);
+    edges.strength = SuppressNonMaxima(dense, gradient_normal, options_.nms_radius, margin, min_strength);
+    ZeroBorderAndWeak(&edges.strength, min_strength);
+    edges.orientation = ComputeEdgeOrientation(dense, edges.strength);
+  } else {
+    const cv::Mat dense = DenseStrength(bgr);
+    edges.orientation = ComputeEdgeOrientation(dense);
+    edges.strength = SuppressNonMaxima(dense, edges.orientation, options_.nms_radius, margin, min_strength);
+    ZeroBorderAndWeak(&edges.strength, min_strength);
+  }
   cv::Mat& s = edges.strength;
-  s.row(0).setTo(0);
-  s.row(s.rows - 1).setTo(0);
-  s.col(0).setTo(0);
-  s.col(s.cols - 1).setTo(0);
-  cv::threshold(s, s, options_.min_strength, 0.0, cv::THRESH_TOZERO);
   if (options_.aggregation == EdgeAggregation::kFragments) {
     const EdgeFragments fragments = SplitEdgeFragments(s, static_cast<float>(options_.min_strength));
     const float w = static_cast<float>(options_.fragment_weight);

@@ -31,8 +31,9 @@ class GradientEdgeDetector : public EdgeDetector {
 
   // Before thinning: the [0, 1] strength of every pixel (for tests and
   // plots) and, optionally, the gradient normal (CV_32F, [0, pi)) from the
-  // scale-summed structure tensor of the chosen channels.
-  cv::Mat DenseStrength(const cv::Mat& bgr, cv::Mat* normal = nullptr) const;
+  // scale-summed structure tensor of the chosen channels, computed where the
+  // strength exceeds normal_above (0 elsewhere; the default: everywhere).
+  cv::Mat DenseStrength(const cv::Mat& bgr, cv::Mat* normal = nullptr, float normal_above = -1.f) const;
 
  private:
   GradientEdgeOptions options_;

@@ -53,21 +53,35 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
   const cv::Size win(options.window, options.window);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.max_iterations,
                                   options.epsilon);
-  std::vector<cv::Point2f> forward, backward;
+  std::vector<cv::Point2f> forward;
   std::vector<uchar> status_f, status_b;
   std::vector<float> err;
   cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
                            options.max_level, criteria);
-  backward = points_t;  // initial guess for the way back
-  cv::calcOpticalFlowPyrLK(image_s.pyramid, image_t.pyramid, forward, backward, status_b, err, win,
-                           options.max_level, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  // The way back only for the points found forward (each point's track
+  // depends on its own window alone), starting from where they came from.
+  std::vector<size_t> found;
+  std::vector<cv::Point2f> from, back;
   for (size_t i = 0; i < points_t.size(); ++i) {
-    TrackedPoint& p = out[i];
-    p.x = points_t[i];
-    p.a = forward[i];
-    p.ok = status_f[i] && status_b[i] && std::isfinite(forward[i].x) && std::isfinite(backward[i].x);
-    p.fb_error = p.ok ? static_cast<float>(cv::norm(points_t[i] - backward[i]))
-                      : std::numeric_limits<float>::infinity();
+    if (!status_f[i] || !std::isfinite(forward[i].x)) continue;
+    found.push_back(i);
+    from.push_back(forward[i]);
+    back.push_back(points_t[i]);  // initial guess
+  }
+  if (!found.empty()) {
+    cv::calcOpticalFlowPyrLK(image_s.pyramid, image_t.pyramid, from, back, status_b, err, win, options.max_level,
+                             criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  }
+  for (size_t i = 0; i < points_t.size(); ++i) {
+    out[i].x = points_t[i];
+    out[i].a = forward[i];
+    out[i].ok = false;
+    out[i].fb_error = std::numeric_limits<float>::infinity();
+  }
+  for (size_t k = 0; k < found.size(); ++k) {
+    TrackedPoint& p = out[found[k]];
+    p.ok = status_b[k] && std::isfinite(back[k].x);
+    if (p.ok) p.fb_error = static_cast<float>(cv::norm(p.x - back[k]));
   }
   return out;
 }

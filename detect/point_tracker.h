@@ -15,15 +15,17 @@ namespace org::detect {
 
 struct TrackerOptions {
   // Speed: the cost is points x window^2 x iterations, twice (forward and
-  // backward): ~58 ms at 640 x 360 with these defaults. 15 x 15 windows and
-  // 3000 points take about a quarter of that, but weaken the geometry
-  // features enough to fail the detector's end-to-end test with a model
-  // trained on them; left at the values the shipped model was trained with.
+  // backward), linear in the points. Measured at 640 x 360 (BM_Tracking in
+  // bench/detect_stages_bench.cc): 3000 points take half the time of 6000
+  // and each point's track is the same (it depends only on its own window);
+  // a 15 px (17 px) window moves 20 % (14 %) of the correspondences by more
+  // than 1 px and 10 iterations 6 %, so window and iterations stay at
+  // OpenCV's defaults and only the number of points is capped.
   int window = 21;         // LK window side (OpenCV default 21x21)
   int max_level = 3;       // pyramid levels above the base (OpenCV default 3)
   int max_iterations = 30; // per level (OpenCV default)
   double epsilon = 0.01;   // (OpenCV default)
-  int max_points = 6000;   // subsample evenly to at most this many points (0 = all)
+  int max_points = 3000;   // subsample evenly to at most this many points (0 = all)
   bool Check(std::string* why) const;
 };
 

@@ -37,6 +37,10 @@ RegressionData Project(const TrainingSet& set, const std::vector<int>& indices, 
 
 }  // namespace
 
+bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc) {
+  return RouteBox(geometry, /*has_pair=*/true, ScoringVariant::kAGRPlusAR, tau_gc) == ScoredBy::kAGR;
+}
+
 bool TrainOptions::Check(std::string* why) const {
   if (!detector.Check(why) || !samples.Check(why) || !forest.Check(why)) return false;
   if (max_frames < 0) {
@@ -123,7 +127,7 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
         if (slot == SIZE_MAX) continue;
         const ScoredBox& b = analysis.boxes[slot];
         set.all.Add(b.features.data(), s.target);
-        set.has_geometry.push_back(b.geometry.valid() ? 1 : 0);
+        set.has_geometry.push_back(TrainsGeometryForest(b.geometry, options.detector.confidence_threshold) ? 1 : 0);
       }
       ++set.frames_used;
       // Frames before the partner are not needed again.

@@ -6,7 +6,9 @@
 // training samples of training_samples.h against the label (resized to the
 // working resolution, nearest neighbour), then the forests:
 //   AR  on features 0..16 of every sample,
-//   AGR on all 19 of the samples with geometry (a tracked edge point inside),
+//   AGR on all 19 of the samples that AGR+AR would score with it: a tracked
+//   edge point inside and confidence >= tau_gc (TrainsGeometryForest; the
+//   authors' code selects them so), the forest learns the boxes it scores,
 //   with `variants` also AGR-no-homography-error / AGR-no-deviation-angle
 //   on the AGR samples without feature 17 / 18.
 // Frames without a partner are skipped (reference_notes item 3).
@@ -54,10 +56,15 @@ struct TrainSummary {
   double train_seconds = 0;
 };
 
+// Whether a training box trains the geometry forests: exactly when AGR+AR
+// scores it with AGR (RouteBox: tracked points inside, confidence >= tau_gc).
+// Low-confidence boxes train AR only, which scores them at detection.
+bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc);
+
 // The samples of all frames, before training (exposed for tests and tools).
 struct TrainingSet {
   RegressionData all;                // 19 features, every sample
-  std::vector<uint8_t> has_geometry; // per sample
+  std::vector<uint8_t> has_geometry; // per sample: TrainsGeometryForest (geometry and confidence >= tau_gc)
   size_t frames_used = 0, frames_without_pair = 0, labelled_frames = 0, sequences = 0;
 };
 TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, const TrainOptions& options);

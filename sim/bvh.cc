@@ -2,45 +2,98 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "core/error.h"
 
 namespace org::sim {
 
-void Bvh::Build(const std::vector<Shape>& shapes) {
-  nodes_.clear();
-  order_.resize(shapes.size());
-  std::vector<Aabb> boxes(shapes.size());
-  for (size_t i = 0; i < shapes.size(); ++i) {
-    order_[i] = static_cast<int>(i);
-    boxes[i] = shapes[i].Bounds();
-  }
-  if (!shapes.empty()) BuildRange(boxes, 0, static_cast<int>(shapes.size()));
+namespace {
+
+double HalfArea(const Aabb& box) {
+  const Eigen::Vector3d e = (box.max - box.min).cwiseMax(0.0);
+  return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
 }
 
-int Bvh::BuildRange(std::vector<Aabb>& boxes, int begin, int end) {
-  const int index = static_cast<int>(nodes_.size());
-  nodes_.push_back(Node());
-  Aabb bounds, centres;
-  for (int i = begin; i < end; ++i) {
-    bounds.Extend(boxes[order_[i]]);
-    centres.Extend(boxes[order_[i]].Centre());
-  }
-  nodes_[index].box = bounds;
-  if (end - begin <= kLeafSize) {
-    nodes_[index].first = begin;
-    nodes_[index].count = end - begin;
-    return index;
-  }
+// The best SAH split of order[begin, end): axis and count on the left
+// (0 when no split beats a leaf of all of them).
+struct Split {
   int axis = 0;
-  const Eigen::Vector3d extent = centres.max - centres.min;
-  if (extent.y() > extent[axis]) axis = 1;
-  if (extent.z() > extent[axis]) axis = 2;
-  const int mid = (begin + end) / 2;
-  std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int a, int b) {
-    const double ca = boxes[a].Centre()[axis], cb = boxes[b].Centre()[axis];
+  int left_count = 0;
+  double cost = std::numeric_limits<double>::infinity();
+};
+
+// By box centre along the axis (index on ties, so the tree is deterministic).
+void SortAlong(std::vector<int>& order, const std::vector<Aabb>& boxes, int begin, int end, int axis) {
+  std::sort(order.begin() + begin, order.begin() + end, [&](int a, int b) {
+    const double ca = boxes[a].min[axis] + boxes[a].max[axis], cb = boxes[b].min[axis] + boxes[b].max[axis];
     return ca < cb || (ca == cb && a < b);
   });
-  BuildRange(boxes, begin, mid);
-  const int right = BuildRange(boxes, mid, end);
+}
+
+Split BestSplit(std::vector<int>& order, const std::vector<Aabb>& boxes, int begin, int end, double area) {
+  Split best;
+  const int n = end - begin;
+  std::vector<double> right_area(static_cast<size_t>(n));
+  for (int axis = 0; axis < 3; ++axis) {
+    SortAlong(order, boxes, begin, end, axis);
+    Aabb right;
+    for (int i = n - 1; i >= 1; --i) {
+      right.Extend(boxes[order[begin + i]]);
+      right_area[static_cast<size_t>(i)] = HalfArea(right);
+    }
+    Aabb left;
+    for (int i = 1; i < n; ++i) {
+      left.Extend(boxes[order[begin + i - 1]]);
+      const double cost =
+          Bvh::kTraversalCost + (HalfArea(left) * i + right_area[static_cast<size_t>(i)] * (n - i)) / area;
+      if (cost < best.cost) best = Split{axis, i, cost};
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void Bvh::Build(const std::vector<Shape>& shapes) {
+  std::vector<int> all(shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) all[i] = static_cast<int>(i);
+  Build(shapes, all);
+}
+
+void Bvh::Build(const std::vector<Shape>& shapes, const std::vector<int>& subset) {
+  nodes_.clear();
+  order_ = subset;
+  std::vector<Aabb> boxes(shapes.size());
+  for (int i : subset) {
+    ORG_CHECK(i >= 0 && i < static_cast<int>(shapes.size())) << "shape " << i << " of " << shapes.size();
+    boxes[static_cast<size_t>(i)] = shapes[static_cast<size_t>(i)].Bounds();
+  }
+  if (!order_.empty()) BuildRange(boxes, 0, static_cast<int>(order_.size()), 0);
+}
+
+int Bvh::BuildRange(const std::vector<Aabb>& boxes, int begin, int end, int depth) {
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back(Node());
+  Aabb bounds;
+  for (int i = begin; i < end; ++i) bounds.Extend(boxes[order_[i]]);
+  nodes_[index].box = bounds;
+  const int n = end - begin;
+  const double area = HalfArea(bounds);
+  Split split;
+  if (n > 1 && area > 0 && depth < kMaxSahDepth) split = BestSplit(order_, boxes, begin, end, area);
+  // A degenerate box or a deep branch: halve (keeps the depth, and so the
+  // traversal stack, logarithmic from here on).
+  if (n > 1 && !(area > 0 && depth < kMaxSahDepth)) split = Split{0, n / 2, 0.0};
+  if (n <= kLeafSize && !(split.cost < n)) {
+    nodes_[index].first = begin;
+    nodes_[index].count = n;
+    return index;
+  }
+  SortAlong(order_, boxes, begin, end, split.axis);
+  const int mid = begin + split.left_count;
+  BuildRange(boxes, begin, mid, depth + 1);
+  const int right = BuildRange(boxes, mid, end, depth + 1);
   nodes_[index].right = right;
   return index;
 }
@@ -61,6 +114,14 @@ inline double SlabEntry(const Aabb& box, const Eigen::Vector3d& o, const Eigen::
   }
   return t0;
 }
+
+// The stack holds at most one pending sibling per level.
+static_assert(Bvh::kMaxSahDepth + 32 < 64, "traversal stack too small for the tree depth");
+
+struct StackEntry {
+  int node;
+  double t;  // where the ray enters the node's box
+};
 }  // namespace
 
 std::optional<BvhHit> Bvh::Closest(const std::vector<Shape>& shapes, const Ray& ray, double t_min,
@@ -69,12 +130,15 @@ std::optional<BvhHit> Bvh::Closest(const std::vector<Shape>& shapes, const Ray& 
   const Eigen::Vector3d inv = ray.direction.cwiseInverse();
   std::optional<BvhHit> best;
   double best_t = t_max;
-  int stack[64];
+  StackEntry stack[64];
   int top = 0;
-  stack[top++] = 0;
+  const double t_root = SlabEntry(nodes_[0].box, ray.origin, inv, t_min, best_t);
+  if (t_root == INFINITY) return std::nullopt;
+  stack[top++] = StackEntry{0, t_root};
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (SlabEntry(node.box, ray.origin, inv, t_min, best_t) == INFINITY) continue;
+    const StackEntry entry = stack[--top];
+    if (entry.t > best_t) continue;  // a closer hit was found after it was pushed
+    const Node& node = nodes_[entry.node];
     if (node.count > 0) {
       for (int k = 0; k < node.count; ++k) {
         const int s = order_[node.first + k];
@@ -85,16 +149,16 @@ std::optional<BvhHit> Bvh::Closest(const std::vector<Shape>& shapes, const Ray& 
       }
       continue;
     }
-    const int left = static_cast<int>(&node - nodes_.data()) + 1;
+    const int left = entry.node + 1;
     const double tl = SlabEntry(nodes_[left].box, ray.origin, inv, t_min, best_t);
     const double tr = SlabEntry(nodes_[node.right].box, ray.origin, inv, t_min, best_t);
     // Push the farther child first so the nearer one is visited first.
     if (tl <= tr) {
-      if (tr != INFINITY) stack[top++] = node.right;
-      if (tl != INFINITY) stack[top++] = left;
+      if (tr != INFINITY) stack[top++] = StackEntry{node.right, tr};
+      if (tl != INFINITY) stack[top++] = StackEntry{left, tl};
     } else {
-      if (tl != INFINITY) stack[top++] = left;
-      if (tr != INFINITY) stack[top++] = node.right;
+      if (tl != INFINITY) stack[top++] = StackEntry{left, tl};
+      if (tr != INFINITY) stack[top++] = StackEntry{node.right, tr};
     }
   }
   return best;
@@ -103,20 +167,21 @@ std::optional<BvhHit> Bvh::Closest(const std::vector<Shape>& shapes, const Ray& 
 bool Bvh::Any(const std::vector<Shape>& shapes, const Ray& ray, double t_min, double t_max) const {
   if (nodes_.empty()) return false;
   const Eigen::Vector3d inv = ray.direction.cwiseInverse();
+  if (SlabEntry(nodes_[0].box, ray.origin, inv, t_min, t_max) == INFINITY) return false;
   int stack[64];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (SlabEntry(node.box, ray.origin, inv, t_min, t_max) == INFINITY) continue;
+    const int index = stack[--top];
+    const Node& node = nodes_[index];
     if (node.count > 0) {
       for (int k = 0; k < node.count; ++k) {
         if (IntersectShape(shapes[order_[node.first + k]], ray, t_min, t_max)) return true;
       }
       continue;
     }
-    stack[top++] = node.right;
-    stack[top++] = static_cast<int>(&node - nodes_.data()) + 1;
+    if (SlabEntry(nodes_[node.right].box, ray.origin, inv, t_min, t_max) != INFINITY) stack[top++] = node.right;
+    if (SlabEntry(nodes_[index + 1].box, ray.origin, inv, t_min, t_max) != INFINITY) stack[top++] = index + 1;
   }
   return false;
 }

@@ -436,9 +436,14 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   wheels.wheel_radius_left *= 1.0 + rng.Normal(0.0, options.wheel_param_error);
   wheels.wheel_radius_right *= 1.0 + rng.Normal(0.0, options.wheel_param_error);
   wheels.wheel_base *= 1.0 + rng.Normal(0.0, options.wheel_param_error);
+  // The odometry and sensor noise: from noise_seed when given (another
+  // recording of the same rig), else the same stream as the rig.
+  SimRng separate_noise_rng(options.noise_seed);
+  SimRng& noise_rng = options.noise_seed != 0 ? separate_noise_rng : rng;
+  const uint64_t render_seed = options.noise_seed != 0 ? options.noise_seed : options.seed;
   const std::vector<Eigen::Vector2d> wheel_angles =
       EncoderAngles(arcs, wheels, nominal, options.odom_noise_translation, options.odom_noise_rotation,
-                    options.encoder_ticks_per_rev, rng);
+                    options.encoder_ticks_per_rev, noise_rng);
   const std::vector<Pose2> measured = IntegrateArcs(start_pose, ArcsFromWheels(wheel_angles, nominal));
   // Keep the heading continuous (no 2 pi jumps) in the truth.
   for (size_t i = 1; i < path.size(); ++i) {
@@ -466,7 +471,7 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   for (size_t i = 0; i < path.size(); ++i) {
     const Rigid3 odom_from_camera = path[i].ToRigid3() * base_from_camera;
     RenderOptions render;
-    render.seed = HashMix(options.seed, i, 0x0d0ULL);
+    render.seed = HashMix(render_seed, i, 0x0d0ULL);
     render.edge_samples_per_axis = options.edge_samples_per_axis;
     const RenderedView view = RenderView(scene, camera, odom_from_camera, render, &rays);
     writer.AddFrame(view.bgr, records[i], TimestampRecord{records[i].frame_name, times[i], times[i]});
@@ -502,6 +507,7 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   };
   const json truth = {{"generator", "org sim calib-odom"},
                       {"seed", options.seed},
+                      {"noise_seed", options.noise_seed},
                       {"sequence", {{"split", id.split}, {"scene", id.scene}, {"seq", id.seq}}},
                       {"camera", CameraJson(camera)},
                       {"T_base_camera", RigidJson(base_from_camera)},

@@ -81,7 +81,9 @@ struct SimCalibOdomOptions {
   int encoder_ticks_per_rev = 4096;  // wheel-angle quantisation (0: none)
   int edge_samples_per_axis = 0;     // anti-aliasing rays per axis on pixels an edge crosses (0: none;
                                      // 6 puts corners near 0.1 px but renders ~5x slower)
-  uint64_t seed = 1;
+  uint64_t seed = 1;                 // the room, rig, true wheels and drive
+  uint64_t noise_seed = 0;           // odometry and sensor noise (0: from `seed`); another
+                                     // noise_seed is another recording of the same rig
   ProgressOptions progress;
   bool Check(std::string* why) const;
 };

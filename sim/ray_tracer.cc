@@ -70,7 +70,9 @@ Color Albedo(const Scene& scene, const SurfaceHit& hit) {
 
 Color Lighting(const Scene& scene, const SurfaceHit& hit, bool shadows) {
   Color light = scene.ambient;
-  for (const PointLight& l : scene.lights) {
+  const size_t built = std::min(scene.shadow_bvh.size(), scene.shadow_bvh_z.size());
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const PointLight& l = scene.lights[i];
     const Eigen::Vector3d to_light = l.position - hit.point;
     const double dist = to_light.norm();
     const Eigen::Vector3d dir = to_light / dist;
@@ -84,7 +86,11 @@ Color Lighting(const Scene& scene, const SurfaceHit& hit, bool shadows) {
     }
     if (shadows) {
       const Ray shadow{hit.point + 1e-5 * hit.normal, dir};
-      if (scene.bvh.Any(scene.shapes, shadow, kEps, dist - 1e-4)) continue;
+      const Bvh& occluders =
+          i < built && scene.shadow_bvh_z[i] == l.position.z() && shadow.origin.z() <= l.position.z()
+              ? scene.shadow_bvh[i]
+              : scene.bvh;
+      if (occluders.Any(scene.shapes, shadow, kEps, dist - 1e-4)) continue;
     }
     light += l.intensity * static_cast<float>(e);
   }
@@ -99,7 +105,9 @@ Color ShadeSurface(const Scene& scene, const SurfaceHit& hit, bool shadows, cons
 }
 
 double ReflectionWeight(double strength, double cos_incidence) {
-  const double f = std::pow(1.0 - std::clamp(cos_incidence, 0.0, 1.0), 5.0);
+  const double g = 1.0 - std::clamp(cos_incidence, 0.0, 1.0);
+  const double g2 = g * g;
+  const double f = g2 * g2 * g;
   return std::min(0.92, strength * (1.0 + f));
 }
 
@@ -124,12 +132,7 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
   }
   // Mirror bounce off the floor (normal +z): reflect the direction's z.
   const double w = ReflectionWeight(scene.reflection_strength, -ray.direction.z());
-  // Glossy samples in proportion to the mirror weight: a faint reflection
-  // needs fewer rays to look smooth (all of them from weight 0.6 up).
-  const int samples = scene.gloss_roughness > 0
-                          ? std::clamp(static_cast<int>(std::ceil(options.glossy_samples * w / 0.6)), 1,
-                                       std::max(1, options.glossy_samples))
-                          : 1;
+  const int samples = scene.gloss_roughness > 0 ? options.glossy_samples : 1;
   // The jitter is fixed to the floor point (2 mm cells), not to the pixel or
   // frame: the glossy pattern stays on the floor as the camera moves instead
   // of flickering (which optical flow would see as motion).
@@ -138,6 +141,7 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
                                      0x9105ULL);
   (void)pixel_key;
   Color reflected(0, 0, 0);
+  double reflected_depth = kInf;
   for (int s = 0; s < samples; ++s) {
     Eigen::Vector3d d(ray.direction.x(), ray.direction.y(), -ray.direction.z());
     if (scene.gloss_roughness > 0) {
@@ -148,11 +152,17 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
     }
     const Ray bounce{hit.point + Eigen::Vector3d(0, 0, 1e-6), d};
     const SurfaceHit second = Nearest(scene, bounce, false);
+    if (s == 0) reflected_depth = second.t;
     reflected += second.shape == -2 ? scene.background
                                     : ShadeSurface(scene, second, options.reflection_shadows, DecalAt(scene, second));
   }
   reflected /= static_cast<float>(samples);
-  result.color = surface * static_cast<float>(1.0 - w) + reflected * static_cast<float>(w);
+  result.mirrored = true;
+  result.base = surface * static_cast<float>(1.0 - w);
+  result.reflected = reflected;
+  result.weight = static_cast<float>(w);
+  result.reflected_depth = reflected_depth;
+  result.color = result.base + reflected * result.weight;
   return result;
 }
 

@@ -10,7 +10,13 @@
 // Emissive materials (light panels) return base * emission unlit.
 // A floor hit adds the mirror reflection (Scene's header gives the weight),
 // traced one level deep, the reflected surface shaded without shadow rays
-// (reflection_shadows turns them on) and never reflecting again.
+// (reflection_shadows turns them on) and never reflecting again. On a glossy
+// floor (Scene::gloss_roughness > 0) the mirror ray is jittered by
+// N(0, roughness) per axis, keyed on the 2 mm floor cell (no flicker);
+// TraceResult keeps the mirror term apart so RenderView can average it
+// over neighbouring pixels.
+// Shadow rays starting at or below a light use Scene::shadow_bvh (the
+// shapes that reach below the light), others the full BVH.
 //
 // The label is decided by the primary ray alone: 1 on the floor (whatever is
 // reflected in it), the shape's label on a shape, 0 when nothing is hit.
@@ -25,14 +31,21 @@ struct TraceOptions {
   bool shadows = true;               // shadow rays from primary hits
   bool reflections = true;           // the floor's mirror term
   bool reflection_shadows = false;   // shadow rays from reflected hits too
-  int glossy_samples = 3;            // reflected rays per floor hit when gloss_roughness > 0,
-                                     // scaled down by the mirror weight below 0.6
+  int glossy_samples = 1;            // jittered reflected rays per floor hit when gloss_roughness > 0
+                                     // (RenderView averages the reflection over neighbouring floor
+                                     // pixels, so one ray per pixel looks smooth there)
 };
 
 struct TraceResult {
   Color color{0, 0, 0};  // linear RGB
   uint8_t label = 0;
   double depth = 0;      // t of the primary hit (inf when nothing)
+  // Floor hits with the mirror term: color = base + weight * reflected.
+  bool mirrored = false;
+  Color base{0, 0, 0};        // (1 - w) * shaded floor
+  Color reflected{0, 0, 0};   // mean colour of the reflected rays
+  float weight = 0;           // w
+  double reflected_depth = 0; // length of the first reflected ray (inf when it left the scene)
 };
 
 // `pixel_key`: a hash of frame and pixel, for per-pixel randomness (the

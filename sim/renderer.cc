@@ -27,6 +27,8 @@ bool RenderOptions::Check(std::string* why) const {
   if (!(blur_sigma_px >= 0)) return fail("blur_sigma_px must be >= 0");
   if (!(noise_sigma >= 0)) return fail("noise_sigma must be >= 0");
   if (trace.glossy_samples < 1) return fail("glossy_samples must be >= 1");
+  if (glossy_filter_radius < 0 || glossy_filter_radius > 8) return fail("glossy_filter_radius must be in 0..8");
+  if (!(glossy_filter_depth_tolerance >= 0)) return fail("glossy_filter_depth_tolerance must be >= 0");
   return true;
 }
 
@@ -88,6 +90,46 @@ Color PixelAverage(const Scene& scene, const CameraModel& camera, const Eigen::M
   return Color(sum / static_cast<float>(m * m));
 }
 
+// The mirror term of one pixel's centre ray (glossy floors).
+struct MirrorSample {
+  bool mirrored = false;
+  Color base{0, 0, 0};
+  Color reflected{0, 0, 0};
+  float weight = 0;
+  float reflected_depth = 0;
+};
+
+// Colour of each mirrored pixel = base + w * (mean reflected colour of the
+// mirrored pixels within `radius` whose reflected ray length differs by at
+// most `tolerance` relative; rays that left the scene match each other).
+void FilterGlossyReflections(const std::vector<MirrorSample>& mirror, int w, int h, int radius, double tolerance,
+                             std::vector<Color>* linear) {
+  const float tol = static_cast<float>(tolerance);
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y) {
+      for (int x = 0; x < w; ++x) {
+        const MirrorSample& c = mirror[static_cast<size_t>(y) * w + x];
+        if (!c.mirrored) continue;
+        const bool c_inf = std::isinf(c.reflected_depth);
+        Color sum(0, 0, 0);
+        int count = 0;
+        for (int v = std::max(0, y - radius); v <= std::min(h - 1, y + radius); ++v) {
+          for (int u = std::max(0, x - radius); u <= std::min(w - 1, x + radius); ++u) {
+            const MirrorSample& o = mirror[static_cast<size_t>(v) * w + u];
+            if (!o.mirrored) continue;
+            const bool similar = c_inf ? std::isinf(o.reflected_depth)
+                                       : std::abs(o.reflected_depth - c.reflected_depth) <= tol * c.reflected_depth;
+            if (!similar) continue;
+            sum += o.reflected;
+            ++count;
+          }
+        }
+        (*linear)[static_cast<size_t>(y) * w + x] = c.base + sum * (c.weight / static_cast<float>(count));
+      }
+    }
+  });
+}
+
 }  // namespace
 
 RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rigid3& world_from_camera,
@@ -112,6 +154,9 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
   // Pass 1: the centre ray (label, depth, colour) or the n x n average,
   // refined at once where its samples disagree.
   std::vector<Color> linear(static_cast<size_t>(w) * h);
+  const bool filter_gloss = n == 1 && options.glossy_filter_radius > 0 && scene.gloss_roughness > 0 &&
+                            options.trace.reflections && scene.reflection_strength > 0;
+  std::vector<MirrorSample> mirror(filter_gloss ? linear.size() : 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       auto* label = view.label.ptr<uint8_t>(y);
@@ -122,6 +167,10 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
         label[x] = res.label;
         depth[x] = static_cast<float>(res.depth);
         Color colour = res.color;
+        if (filter_gloss && res.mirrored) {
+          mirror[static_cast<size_t>(y) * w + x] = MirrorSample{true, res.base, res.reflected, res.weight,
+                                                                static_cast<float>(res.reflected_depth)};
+        }
         if (n > 1) {
           float spread = 0;
           colour = PixelAverage(scene, camera, r, origin, options.trace, key, x, y, n, &spread);
@@ -133,6 +182,10 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
       }
     }
   });
+  if (filter_gloss) {
+    FilterGlossyReflections(mirror, w, h, options.glossy_filter_radius, options.glossy_filter_depth_tolerance,
+                            &linear);
+  }
   // Pass 2 (one ray per pixel): pixels that differ from a 4-neighbour by
   // more than the threshold are averaged over m x m rays.
   if (n == 1 && m > 1) {
@@ -169,13 +222,16 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
       for (int x = 0; x < w; ++x) {
         const uint64_t key = key_of(x, y);
         const Color colour = linear[static_cast<size_t>(y) * w + x] * static_cast<float>(options.exposure);
+        // One hash per pixel, two more splitmix rounds for the other channels.
+        uint64_t bits = HashMix(key, 77);
         for (int c = 0; c < 3; ++c) {
           float v = GammaEncode(colour[c]);
           if (options.noise_sigma > 0) {
-            v += static_cast<float>(options.noise_sigma * HashNormal(key, 77, static_cast<uint64_t>(c)));
+            v += static_cast<float>(options.noise_sigma * NormalFromBits(bits));
+            bits = HashNext(bits);
           }
-          // RGB -> BGR.
-          bgr[x][2 - c] = static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+          // RGB -> BGR; round half up (v >= 0 after the clamp).
+          bgr[x][2 - c] = static_cast<uint8_t>(std::clamp(v, 0.0f, 255.0f) + 0.5f);
         }
       }
     }

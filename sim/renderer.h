@@ -17,6 +17,9 @@
 // edges with edge_samples_per_axis; the label then
 // comes from the centre ray only and is not pixel-exact at edges, so the
 // dataset renderer keeps n = 1 (one ray per pixel for both).
+// Glossy floors: one jittered reflected ray per pixel, its colour averaged
+// with the neighbours' as RenderOptions::glossy_filter_radius says (the
+// floor's own shading and the label stay per pixel).
 // Rows are rendered in parallel (TBB); the result is the same for any
 // number of threads.
 
@@ -44,6 +47,15 @@ struct RenderOptions {
   // one of its 4 neighbours (a second pass; the label stays the centre ray's).
   int edge_samples_per_axis = 0;
   float edge_threshold = 0.02f;
+  // Glossy floors (Scene::gloss_roughness > 0), one ray per pixel: the
+  // reflected colour of a floor pixel is the mean over the floor pixels of
+  // its (2r + 1)^2 neighbourhood whose reflected rays are about as long
+  // (relative difference <= glossy_filter_depth_tolerance), so one jittered
+  // ray per pixel looks like (2r + 1)^2 of them, and the reflection of a
+  // near thing (an obstacle's contact) does not bleed into that of the far
+  // wall. 0 = off (each pixel keeps its own glossy_samples rays).
+  int glossy_filter_radius = 1;
+  double glossy_filter_depth_tolerance = 0.15;
   // Lens blur: Gaussian of this sigma (px) on the linear colour (0 = none).
   double blur_sigma_px = 0.0;
   // Multiplies the linear colour before gamma.

@@ -37,18 +37,25 @@ double HashUniform(uint64_t a, uint64_t b, uint64_t c, uint64_t d) {
   return static_cast<double>(HashMix(a, b, c, d) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-double HashNormal(uint64_t a, uint64_t b, uint64_t c, uint64_t d) {
+uint64_t HashNext(uint64_t h) { return SplitMix(h); }
+
+double HashNormal(uint64_t a, uint64_t b, uint64_t c, uint64_t d) { return NormalFromBits(HashMix(a, b, c, d)); }
+
+double NormalFromBits(uint64_t h) {
   // Four uniforms from one 64-bit hash (16 bits each): mean 2, variance 1/3.
-  const uint64_t h = HashMix(a, b, c, d);
   double sum = 0.0;
   for (int i = 0; i < 4; ++i) sum += static_cast<double>((h >> (16 * i)) & 0xffff) / 65536.0;
   return (sum - 2.0) * std::sqrt(3.0);
 }
 
 namespace {
+// One splitmix64 round of the coordinates packed with odd multipliers: the
+// lattice needs well-spread values, and a quarter of HashMix's rounds makes
+// the textures (four lattice values per noise octave) much cheaper.
 inline double Lattice(int64_t ix, int64_t iy, uint64_t seed) {
-  return static_cast<double>(HashMix(static_cast<uint64_t>(ix), static_cast<uint64_t>(iy), seed) >> 40) *
-         (1.0 / 16777216.0);
+  const uint64_t packed = seed ^ (static_cast<uint64_t>(ix) * 0x9e3779b97f4a7c15ULL) ^
+                          (static_cast<uint64_t>(iy) * 0xc2b2ae3d27d4eb4fULL);
+  return static_cast<double>(SplitMix(packed) >> 40) * (1.0 / 16777216.0);
 }
 inline double Smooth(double t) { return t * t * (3.0 - 2.0 * t); }
 }  // namespace

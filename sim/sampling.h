@@ -10,8 +10,9 @@
 //   procedural textures. A pixel's value depends only on its coordinates and
 //   the frame's seed, never on which thread rendered it or in what order.
 //
-// Value noise: lattice values hashed per integer point, blended with a
-// smoothstep; Fbm sums octaves at doubled frequency and halved amplitude.
+// Value noise: lattice values hashed per integer point (one splitmix64
+// round), blended with a smoothstep; Fbm sums octaves at doubled frequency
+// and halved amplitude.
 
 #include <cstdint>
 #include <random>
@@ -44,6 +45,12 @@ uint64_t HashMix(uint64_t a, uint64_t b = 0, uint64_t c = 0, uint64_t d = 0);
 double HashUniform(uint64_t a, uint64_t b = 0, uint64_t c = 0, uint64_t d = 0);
 // Approximately standard normal (sum of uniforms) from a hash.
 double HashNormal(uint64_t a, uint64_t b = 0, uint64_t c = 0, uint64_t d = 0);
+// The same from 64 given bits (four 16-bit uniforms): HashNormal(a, b, c, d)
+// = NormalFromBits(HashMix(a, b, c, d)).
+double NormalFromBits(uint64_t bits);
+// The next value of a splitmix64 sequence: more well-mixed bits from one
+// HashMix (one round instead of HashMix's four).
+uint64_t HashNext(uint64_t h);
 
 // 2D value noise in [0, 1] at (x, y), lattice spacing 1.
 double ValueNoise(double x, double y, uint64_t seed);

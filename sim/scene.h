@@ -80,6 +80,14 @@ struct Scene {
   Color background{0.1f, 0.1f, 0.1f};  // rays that leave the scene
 
   Bvh bvh;
+  // Per light, the shapes that can shadow a point below it: a shadow ray
+  // from z <= light z to the light stays at or below that height, so shapes
+  // entirely above it (ceiling, light panels) are left out. Used for shadow
+  // rays that start at or below the light; empty until Build().
+  // shadow_bvh_z[l]: the light height it was built for (a light moved or
+  // added since falls back to `bvh`).
+  std::vector<Bvh> shadow_bvh;
+  std::vector<double> shadow_bvh_z;
 
   int AddMaterial(const Material& m) {
     materials.push_back(m);
@@ -89,8 +97,20 @@ struct Scene {
     shapes.push_back(s);
     return static_cast<int>(shapes.size()) - 1;
   }
-  // Builds the BVH; call after the last AddShape and before rendering.
-  void Build() { bvh.Build(shapes); }
+  // Builds the BVHs; call after the last AddShape / light and before rendering.
+  void Build() {
+    bvh.Build(shapes);
+    shadow_bvh.assign(lights.size(), Bvh());
+    shadow_bvh_z.assign(lights.size(), 0.0);
+    for (size_t l = 0; l < lights.size(); ++l) {
+      shadow_bvh_z[l] = lights[l].position.z();
+      std::vector<int> below;
+      for (size_t i = 0; i < shapes.size(); ++i) {
+        if (shapes[i].Bounds().min.z() <= lights[l].position.z()) below.push_back(static_cast<int>(i));
+      }
+      shadow_bvh[l].Build(shapes, below);
+    }
+  }
 };
 
 }  // namespace org::sim

@@ -198,7 +198,8 @@ TEST_F(RigCli, OdomCameraOnARenderedDrive) {
   testing::SyntheticRig rig;
   rig.translation.z() = 0.55;
   testing::DriveOptions d;
-  d.frames = 120;
+  d.frames = 80;
+  d.turn_scale = 0.6;  // heading within about +-15 deg: the whole board stays in view
   const fs::path seq = WriteRenderedDrive(dir_, rig, d);
   int status = -1;
   const std::string out = Org(OdomCameraArgs(dir_, seq), &status);
@@ -211,13 +212,13 @@ TEST_F(RigCli, OdomCameraOnARenderedDrive) {
               (est.yaw - rig.angles.yaw) / kDeg, (est.pitch - rig.angles.pitch) / kDeg, (est.roll - rig.angles.roll) / kDeg,
               (b.base_from_camera.translation.x() - rig.translation.x()) * 1000,
               (b.base_from_camera.translation.y() - rig.translation.y()) * 1000);
-  // A short drive (the command's plumbing is under test here; the accuracy
-  // on longer drives is in odom_camera_refinement_test and rig_sim_e2e_test).
-  EXPECT_NEAR(est.yaw / kDeg, rig.angles.yaw / kDeg, 0.3);
+  // The tolerances (measured 2026-12-13: yaw -0.06 deg, pitch and
+  // roll 0.001 deg, x -0.8 mm, y -0.7 mm).
+  EXPECT_NEAR(est.yaw / kDeg, rig.angles.yaw / kDeg, 0.1);
   EXPECT_NEAR(est.pitch / kDeg, rig.angles.pitch / kDeg, 0.1);
   EXPECT_NEAR(est.roll / kDeg, rig.angles.roll / kDeg, 0.1);
-  EXPECT_NEAR(b.base_from_camera.translation.x(), rig.translation.x(), 0.01);
-  EXPECT_NEAR(b.base_from_camera.translation.y(), rig.translation.y(), 0.01);
+  EXPECT_NEAR(b.base_from_camera.translation.x(), rig.translation.x(), 0.005);
+  EXPECT_NEAR(b.base_from_camera.translation.y(), rig.translation.y(), 0.005);
   EXPECT_DOUBLE_EQ(b.base_from_camera.translation.z(), 0.55);
   const YAML::Node prov = b.document["provenance"]["odom_camera"];
   ASSERT_TRUE(prov.IsDefined());
@@ -232,7 +233,7 @@ TEST_F(RigCli, OdomCameraOnARenderedDrive) {
 TEST_F(RigCli, OdomCameraRefusesAStraightLineDrive) {
   testing::SyntheticRig rig;
   testing::DriveOptions d;
-  d.frames = 40;
+  d.frames = 24;
   d.straight_only = true;
   const fs::path seq = WriteRenderedDrive(dir_, rig, d);
   const std::string before = ReadTextFile(dir_ / "calibration.yaml");

@@ -3,6 +3,9 @@
 // `sim calib-odom` drive with real AprilGrid detection, against the
 // renderer's ground_truth.json.
 
+#include <cstdlib>
+#include <random>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -52,20 +55,19 @@ TEST(RigSimE2E, GroundPlaneFromRenderedPairs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "ground_report" / "ground_pairs.png"));
 }
 
-// Disabled: the sim's calib-odom drive now keeps the whole board in view
-// (160 of 160 frames) and writes the wheel angles, but on it (default
-// options, seed 1, checked 2026-12-13 with `org sim calib-odom` then
-// `org calib odom-camera`) pitch (+0.005 deg), roll (+0.007 deg), y (+0.6 mm)
-// and the left/right wheel radii (-0.01 %, -0.22 %) meet the issue's
-// tolerances, but yaw (+0.36 deg, reported sigma 0.16 deg), x (+13 mm, sigma
-// 4.9 mm) and the wheel base (+2.8 %, sigma 0.5 %) do not: keeping the board
-// in view limits the heading swings, so yaw and x are weakly determined, and
-// the wheel-base bias (5 sigma) is not yet explained (a model difference
-// between the sim's wheel slip and calib/wheel_odometry.h is the suspect).
-// Rendering 160 frames also takes over a minute on two cores. Run with
-// --gtest_also_run_disabled_tests.
-TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
-  org::testing::TestDir dir;
+// One rendered `sim calib-odom` recording (640 x 480, 160 frames, the whole
+// board in view, wheel angles with slip and per-frame rotation noise)
+// calibrated by `calib odom-camera` with real AprilGrid detection.
+struct RenderedDriveResult {
+  Rigid3 truth, estimate;
+  nlohmann::json true_wheels;
+  CalibrationBundle bundle;
+  OdomCameraRefinementResult refined;
+  std::string summary;
+};
+
+RenderedDriveResult CalibrateRenderedDrive(const org::testing::TestDir& dir, const std::string& name,
+                                           uint64_t noise_seed) {
   AprilgridParams grid;
   grid.tag_cols = 4;
   grid.tag_rows = 3;
@@ -74,42 +76,145 @@ TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrive) {
   CalibrationTarget::Aprilgrid(grid).Write(dir / "target.yaml");
   sim::SimCalibOdomOptions so;
   so.target = dir / "target.yaml";
-  so.out = dir / "drive";
+  so.out = dir / name;
+  so.seed = 1;  // the rig
+  so.noise_seed = noise_seed;
   so.progress.quiet = true;
   sim::SimulateCalibOdom(so);
-  const nlohmann::json truth = nlohmann::json::parse(ReadTextFile(dir / "drive" / "ground_truth.json"));
-  const Rigid3 true_x = RigidFromJson(truth.at("T_base_camera"));
+  const nlohmann::json truth = nlohmann::json::parse(ReadTextFile(dir / name / "ground_truth.json"));
 
   CalibOdomCameraOptions o;
-  o.sequence = dir / "drive";
-  o.calibration = dir / "drive" / "calibration.yaml";
+  o.sequence = dir / name;
+  o.calibration = dir / name / "calibration.yaml";
   o.target = dir / "target.yaml";
   o.quiet = true;
+  o.refine.wheel_rotation_in_wheel_units = true;
   const CalibOdomCameraResult r = RunCalibOdomCameraImpl(o);
+  RenderedDriveResult out;
+  out.truth = RigidFromJson(truth.at("T_base_camera"));
+  out.true_wheels = truth.at("wheels");
+  out.bundle = CalibrationBundle::Read(o.calibration);
+  out.estimate = out.bundle.base_from_camera;
+  out.refined = r.refined;
+  out.summary = r.summary;
+  return out;
+}
+
+// Disabled (2026-12-13, session 3): on two recordings of the sim's seed-1
+// rig rendered by this session's renderer, pitch, roll, x and y meet the
+// issue's tolerances (+0.005 deg, +0.004 deg, -2.3 mm, +2.6 mm) and the two
+// recordings agree within their sigmas, but yaw is +0.18 deg off in both
+// (the same systematic error: it comes from the rendered corners, not the
+// noise) and the wheel base +0.7 % / -1.4 %. On the same rig rendered by
+// the renderer of 20:18 UTC, yaw was +0.04 deg (sigma 0.055), x 0.0 mm,
+// y +0.8 mm, wheels +0.04 %, -0.15 %, +0.35 %: all within tolerance; with
+// the true corners (DISABLED_ProjectedCornersOnARecordedDrive) every
+// parameter is within tolerance. The two renders also take ~70 s of CPU
+// (the binary must stay under 60 s). Run with --gtest_also_run_disabled_tests.
+TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrives) {
+  org::testing::TestDir dir;
+  const RenderedDriveResult runs[2] = {CalibrateRenderedDrive(dir, "drive_a", 0),
+                                       CalibrateRenderedDrive(dir, "drive_b", 2)};
+  for (const RenderedDriveResult& r : runs) {
+    std::printf("%s", r.summary.c_str());
+    const MountAngles est = MountAnglesOf(r.estimate.RotationMatrix());
+    const MountAngles tru = MountAnglesOf(r.truth.RotationMatrix());
+    const nlohmann::json& w = r.true_wheels;
+    ASSERT_TRUE(r.bundle.odometry.has_value());
+    const WheelOdometryParams& e = *r.bundle.odometry;
+    std::printf("sim calib-odom: yaw %+.3f pitch %+.3f roll %+.3f deg off, x %+.1f y %+.1f mm off, "
+                "wheels %+.2f %+.2f %+.2f %%\n",
+                (est.yaw - tru.yaw) / kDeg, (est.pitch - tru.pitch) / kDeg, (est.roll - tru.roll) / kDeg,
+                (r.estimate.translation.x() - r.truth.translation.x()) * 1000,
+                (r.estimate.translation.y() - r.truth.translation.y()) * 1000,
+                100 * (e.wheel_radius_left / w.at("wheel_radius_left").get<double>() - 1),
+                100 * (e.wheel_radius_right / w.at("wheel_radius_right").get<double>() - 1),
+                100 * (e.wheel_base / w.at("wheel_base").get<double>() - 1));
+    EXPECT_NEAR(est.yaw / kDeg, tru.yaw / kDeg, 0.1);
+    EXPECT_NEAR(est.pitch / kDeg, tru.pitch / kDeg, 0.1);
+    EXPECT_NEAR(est.roll / kDeg, tru.roll / kDeg, 0.1);
+    EXPECT_NEAR(r.estimate.translation.x(), r.truth.translation.x(), 0.005);
+    EXPECT_NEAR(r.estimate.translation.y(), r.truth.translation.y(), 0.005);
+    // The height is not observable: it stays the bundle's ground.distance (the true height here).
+    EXPECT_NEAR(r.estimate.translation.z(), r.truth.translation.z(), 1e-9);
+    EXPECT_NE(r.summary.find("not observable"), std::string::npos);
+    // The recording has wheel angles: the wheel parameters within 0.5 %.
+    EXPECT_NEAR(e.wheel_radius_left, w.at("wheel_radius_left").get<double>(), 0.005 * w.at("wheel_radius_left").get<double>());
+    EXPECT_NEAR(e.wheel_radius_right, w.at("wheel_radius_right").get<double>(),
+                0.005 * w.at("wheel_radius_right").get<double>());
+    EXPECT_NEAR(e.wheel_base, w.at("wheel_base").get<double>(), 0.005 * w.at("wheel_base").get<double>());
+    ASSERT_TRUE(r.refined.covariance_ok);
+  }
+  // Two recordings of the same rig (other odometry and sensor noise): the
+  // same answer within 3 sigma of the difference.
+  const OdomCameraRefinementResult& a = runs[0].refined;
+  const OdomCameraRefinementResult& b = runs[1].refined;
+  auto agree = [](const char* what, double va, double vb, double sa, double sb) {
+    const double s = std::sqrt(sa * sa + sb * sb);
+    std::printf("two recordings: %s differ by %.4f, %.1f sigma\n", what, va - vb, std::abs(va - vb) / s);
+    EXPECT_LT(std::abs(va - vb), 3 * s) << what;
+  };
+  agree("yaw (deg)", a.angles.yaw / kDeg, b.angles.yaw / kDeg, a.sigma_angles_deg(0), b.sigma_angles_deg(0));
+  agree("pitch (deg)", a.angles.pitch / kDeg, b.angles.pitch / kDeg, a.sigma_angles_deg(1), b.sigma_angles_deg(1));
+  agree("roll (deg)", a.angles.roll / kDeg, b.angles.roll / kDeg, a.sigma_angles_deg(2), b.sigma_angles_deg(2));
+  agree("x (m)", a.base_from_camera.translation.x(), b.base_from_camera.translation.x(), a.sigma_xy_m(0), b.sigma_xy_m(0));
+  agree("y (m)", a.base_from_camera.translation.y(), b.base_from_camera.translation.y(), a.sigma_xy_m(1), b.sigma_xy_m(1));
+  ASSERT_TRUE(a.wheels && b.wheels);
+  agree("wheel base (m)", a.wheels->wheel_base, b.wheels->wheel_base, a.sigma_wheels_m(2), b.sigma_wheels_m(2));
+}
+
+// Diagnostic (not run by default): on an existing `org sim calib-odom`
+// recording (ORG_RIG_DRIVE=dir, target.yaml inside), replaces the detected
+// corners by the true ones plus N(0, ORG_RIG_PIXEL_NOISE) and calibrates,
+// which separates the corner detector's error from the drive's geometry and
+// the odometry noise.
+TEST(RigSimE2E, DISABLED_ProjectedCornersOnARecordedDrive) {
+  const char* env = std::getenv("ORG_RIG_DRIVE");
+  if (env == nullptr) GTEST_SKIP() << "set ORG_RIG_DRIVE";
+  const std::filesystem::path drive(env);
+  const double noise = std::getenv("ORG_RIG_PIXEL_NOISE") ? std::atof(std::getenv("ORG_RIG_PIXEL_NOISE")) : 0.0;
+  const nlohmann::json truth = nlohmann::json::parse(ReadTextFile(drive / "ground_truth.json"));
+  const Rigid3 true_x = RigidFromJson(truth.at("T_base_camera"));
+  const Rigid3 odom_from_target = RigidFromJson(truth.at("T_odom_target"));
+  const CalibrationTarget target = CalibrationTarget::Read(drive / "target.yaml");
+  const CalibrationBundle nominal = CalibrationBundle::Read(drive / "calibration.yaml");
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  TargetViewSource source = [&](size_t i, const Sequence&) {
+    const auto& p = truth.at("poses").at(i);
+    const Rigid3 base = PlanarPose(p.at(2).get<double>(), p.at(3).get<double>(), p.at(4).get<double>());
+    const Rigid3 cam_from_target = true_x.Inverse() * base.Inverse() * odom_from_target;
+    TargetView view;
+    view.image_width = nominal.camera.width;
+    view.image_height = nominal.camera.height;
+    for (size_t k = 0; k < target.points.size(); ++k) {
+      const Eigen::Vector2d px = nominal.camera.Project(cam_from_target * target.points[k]) +
+                                 noise * Eigen::Vector2d(gauss(rng), gauss(rng));
+      view.corners.push_back({static_cast<int>(k), target.points[k], px});
+    }
+    return view;
+  };
+  org::testing::TestDir dir;
+  nominal.Write(dir / "calibration.yaml");
+  CalibOdomCameraOptions o;
+  o.sequence = drive;
+  o.calibration = dir / "calibration.yaml";
+  o.target = drive / "target.yaml";
+  o.quiet = true;
+  o.refine.wheel_rotation_in_wheel_units = std::getenv("ORG_RIG_PLAIN_ROTATION") == nullptr;
+  const CalibOdomCameraResult r = RunCalibOdomCameraImpl(o, source);
   std::printf("%s", r.summary.c_str());
-  const CalibrationBundle b = CalibrationBundle::Read(o.calibration);
-  const MountAngles est = MountAnglesOf(b.base_from_camera.RotationMatrix());
+  const MountAngles est = MountAnglesOf(r.refined.base_from_camera.RotationMatrix());
   const MountAngles tru = MountAnglesOf(true_x.RotationMatrix());
-  std::printf("sim calib-odom: yaw %+.3f pitch %+.3f roll %+.3f deg off, x %+.1f y %+.1f mm off\n",
-              (est.yaw - tru.yaw) / kDeg, (est.pitch - tru.pitch) / kDeg, (est.roll - tru.roll) / kDeg,
-              (b.base_from_camera.translation.x() - true_x.translation.x()) * 1000,
-              (b.base_from_camera.translation.y() - true_x.translation.y()) * 1000);
-  EXPECT_NEAR(est.yaw / kDeg, tru.yaw / kDeg, 0.1);
-  EXPECT_NEAR(est.pitch / kDeg, tru.pitch / kDeg, 0.1);
-  EXPECT_NEAR(est.roll / kDeg, tru.roll / kDeg, 0.1);
-  EXPECT_NEAR(b.base_from_camera.translation.x(), true_x.translation.x(), 0.005);
-  EXPECT_NEAR(b.base_from_camera.translation.y(), true_x.translation.y(), 0.005);
-  // The height is not observable: it stays the bundle's ground.distance (the true height here).
-  EXPECT_NEAR(b.base_from_camera.translation.z(), true_x.translation.z(), 1e-9);
-  EXPECT_NE(r.summary.find("not observable"), std::string::npos);
-  // The recording has wheel angles: the wheel parameters within 0.5 %.
-  ASSERT_TRUE(b.odometry.has_value());
   const nlohmann::json& w = truth.at("wheels");
-  EXPECT_NEAR(b.odometry->wheel_radius_left, w.at("wheel_radius_left").get<double>(),
-              0.005 * w.at("wheel_radius_left").get<double>());
-  EXPECT_NEAR(b.odometry->wheel_radius_right, w.at("wheel_radius_right").get<double>(),
-              0.005 * w.at("wheel_radius_right").get<double>());
-  EXPECT_NEAR(b.odometry->wheel_base, w.at("wheel_base").get<double>(), 0.005 * w.at("wheel_base").get<double>());
+  std::printf("projected corners (noise %.2f px): yaw %+.3f pitch %+.3f roll %+.3f deg, x %+.1f y %+.1f mm, "
+              "wheels %+.2f %+.2f %+.2f %%\n",
+              noise, (est.yaw - tru.yaw) / kDeg, (est.pitch - tru.pitch) / kDeg, (est.roll - tru.roll) / kDeg,
+              (r.refined.base_from_camera.translation.x() - true_x.translation.x()) * 1000,
+              (r.refined.base_from_camera.translation.y() - true_x.translation.y()) * 1000,
+              r.refined.wheels ? 100 * (r.refined.wheels->wheel_radius_left / w.at("wheel_radius_left").get<double>() - 1) : 0.0,
+              r.refined.wheels ? 100 * (r.refined.wheels->wheel_radius_right / w.at("wheel_radius_right").get<double>() - 1) : 0.0,
+              r.refined.wheels ? 100 * (r.refined.wheels->wheel_base / w.at("wheel_base").get<double>() - 1) : 0.0);
 }
 
 }  // namespace

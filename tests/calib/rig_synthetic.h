@@ -80,6 +80,7 @@ struct DriveOptions {
   double wheel_noise_rel = 0.01;      // relative noise of each wheel increment
   double wheel_noise_abs = 0.002;     // rad per step
   bool straight_only = false;         // drive back and forth without turning
+  double turn_scale = 1.0;            // scales the turning rate (1: heading swings of about +-25 deg)
   bool record_wheels = false;         // fill RigFrame::wheel_angles
   // Wheel parameters the odometry file was computed with (nominal); by
   // default the true ones (only noise, no calibration error).
@@ -127,7 +128,8 @@ inline SyntheticDrive SimulateDrive(const SyntheticRig& rig, const DriveOptions&
     if (k > 0) {
       const double t = k * o.dt + phase;
       const double v = 0.2 * std::sin(2 * M_PI * t / 11.0);
-      const double w = o.straight_only ? 0.0 : 0.38 * std::sin(2 * M_PI * t / 6.7) + 0.1 * std::sin(2 * M_PI * t / 2.3);
+      const double w = o.straight_only ? 0.0
+                                       : o.turn_scale * (0.38 * std::sin(2 * M_PI * t / 6.7) + 0.1 * std::sin(2 * M_PI * t / 2.3));
       const double dl = (v - w * tw.wheel_base / 2) * o.dt / tw.wheel_radius_left;
       const double dr = (v + w * tw.wheel_base / 2) * o.dt / tw.wheel_radius_right;
       truth = truth * IntegrateDiffDrive(tw, {Eigen::Vector2d(dl, dr)});

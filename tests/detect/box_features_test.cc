@@ -47,9 +47,9 @@ TEST(BoxFeatures, SameColourRingHasNoContrast) {
   for (int c = 14; c <= 16; ++c) EXPECT_NEAR(f[c], 0.0, 1e-6);
   EXPECT_EQ(f[0], 0.f);
   EXPECT_EQ(f[1], 0.f);
-  // A box covering the whole image has an empty ring: contrast 1.
+  // A box covering the whole image has an empty ring: no contrast (0).
   const BoxFeatureVector whole = extractor.Appearance(cv::Rect(0, 0, 40, 40), 0.f);
-  EXPECT_EQ(whole[14], 1.f);
+  for (int c = 14; c <= 16; ++c) EXPECT_EQ(whole[c], 0.f);
 }
 
 TEST(BoxFeatures, ColourStdOfTwoHalves) {
@@ -121,7 +121,7 @@ BoxFeatureVector BruteForceAppearance(const cv::Mat& bgr, const cv::Mat& ucm, co
     f[11 + k] = static_cast<float>(std::sqrt(std::max(0.0, s2 / box.area() - mean * mean)));
     double dot = 0, nb = 0, nr = 0;
     for (int b = 0; b < 16; ++b) dot += hb[b] * hr[b], nb += hb[b] * hb[b], nr += hr[b] * hr[b];
-    f[14 + k] = (nb > 0 && nr > 0) ? static_cast<float>(1.0 - dot / std::sqrt(nb * nr)) : 1.f;
+    f[14 + k] = (nb > 0 && nr > 0) ? static_cast<float>(1.0 - dot / std::sqrt(nb * nr)) : 0.f;
   }
   return f;
 }

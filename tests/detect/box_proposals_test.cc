@@ -127,6 +127,83 @@ TEST_F(BoxProposals, AgreesWithOpenCvEdgeBoxes) {
   EXPECT_LT(proposals_->size(), rects.size() * 3);
 }
 
+// A random edge map: random rectangles and lines drawn on a rendered image
+// with noise, then the default edge detector (real groups and affinities).
+EdgeMap RandomEdgeMap(int seed, cv::Size size = cv::Size(240, 136)) {
+  cv::RNG rng(seed);
+  cv::Mat image(size, CV_8UC3);
+  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(120, 120, 120), cv::Scalar(12, 12, 12));
+  for (int i = 0; i < 12; ++i) {
+    const cv::Point a(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const cv::Point b(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const cv::Scalar colour(rng.uniform(0, 255), rng.uniform(0, 255), rng.uniform(0, 255));
+    if (i % 3 == 0) {
+      cv::line(image, a, b, colour, rng.uniform(1, 4));
+    } else {
+      cv::rectangle(image, cv::Rect(a, b), colour, i % 2 ? cv::FILLED : 2);
+    }
+  }
+  return CreateEdgeDetector({})->Detect(image);
+}
+
+TEST(EdgeBoxBounds, NeverRejectAWindowTheExactScoreKeeps) {
+  // Brute force: the score with a threshold (bounds and early exits) is the
+  // exact score when that reaches the threshold, else 0.
+  int compared = 0, kept = 0, rejected = 0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    const EdgeMap edges = RandomEdgeMap(seed);
+    ProposalOptions exact_options;
+    exact_options.min_score = 0.f;  // Score(box) is then the plain objectness
+    const EdgeBoxScorer scorer(edges, exact_options);
+    cv::RNG rng(100 + seed);
+    for (int i = 0; i < 1500; ++i) {
+      const int w = rng.uniform(4, edges.strength.cols), h = rng.uniform(4, edges.strength.rows);
+      const cv::Rect2f box(rng.uniform(0, edges.strength.cols - w + 1), rng.uniform(0, edges.strength.rows - h + 1),
+                           w, h);
+      const float exact = scorer.Score(box);
+      for (float threshold : {0.01f, 0.5f * exact, exact, std::nextafter(exact, 1.f), 1.5f * exact + 0.001f,
+                              rng.uniform(0.f, 0.3f)}) {
+        const float with_bounds = scorer.Score(box, threshold);
+        const float expected = exact >= threshold ? exact : 0.f;
+        ASSERT_EQ(with_bounds, expected) << "seed " << seed << " box " << box << " threshold " << threshold;
+        ++compared;
+        (expected > 0 ? kept : rejected) += 1;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 4 * 1500 * 6);
+  EXPECT_GT(kept, 1000);      // both outcomes exercised
+  EXPECT_GT(rejected, 1000);
+}
+
+TEST(EdgeBoxRankPruning, SameBoxesAsScreeningEveryWindow) {
+  int pruned = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const EdgeMap edges = RandomEdgeMap(seed, cv::Size(320, 180));
+    for (int max_boxes : {20, 200, 1000, 10000}) {
+      ProposalOptions options;
+      options.max_boxes = max_boxes;
+      options.refine_top = 100;
+      ProposalOptions reference_options = options;
+      reference_options.rank_pruning = false;
+      ProposalStats stats, reference_stats;
+      const std::vector<BoxProposal> fast = EdgeBoxScorer(edges, options).Propose(&stats);
+      const std::vector<BoxProposal> reference = EdgeBoxScorer(edges, reference_options).Propose(&reference_stats);
+      ASSERT_EQ(fast.size(), reference.size()) << "seed " << seed << " max_boxes " << max_boxes;
+      for (size_t i = 0; i < fast.size(); ++i) {
+        ASSERT_EQ(fast[i].box, reference[i].box) << "seed " << seed << " max_boxes " << max_boxes << " box " << i;
+        ASSERT_EQ(fast[i].objectness, reference[i].objectness);
+      }
+      EXPECT_FLOAT_EQ(reference_stats.threshold, options.min_score);
+      if (stats.threshold > options.min_score && !stats.retried) {
+        ++pruned;
+        EXPECT_LT(stats.scored, reference_stats.scored);
+      }
+    }
+  }
+  EXPECT_GE(pruned, 3);  // the pruning did take effect
+}
+
 TEST(BoxProposalOptions, Check) {
   ProposalOptions options;
   std::string why;

@@ -129,6 +129,41 @@ TEST(EdgeMap, FragmentVariantKeepsValuesInRange) {
   EXPECT_GT(hi, 0.5);
 }
 
+TEST(EdgeMap, SkippingWeakPixelsChangesNothing) {
+  // Detect() computes the normal, the NMS test and the orientation only
+  // where they can matter; the result must equal the plain pipeline's.
+  cv::Mat image = RectangleOnTexture();
+  cv::circle(image, cv::Point(120, 90), 25, cv::Scalar(40, 60, 200), 3);
+  cv::line(image, cv::Point(5, 110), cv::Point(150, 5), cv::Scalar(250, 250, 250), 1);
+  for (bool along_gradient : {true, false}) {
+    GradientEdgeOptions options;
+    options.nms_along_gradient = along_gradient;
+    const GradientEdgeDetector detector(options);
+    const EdgeMap edges = detector.Detect(image);
+    cv::Mat normal;
+    const cv::Mat dense = detector.DenseStrength(image, &normal);
+    const cv::Mat orientation = ComputeEdgeOrientation(dense);
+    cv::Mat strength = SuppressNonMaxima(dense, along_gradient ? normal : orientation, options.nms_radius,
+                                         static_cast<float>(options.nms_margin));
+    strength.row(0).setTo(0);
+    strength.row(strength.rows - 1).setTo(0);
+    strength.col(0).setTo(0);
+    strength.col(strength.cols - 1).setTo(0);
+    cv::threshold(strength, strength, options.min_strength, 0.0, cv::THRESH_TOZERO);
+    int edge_pixels = 0;
+    for (int y = 0; y < strength.rows; ++y) {
+      for (int x = 0; x < strength.cols; ++x) {
+        ASSERT_EQ(edges.strength.at<float>(y, x), strength.at<float>(y, x)) << x << "," << y;
+        if (strength.at<float>(y, x) > 0.f) {
+          ++edge_pixels;
+          ASSERT_EQ(edges.orientation.at<float>(y, x), orientation.at<float>(y, x)) << x << "," << y;
+        }
+      }
+    }
+    EXPECT_GT(edge_pixels, 300);
+  }
+}
+
 TEST(EdgeMap, OptionsAreChecked) {
   EdgeOptions options;
   std::string why;

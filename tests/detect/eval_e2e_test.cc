@@ -114,8 +114,17 @@ TEST_F(EvalE2E, RobustnessOptionsAndAuthorsRule) {
   options.metrics.mifp_rule = MifpRule::kAuthorsCode;
   options.max_frames = 3;
   options.quiet = true;
+  options.diagnose = true;
   const EvalReport report = RunEvalImpl({dir_->path() / "data"}, options);
   EXPECT_EQ(report.frames, 3u);
+  // --diagnose: every GT instance of the 3 frames gets a cause, at the operating threshold.
+  ASSERT_TRUE(report.diagnosis.has_value());
+  EXPECT_EQ(report.diagnosis_variant, "AGR+AR");
+  EXPECT_EQ((*report.diagnosis)["instances"].size(),
+            static_cast<size_t>(report.variants[0].curve.gt_instances));
+  EXPECT_DOUBLE_EQ((*report.diagnosis)["threshold"].get<double>(), report.variants[0].operating.threshold);
+  EXPECT_TRUE(std::filesystem::exists(options.output_dir / "diagnosis.json"));
+  EXPECT_THAT(report.diagnosis_table, ::testing::HasSubstr("false blobs"));
   ASSERT_EQ(report.variants.size(), 1u);
   EXPECT_EQ(report.variants[0].name, "AGR+AR");
   EXPECT_EQ(report.variants[0].curve.points.size(), 201u);

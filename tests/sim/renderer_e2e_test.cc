@@ -88,6 +88,65 @@ TEST(Renderer, ReflectionsNeverChangeLabels) {
   EXPECT_GT(cv::norm(a.bgr, b.bgr, cv::NORM_L1), 0.0);  // but the mirror shows
 }
 
+// Mean |difference| of horizontally adjacent floor pixels (grey levels).
+double FloorRoughness(const RenderedView& v) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < v.label.rows; ++y) {
+    for (int x = 0; x + 1 < v.label.cols; ++x) {
+      if (v.label.at<uint8_t>(y, x) != 1 || v.label.at<uint8_t>(y, x + 1) != 1) continue;
+      const cv::Vec3b a = v.bgr.at<cv::Vec3b>(y, x), b = v.bgr.at<cv::Vec3b>(y, x + 1);
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a[c]) - int(b[c]));
+      n += 3;
+    }
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+TEST(Renderer, GlossyFilterSmoothsOnlyTheFloorsReflection) {
+  Fixture f = MakeFixture(6, false);
+  f.scene.gloss_roughness = 0.025;
+  RenderOptions filtered, raw;
+  filtered.noise_sigma = raw.noise_sigma = 0;
+  raw.glossy_filter_radius = 0;
+  const RenderedView a = RenderView(f.scene, f.rig.camera, f.odom_from_camera, filtered);
+  const RenderedView b = RenderView(f.scene, f.rig.camera, f.odom_from_camera, raw);
+  EXPECT_EQ(cv::norm(a.label, b.label, cv::NORM_INF), 0.0);
+  int floor = 0, changed_off_floor = 0;
+  for (int y = 0; y < a.label.rows; ++y) {
+    for (int x = 0; x < a.label.cols; ++x) {
+      const bool on_floor = a.label.at<uint8_t>(y, x) == 1;
+      floor += on_floor;
+      if (!on_floor && a.bgr.at<cv::Vec3b>(y, x) != b.bgr.at<cv::Vec3b>(y, x)) ++changed_off_floor;
+    }
+  }
+  EXPECT_GT(floor, 1000);
+  EXPECT_EQ(changed_off_floor, 0);
+  // One jittered ray per pixel is grainy; the filtered mirror much less so.
+  EXPECT_LT(FloorRoughness(a), 0.8 * FloorRoughness(b)) << FloorRoughness(a) << " vs " << FloorRoughness(b);
+  // And the filter does not depend on the threads either.
+  RenderedView one;
+  tbb::task_arena single(1);
+  single.execute([&] { one = RenderView(f.scene, f.rig.camera, f.odom_from_camera, filtered); });
+  EXPECT_EQ(cv::norm(one.bgr, a.bgr, cv::NORM_INF), 0.0);
+}
+
+TEST(Renderer, PerLightShadowTreesGiveTheSameImage) {
+  // Scene::shadow_bvh leaves out shapes above each light; shadows must be
+  // exactly those of the full tree.
+  Fixture f = MakeFixture(7, false);
+  ASSERT_EQ(f.scene.shadow_bvh.size(), f.scene.lights.size());
+  RenderOptions options;
+  const RenderedView a = RenderView(f.scene, f.rig.camera, f.odom_from_camera, options);
+  f.scene.shadow_bvh.clear();
+  const RenderedView b = RenderView(f.scene, f.rig.camera, f.odom_from_camera, options);
+  EXPECT_EQ(cv::norm(a.bgr, b.bgr, cv::NORM_INF), 0.0);
+  RenderOptions no_shadows;
+  no_shadows.trace.shadows = false;
+  const RenderedView c = RenderView(f.scene, f.rig.camera, f.odom_from_camera, no_shadows);
+  EXPECT_GT(cv::norm(a.bgr, c.bgr, cv::NORM_L1), 0.0);  // there are shadows to get right
+}
+
 TEST(RenderOptions, CheckRejectsBadValues) {
   RenderOptions o;
   std::string why;
@@ -95,6 +154,10 @@ TEST(RenderOptions, CheckRejectsBadValues) {
   o.samples_per_axis = 0;
   EXPECT_FALSE(o.Check(&why));
   EXPECT_THAT(why, ::testing::HasSubstr("samples_per_axis"));
+  o = RenderOptions();
+  o.glossy_filter_radius = -1;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("glossy_filter_radius"));
 }
 
 }  // namespace

@@ -83,5 +83,74 @@ TEST(Bvh, ClosestAndAnyMatchBruteForce) {
   EXPECT_GT(hits, 20);
 }
 
+// Brute-force closest hit over `candidates` (index into shapes), -1 for none.
+int BruteClosest(const std::vector<Shape>& shapes, const std::vector<int>& candidates, const Ray& ray) {
+  double best = 1e9;
+  int best_shape = -1;
+  for (int s : candidates) {
+    if (auto h = IntersectShape(shapes[s], ray, 1e-9, best)) best = h->t, best_shape = s;
+  }
+  return best_shape;
+}
+
+TEST(Bvh, SubsetTreeSeesOnlyItsShapesAndReportsTheirIndices) {
+  SimRng rng(11);
+  std::vector<Shape> shapes;
+  std::vector<int> odd;
+  for (int i = 0; i < 80; ++i) {
+    const Eigen::Vector3d c(rng.Uniform(-4, 4), rng.Uniform(-4, 4), rng.Uniform(0, 2));
+    shapes.push_back(i % 3 == 0 ? MakeSphere(c, 0.35, 0) : MakeGroundBox(c.x(), c.y(), rng.Uniform(-3, 3), 0.5, 0.4, 0.6, c.z(), 0));
+    if (i % 2 == 1) odd.push_back(i);
+  }
+  Bvh bvh;
+  bvh.Build(shapes, odd);
+  int hits = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Ray ray = MakeRay({rng.Uniform(-5, 5), rng.Uniform(-5, 5), rng.Uniform(0, 2)},
+                            {rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-0.3, 0.3)});
+    const int expected = BruteClosest(shapes, odd, ray);
+    const auto found = bvh.Closest(shapes, ray, 1e-9, 1e9);
+    ASSERT_EQ(found.has_value(), expected >= 0);
+    EXPECT_EQ(bvh.Any(shapes, ray, 1e-9, 1e9), expected >= 0);
+    if (found) {
+      ++hits;
+      EXPECT_EQ(found->shape, expected);  // an odd index: even shapes are not in the tree
+    }
+  }
+  EXPECT_GT(hits, 20);
+}
+
+TEST(Bvh, RoomWithWallsAndALongRowStaysExact) {
+  // Room-sized walls and ceiling around 600 small boxes in a row (a tree the
+  // SAH would make deep): every query must still match brute force.
+  std::vector<Shape> shapes;
+  shapes.push_back(MakeGroundBox(0, -5.1, 0, 20, 0.2, 3, 0, 0));
+  shapes.push_back(MakeGroundBox(0, 5.1, 0, 20, 0.2, 3, 0, 0));
+  shapes.push_back(MakeGroundBox(-10.1, 0, 0, 0.2, 10, 3, 0, 0));
+  shapes.push_back(MakeGroundBox(10.1, 0, 0, 0.2, 10, 3, 0, 0));
+  shapes.push_back(MakeGroundBox(0, 0, 0, 20.4, 10.4, 0.2, 3, 0));
+  shapes.push_back(MakeGroundBox(0, 0, 0, 20.4, 10.4, 0.2, -0.2, 0));
+  for (int i = 0; i < 600; ++i) shapes.push_back(MakeGroundBox(-9 + 0.03 * i, 0.01 * (i % 7), 0, 0.01, 0.01, 0.02 + 0.001 * (i % 5), 0, 0));
+  std::vector<int> all(shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) all[i] = static_cast<int>(i);
+  Bvh bvh;
+  bvh.Build(shapes);
+  SimRng rng(12);
+  int small = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const Eigen::Vector3d origin(rng.Uniform(-9, 9), rng.Uniform(-4, 4), rng.Uniform(0.005, 2.5));
+    // Every other ray aimed at a box of the row.
+    const Eigen::Vector3d target = shapes[static_cast<size_t>(6 + rng.UniformInt(0, 599))].world_from_local.translation;
+    const Ray ray = k % 2 ? MakeRay(origin, target - origin)
+                          : MakeRay(origin, {rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1)});
+    const int expected = BruteClosest(shapes, all, ray);
+    const auto found = bvh.Closest(shapes, ray, 1e-9, 1e9);
+    ASSERT_TRUE(found.has_value());  // inside a closed room every ray hits
+    EXPECT_EQ(found->shape, expected);
+    small += expected >= 6;
+  }
+  EXPECT_GT(small, 100);
+}
+
 }  // namespace
 }  // namespace org::sim

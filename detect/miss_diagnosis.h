@@ -1,0 +1,111 @@
+#pragma once
+
+// Where the detector loses ground-truth obstacles and where its false alarms
+// come from (`org eval --diagnose`): the accuracy gap to the paper, measured
+// stage by stage on a labelled split.
+//
+// Per GT instance (8-connected component of label >= 2) of every frame:
+//   best_proposal_iou  max over the proposals of the pixel IoU
+//                      |box & instance| / |box | instance| (the training target);
+//   best_score         max forest score of the proposals with IoU >= good_iou;
+//   in_map             a box kept for the map (score > 0.25, NMS, top tau_b)
+//                      has IoU >= good_iou with it;
+//   fill               area / bounding-box area: a thin or sparse shape
+//                      (cable, stool legs) cannot reach a high IoU with
+//                      any box, so "no proposal" there is the target's limit;
+//   map_median         the median of the probability map over its pixels: the
+//                      instance counts as found at threshold t iff more than
+//                      half of its pixels exceed t, i.e. (up to ties) iff
+//                      map_median > t.
+// At the operating threshold t a missed instance gets the first cause of:
+//   kNoProposal    no proposal with IoU >= good_iou (proposal recall);
+//   kLowScore      such proposals exist, none scored above the map's min score;
+//   kNotInMap      one scored above it but NMS / top tau_b dropped all of them;
+//   kBelowThreshold  a good box is in the map, yet the map's median over the
+//                  instance is <= t (the map spreads it or other boxes
+//                  outweigh it after the division by the maximum).
+// Per false blob at t (8-connected blob of map > t on labelled pixels with
+// < 50% of it on obstacles), its area and where it is:
+//   kHalo    it touches an obstacle grown by halo_px (over-spread boxes,
+//            reflections under the obstacle);
+//   kWall    it touches unlabelled pixels (label 0: walls, furniture) grown
+//            by wall_px (wall bottoms, skirting);
+//   kFloor   elsewhere on the floor (texture, seams, isolated reflections).
+// The maps are kept (16-bit, per frame) until Finish(t) because t is only
+// known once every frame is in.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "detect/detector.h"
+
+namespace org::detect {
+
+struct DiagnosisOptions {
+  double good_iou = 0.5;   // a proposal "covers" an instance at this pixel IoU
+  int halo_px = 8;         // false blob near an obstacle: within this many px
+  int wall_px = 3;         // false blob at a wall: within this many px of label 0
+  bool Check(std::string* why) const;
+};
+
+enum class MissCause { kFound, kNoProposal, kLowScore, kNotInMap, kBelowThreshold };
+enum class BlobPlace { kHalo, kWall, kFloor };
+std::string MissCauseToString(MissCause c);   // "found", "no proposal", ...
+std::string BlobPlaceToString(BlobPlace p);   // "near obstacle", "at wall", "floor"
+
+struct InstanceRecord {
+  size_t frame = 0;
+  int area_px = 0;            // label pixels
+  cv::Rect box;
+  float fill = 0;             // area / its bounding box's area (thin cables and stool legs: low)
+  double best_proposal_iou = 0;
+  float best_score = -1;      // -1: no proposal with IoU >= good_iou
+  bool good_box_has_geometry = false;  // the best-scored good box had geometry
+  bool in_map = false;
+  float map_median = 0;
+};
+
+struct BlobRecord {
+  size_t frame = 0;
+  int area_px = 0;
+  cv::Rect box;
+  BlobPlace place = BlobPlace::kFloor;
+};
+
+struct DiagnosisSummary {
+  double threshold = 0;
+  size_t frames = 0;
+  std::vector<InstanceRecord> instances;
+  std::vector<MissCause> causes;           // per instance
+  std::vector<BlobRecord> false_blobs;
+  nlohmann::json ToJson() const;
+  // Two small tables: misses by cause and size, false blobs by place.
+  std::string Table() const;
+};
+
+class MissDiagnosis {
+ public:
+  explicit MissDiagnosis(DiagnosisOptions options = {}, float map_min_score = 0.25f);
+  // One scored frame: `result` from Detector::Score, `label` at the map's size.
+  void AddFrame(const FrameResult& result, const cv::Mat& label);
+  // Causes and false blobs at the operating threshold.
+  DiagnosisSummary Finish(double threshold) const;
+  size_t frames() const { return maps_.size(); }
+
+ private:
+  DiagnosisOptions options_;
+  float map_min_score_;
+  std::vector<InstanceRecord> instances_;
+  std::vector<cv::Mat> maps_;    // CV_16U, map * 65535
+  std::vector<cv::Mat> labels_;
+};
+
+// The size bin of an instance (label px): "<300", "300-1k", "1k-4k", ">=4k".
+int SizeBin(int area_px);
+extern const std::array<const char*, 4> kSizeBinNames;
+
+}  // namespace org::detect

@@ -1,0 +1,98 @@
+#include "detect/miss_diagnosis.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace org::detect {
+namespace {
+
+ScoredBox Box(int x, int y, int w, int h, float score) {
+  ScoredBox b;
+  b.box = cv::Rect2f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(w), static_cast<float>(h));
+  b.work_box = cv::Rect(x, y, w, h);
+  b.score = score;
+  return b;
+}
+
+// A 200 x 100 frame: floor everywhere but a wall strip (label 0) at the top,
+// five obstacles, one for each cause, and three false blobs.
+struct Scene {
+  cv::Mat label = cv::Mat(100, 200, CV_8U, cv::Scalar(1));
+  FrameResult result;
+  Scene() {
+    label.rowRange(0, 10).setTo(0);
+    result.probability = cv::Mat(100, 200, CV_32F, cv::Scalar(0));
+    const cv::Rect found(10, 40, 10, 10), no_proposal(40, 40, 10, 10), low(70, 40, 10, 10), not_in_map(100, 40, 10, 10),
+        below(130, 40, 10, 10);
+    for (const cv::Rect& r : {found, no_proposal, low, not_in_map, below}) label(r).setTo(2);
+    result.probability(found).setTo(0.9f);
+    result.probability(below).setTo(0.2f);
+    result.probability(cv::Rect(130, 40, 10, 4)).setTo(0.9f);  // 40% of it above 0.5: missed
+    // Proposals: a perfect box on each but `no_proposal` (there: IoU 0.25 only).
+    result.boxes = {Box(10, 40, 10, 10, 0.9f), Box(40, 40, 20, 20, 0.8f), Box(70, 40, 10, 10, 0.1f),
+                    Box(100, 40, 10, 10, 0.6f), Box(130, 40, 10, 10, 0.7f)};
+    result.map_boxes = {result.boxes[0], result.boxes[1], result.boxes[4]};
+    // False blobs: beside `found` (halo), under the wall, mid-floor.
+    result.probability(cv::Rect(21, 40, 3, 10)).setTo(0.8f);
+    result.probability(cv::Rect(60, 8, 10, 6)).setTo(0.8f);     // 2 rows on label 0 are dropped
+    result.probability(cv::Rect(160, 70, 12, 12)).setTo(0.8f);
+  }
+};
+
+TEST(MissDiagnosis, EachMissGetsItsCause) {
+  Scene scene;
+  MissDiagnosis diagnosis;
+  diagnosis.AddFrame(scene.result, scene.label);
+  const DiagnosisSummary s = diagnosis.Finish(0.5);
+  ASSERT_EQ(s.instances.size(), 5u);
+  EXPECT_EQ(s.causes, (std::vector<MissCause>{MissCause::kFound, MissCause::kNoProposal, MissCause::kLowScore,
+                                               MissCause::kNotInMap, MissCause::kBelowThreshold}));
+  EXPECT_NEAR(s.instances[1].best_proposal_iou, 0.25, 1e-9);
+  EXPECT_FLOAT_EQ(s.instances[1].best_score, -1.0f);
+  EXPECT_FLOAT_EQ(s.instances[2].best_score, 0.1f);
+  EXPECT_TRUE(s.instances[4].in_map);
+  EXPECT_FALSE(s.instances[3].in_map);
+  EXPECT_FLOAT_EQ(s.instances[4].map_median, 0.2f);
+  EXPECT_EQ(s.instances[0].area_px, 100);
+  EXPECT_FLOAT_EQ(s.instances[0].fill, 1.0f);
+  // At a lower threshold the low-map instance is found.
+  EXPECT_EQ(diagnosis.Finish(0.1).causes[4], MissCause::kFound);
+}
+
+TEST(MissDiagnosis, FalseBlobsByPlace) {
+  Scene scene;
+  MissDiagnosis diagnosis;
+  diagnosis.AddFrame(scene.result, scene.label);
+  const DiagnosisSummary s = diagnosis.Finish(0.5);
+  // In raster order of their first pixel: wall, halo (1 px gap to `found`), floor.
+  ASSERT_EQ(s.false_blobs.size(), 3u);
+  EXPECT_EQ(s.false_blobs[0].place, BlobPlace::kWall);
+  EXPECT_EQ(s.false_blobs[0].area_px, 40);  // 10 x 4 rows on labelled pixels
+  EXPECT_EQ(s.false_blobs[1].place, BlobPlace::kHalo);
+  EXPECT_EQ(s.false_blobs[1].area_px, 30);
+  EXPECT_EQ(s.false_blobs[2].place, BlobPlace::kFloor);
+  EXPECT_EQ(s.false_blobs[2].area_px, 144);
+  EXPECT_NE(s.Table().find("near obstacle"), std::string::npos);
+  EXPECT_EQ(s.ToJson()["false_blobs"].size(), 3u);
+  // Touching `found`, the halo joins it: 100 of 140 px on GT, a true blob.
+  scene.result.probability(cv::Rect(20, 40, 4, 10)).setTo(0.8f);
+  MissDiagnosis second;
+  second.AddFrame(scene.result, scene.label);
+  const DiagnosisSummary t = second.Finish(0.5);
+  ASSERT_EQ(t.false_blobs.size(), 2u);
+  EXPECT_EQ(t.false_blobs[0].place, BlobPlace::kWall);
+  EXPECT_EQ(t.false_blobs[1].place, BlobPlace::kFloor);
+}
+
+TEST(MissDiagnosis, RejectsBadOptionsAndSizes) {
+  DiagnosisOptions bad;
+  bad.good_iou = 0;
+  EXPECT_THROW(MissDiagnosis{bad}, Error);
+  Scene scene;
+  MissDiagnosis diagnosis;
+  EXPECT_THROW(diagnosis.AddFrame(scene.result, cv::Mat(10, 10, CV_8U, cv::Scalar(1))), Error);
+}
+
+}  // namespace
+}  // namespace org::detect
