@@ -34,19 +34,24 @@ namespace {
 
 using namespace org;
 
+// The benchmarks' scene: a 960 x 540 corridor on reflective tiles with a
+// box, a bottle and a stool, `frames` frames `step` m apart.
+sim::SimSequenceSpec BenchSpec(int frames, double step) {
+  sim::SimSequenceSpec spec;
+  spec.width = 960;
+  spec.height = 540;
+  spec.frames = frames;
+  spec.step = step;
+  spec.kind = sim::SceneKind::kCorridor;
+  spec.floor = sim::FloorFamily::kTiles;
+  spec.reflection_strength = 0.6;
+  spec.obstacles = {sim::ObstacleType::kBox, sim::ObstacleType::kBottle, sim::ObstacleType::kStool};
+  spec.obstacle_distance = 1.8;
+  return spec;
+}
+
 const cv::Mat& RenderedFrame() {
-  static const cv::Mat frame = [] {
-    sim::SimSequenceSpec spec;
-    spec.width = 960;
-    spec.height = 540;
-    spec.frames = 1;
-    spec.kind = sim::SceneKind::kCorridor;
-    spec.floor = sim::FloorFamily::kTiles;
-    spec.reflection_strength = 0.6;
-    spec.obstacles = {sim::ObstacleType::kBox, sim::ObstacleType::kBottle, sim::ObstacleType::kStool};
-    spec.obstacle_distance = 1.8;
-    return sim::RenderSimSequence(spec).images.at(0);
-  }();
+  static const cv::Mat frame = sim::RenderSimSequence(BenchSpec(1, sim::SimSequenceSpec().step)).images.at(0);
   return frame;
 }
 
@@ -65,17 +70,7 @@ struct TrackingPair {
 };
 const TrackingPair& RenderedPair() {
   static const TrackingPair pair = [] {
-    sim::SimSequenceSpec spec;
-    spec.width = 960;
-    spec.height = 540;
-    spec.frames = 2;
-    spec.step = 0.08;
-    spec.kind = sim::SceneKind::kCorridor;
-    spec.floor = sim::FloorFamily::kTiles;
-    spec.reflection_strength = 0.6;
-    spec.obstacles = {sim::ObstacleType::kBox, sim::ObstacleType::kBottle, sim::ObstacleType::kStool};
-    spec.obstacle_distance = 1.8;
-    const sim::SimSequence seq = sim::RenderSimSequence(spec);
+    const sim::SimSequence seq = sim::RenderSimSequence(BenchSpec(2, 0.08));
     TrackingPair p;
     cv::Mat small;
     cv::resize(seq.images[0], small, cv::Size(640, 360), 0, 0, cv::INTER_AREA);

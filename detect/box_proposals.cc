@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "detect/edge_groups.h"
 
 namespace org::detect {
@@ -512,9 +513,8 @@ static std::vector<Box> ScreenWindows(const EdgeBoxScorer::State& s, const std::
 // stopped at max_boxes (rather than running out of boxes).
 static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const ProposalOptions& o, float step_ratio,
                                           std::vector<Box> boxes, bool* complete, ProposalStats* stats) {
-  using Clock = std::chrono::steady_clock;
+  using Clock = SteadyClock;
   auto phase = Clock::now();
-  auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
   std::sort(boxes.begin(), boxes.end(), Better);
   const int refine = o.refine_top > 0 ? std::min<int>(o.refine_top, static_cast<int>(boxes.size()))
                                       : static_cast<int>(boxes.size());
@@ -523,7 +523,7 @@ static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const P
     EdgeBoxScorer::Scratch scratch(n);
     for (int i = range.start; i < range.end; ++i) RefineBox(s, o, step_ratio, &boxes[i], &scratch);
   }, 16);
-  stats->refine_ms += ms_since(phase);
+  stats->refine_ms += MillisecondsSince(phase);
   phase = Clock::now();
   const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
   boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
@@ -569,13 +569,12 @@ static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const P
     kept.assign(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.max_boxes));
   }
   *complete = static_cast<int>(kept.size()) >= o.max_boxes;
-  stats->nms_ms += ms_since(phase);
+  stats->nms_ms += MillisecondsSince(phase);
   return kept;
 }
 
 std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
-  using Clock = std::chrono::steady_clock;
-  auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  using Clock = SteadyClock;
   const State& s = *state_;
   const ProposalOptions& o = options_;
   const float step_ratio = (1.f - o.alpha) / (1.f + o.alpha);
@@ -626,7 +625,7 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
     for (const Box& b : sample) {
       if (b.score >= threshold) boxes.push_back(b);
     }
-    st.screen_ms += ms_since(phase);
+    st.screen_ms += MillisecondsSince(phase);
     bool complete = false;
     kept = RefineAndSuppress(s, o, step_ratio, boxes, &complete, &st);
     phase = Clock::now();

@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/logging.h"
+#include "core/stopwatch.h"
 
 namespace org::detect {
 namespace {
@@ -214,7 +215,7 @@ void BenchResult::Print(std::ostream& out) const {
 BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const Rigid3& odom_from_base_s,
                          const cv::Mat& bgr_t, const Rigid3& odom_from_base_t, int repeats) {
   ORG_CHECK_GE(repeats, 1);
-  using Clock = std::chrono::steady_clock;
+  using Clock = SteadyClock;
   BenchResult result;
   result.repeats = repeats;
   result.image_size = bgr_t.size();
@@ -223,7 +224,7 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
   for (int k = 0; k <= repeats; ++k) {
     const auto start = Clock::now();
     const FrameContext current = detector.Prepare(bgr_t, odom_from_base_t);
-    const double prepare = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    const double prepare = MillisecondsSince(start);
     const FrameAnalysis analysis = detector.Analyze(current, &previous);
     FrameResult r = detector.Score(analysis, detector.options().variant);
     r.timings.prepare = prepare;

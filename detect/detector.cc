@@ -11,14 +11,12 @@
 #include "core/ground_homography.h"
 #include "core/logging.h"
 #include "core/progress.h"
+#include "core/stopwatch.h"
 
 namespace org::detect {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+using Clock = SteadyClock;
 
 // Maps full-size pixels to working pixels: u' + 0.5 = f (u + 0.5).
 Eigen::Matrix3d PixelScaling(double f) {
@@ -140,10 +138,10 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
 
   auto t = Clock::now();
   a.edges = edge_detector_->Detect(current.bgr);
-  a.timings.edges = MsSince(t);
+  a.timings.edges = MillisecondsSince(t);
   t = Clock::now();
   a.edge_points = SelectEdgePoints(a.edges, options_.points);
-  a.timings.edge_points = MsSince(t);
+  a.timings.edge_points = MillisecondsSince(t);
   t = Clock::now();
   // Greedy NMS keeps boxes in score order, so stopping it at max_proposals
   // gives the same boxes as keeping max_boxes and truncating (and is faster).
@@ -152,7 +150,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     proposal_options.max_boxes = std::min(proposal_options.max_boxes, options_.max_proposals);
   }
   std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, proposal_options);
-  a.timings.proposals = MsSince(t);
+  a.timings.proposals = MillisecondsSince(t);
 
   a.has_pair = previous != nullptr;
   if (a.has_pair) {
@@ -173,10 +171,10 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     points.reserve(keep.size());
     for (size_t i : keep) points.push_back(a.edge_points[i].pixel);
     const std::vector<TrackedPoint> tracks = TrackPoints(current.tracking, previous->tracking, points, options_.tracker);
-    a.timings.tracking = MsSince(t);
+    a.timings.tracking = MillisecondsSince(t);
     t = Clock::now();
     a.parallax = ComputeParallax(tracks, WorkingCamera(a.full_size), a.homography, a.gamma, options_.parallax);
-    a.timings.parallax = MsSince(t);
+    a.timings.parallax = MillisecondsSince(t);
   }
 
   t = Clock::now();
@@ -219,8 +217,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   for (ScoredBox& b : all) {
     if (b.work_box.area() > 0 || b.extra_index >= 0) a.boxes.push_back(std::move(b));
   }
-  a.timings.features = MsSince(t);
-  a.timings.total = MsSince(start);
+  a.timings.features = MillisecondsSince(t);
+  a.timings.total = MillisecondsSince(start);
   return a;
 }
 
@@ -245,7 +243,7 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
     b.score = forest.forest.Predict(x);
   });
   std::stable_sort(r.boxes.begin(), r.boxes.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
-  r.timings.scoring = MsSince(t);
+  r.timings.scoring = MillisecondsSince(t);
 
   t = Clock::now();
   std::vector<MapBox> map_boxes;
@@ -263,13 +261,13 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   } else {
     r.probability = work_map;
   }
-  r.timings.map = MsSince(t);
+  r.timings.map = MillisecondsSince(t);
 
   t = Clock::now();
   r.mask = ThresholdMap(r.probability, options_.instances.mask_threshold);
   r.instances = ExtractInstances(r.mask, r.probability, calibration_, options_.instances);
-  r.timings.instances = MsSince(t);
-  r.timings.total = analysis.timings.total + MsSince(start);
+  r.timings.instances = MillisecondsSince(t);
+  r.timings.total = analysis.timings.total + MillisecondsSince(start);
   return r;
 }
 
@@ -290,7 +288,7 @@ void Detector::DetectSequence(const Sequence& sequence,
   for (size_t t = 0; t < sequence.size(); ++t) {
     const auto prep_start = Clock::now();
     FrameContext current = Prepare(sequence.ReadImage(t), poses[t]);
-    const double prepare_ms = MsSince(prep_start);
+    const double prepare_ms = MillisecondsSince(prep_start);
     const FrameContext* previous = pairs[t] ? &contexts.at(*pairs[t]) : nullptr;
     FrameResult result = Process(current, previous);
     result.timings.prepare = prepare_ms;

@@ -12,16 +12,14 @@
 #include "core/ground_homography.h"
 #include "core/logging.h"
 #include "core/progress.h"
+#include "core/stopwatch.h"
 #include "detect/detector.h"
 #include "detect/obstacle_model.h"
 
 namespace org::detect {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+using Clock = SteadyClock;
 
 // Stable key of a frame for the perturbations (independent of run order).
 uint64_t FrameKey(const std::string& name) {
@@ -311,7 +309,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         analysis = detector.Analyze(current, previous);
         confidence_samples.Add(*analysis, tau_gc);
       }
-      analysis_ms += MsSince(analysis_start);
+      analysis_ms += MillisecondsSince(analysis_start);
 
       // The baseline's H from feature matches between the two (perturbed) images.
       std::optional<FrameAnalysis> feature_analysis;
@@ -346,12 +344,12 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         const FrameAnalysis& a = specs[v].feature_homography ? *feature_analysis : *analysis;
         const auto score_start = Clock::now();
         const FrameResult result = detector.Score(a, specs[v].variant);
-        score_ms[v] += MsSince(score_start);
+        score_ms[v] += MillisecondsSince(score_start);
         CountRouting(result, specs[v].variant, tau_gc, &routing[v]);
         with_geometry[v] += a.has_pair;
         const auto metrics_start = Clock::now();
         accumulators[v].AddFrame(result.probability, label);
-        metrics_ms += MsSince(metrics_start);
+        metrics_ms += MillisecondsSince(metrics_start);
         if (v == diagnosed) diagnosis.AddFrame(result, label);
       }
       progress.Add(1, name);
@@ -410,7 +408,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     report.diagnosis_variant = specs[diagnosed].name;
     report.diagnosis_table = specs[diagnosed].name + ": " + d.Table();
   }
-  report.total_seconds = MsSince(run_start) / 1000.0;
+  report.total_seconds = MillisecondsSince(run_start) / 1000.0;
   report.Write(options.output_dir);
   Log().info("eval: {} frames ({} with a pair) in {}; analysis {:.0f} ms/frame; metrics {:.1f} ms/frame/variant; "
              "wrote {}",

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/ground_homography.h"
+#include "core/stopwatch.h"
 
 namespace org::detect {
 namespace {
@@ -86,13 +87,12 @@ FeatureHomographyResult EstimateHomographyFromFeatures(const cv::Mat& bgr_t, con
   std::string why;
   if (!options.Check(&why)) throw UsageError("feature homography options: " + why);
   ORG_CHECK(!bgr_t.empty() && bgr_t.size() == bgr_s.size()) << "need two images of the same size";
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = SteadyClock::now();
   FeatureHomographyResult result;
   auto finish = [&](const std::string& failure) {
     result.failure = failure;
     result.ok = failure.empty();
-    result.milliseconds =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    result.milliseconds = MillisecondsSince(start);
     return result;
   };
 
