@@ -55,7 +55,17 @@ void AddOdomCameraCommand(CLI::App& calib) {
       ->capture_default_str();
   cmd->add_flag("!--no-wheels", options->init.estimate_wheels,
                 "Do not estimate wheel radii and base even when the recording has wheel angles");
-  cmd->add_option("--pixel-sigma", options->refine.pixel_sigma, "Refinement: corner noise (px)")
+  cmd->add_option("--pixel-sigma", options->refine.pixel_sigma,
+                  "Refinement: assumed corner noise (px). The --*-sigma options set the shape of each residual\n"
+                  "group's noise; the refinement rescales each group (corners; odometry along, across,\n"
+                  "rotation) to the robust scale of its residuals (--noise-rounds) and reports the factors")
+      ->capture_default_str();
+  cmd->add_option("--noise-rounds", options->refine.noise_rounds,
+                  "Refinement: at most this many re-solves with each group's sigma re-estimated from its\n"
+                  "residuals (0: keep the assumed sigmas; the parameter sigmas then scale by chi^2/dof)")
+      ->capture_default_str();
+  cmd->add_option("--max-wheel-base-sigma", options->max_wheel_base_sigma,
+                  "Warn when the wheel base's 1 sigma exceeds this fraction of it")
       ->capture_default_str();
   cmd->add_option("--odom-sigma-translation", options->refine.odom_sigma_translation_rel,
                   "Refinement: odometry translation noise, fraction of the step")

@@ -169,9 +169,10 @@ void AddCalibRecordingCommands(CLI::App& sim) {
     CLI::App* cmd = sim.add_subcommand(
         "calib-odom",
         "Render a robot drive for odometry-camera calibration: in-place turns facing an AprilGrid (or\n"
-        "checkerboard) mounted on a wall, then arcs driven towards and away from it with the heading\n"
-        "swinging both ways (the whole board stays in view), as an ORG-layout root (split train,\n"
-        "scene 00_CalibDrive, seq 001). Wheel angles (with slip and encoder quantisation) go to\n"
+        "checkerboard) mounted on a wall, whole spins in place (left, right; they pin the wheel base),\n"
+        "then arcs driven towards and away from the board with the heading swinging both ways (the\n"
+        "whole board stays in view), as an ORG-layout root (split train, scene 00_CalibDrive,\n"
+        "seq 001). Wheel angles (with slip and encoder quantisation) go to\n"
         "odometry/train/00_CalibDrive/00_CalibDrive_001_wheels.txt; the odometry file integrates\n"
         "them with the nominal wheels.\n"
         "OUT/calibration.yaml holds the true intrinsics and a nominal level mount at the true camera\n"
@@ -179,7 +180,11 @@ void AddCalibRecordingCommands(CLI::App& sim) {
         "T_base_camera, T_odom_target, exact poses and which frames see the whole board.");
     cmd->add_option("--target", *target, "Kalibr target.yaml of the wall board")->required();
     cmd->add_option("--out", *out, "Dataset root to write")->required();
-    cmd->add_option("--frames", o->frames, "Frames to render")->capture_default_str();
+    cmd->add_option("--frames", o->frames, "Frames to render, the spins' included")->capture_default_str();
+    cmd->add_option("--spins", o->spins, "Whole turns in place, alternating left and right (0: none)")
+        ->capture_default_str();
+    cmd->add_option("--spin-rate", o->spin_rate, "Turn rate of the spins (rad/s; the drive runs at 10 frames/s)")
+        ->capture_default_str();
     cmd->add_option("--width", o->width, "Image width (px)")->capture_default_str();
     cmd->add_option("--height", o->height, "Image height (px)")->capture_default_str();
     cmd->add_option("--hfov", o->hfov_deg, "Horizontal field of view (deg)")->capture_default_str();
@@ -199,7 +204,12 @@ void AddCalibRecordingCommands(CLI::App& sim) {
     cmd->add_option("--encoder-ticks", o->encoder_ticks_per_rev,
                     "Encoder ticks per wheel revolution the written wheel angles are quantised to (0: none)")
         ->capture_default_str();
-    cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Random seed: the room, the rig, its true wheels and the drive")
+        ->capture_default_str();
+    cmd->add_option("--noise-seed", o->noise_seed,
+                    "Seed of the odometry and sensor noise (0: from --seed); another value is another recording "
+                    "of the same rig")
+        ->capture_default_str();
     cmd->callback([o, target, out] {
       o->target = *target;
       o->out = *out;

@@ -1,5 +1,6 @@
 #include "calib/odom_camera_refinement.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -149,7 +150,83 @@ Eigen::Matrix3d MountAngleJacobian(const Eigen::Quaterniond& q) {
   return J;
 }
 
+// Robust scale (1.4826 x median |r|) of whitened residuals.
+double RobustScale(std::vector<double> r) {
+  if (r.empty()) return 1.0;
+  for (double& v : r) v = std::abs(v);
+  const auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  return 1.4826 * *mid;
+}
+
+// Residual groups of the problem: 0 corners (both rows of a corner block);
+// 1, 2, 3 the along, across and rotation rows of an odometry block.
+constexpr int kGroups = 4;
+
+// The factor each group's sigma is off by, from its whitened residuals at
+// the solution: the robust scale of its studentised residuals
+// r_i / sqrt(1 - h_i), with h_i = j_i^T N^-1 j_i (N = J^T J of the whole
+// problem) the share of row i the parameters absorb. Without it a group
+// that is weighted up fits the parameters better, shows smaller residuals,
+// gets weighted up again, and collapses (as in Foerstner's variance
+// component estimation, which divides by the redundancy n_g - sum h_i). A
+// group with under 10 usable rows keeps its sigma (factor 1).
+NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& corners,
+                              const std::vector<ceres::ResidualBlockId>& odometry,
+                              const std::vector<double*>& free_blocks) {
+  ceres::Problem::EvaluateOptions eval;
+  eval.parameter_blocks = free_blocks;
+  eval.residual_blocks = corners;
+  eval.residual_blocks.insert(eval.residual_blocks.end(), odometry.begin(), odometry.end());
+  eval.apply_loss_function = false;
+  std::vector<double> residuals;
+  ceres::CRSMatrix jac;
+  NoiseScale none;
+  if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, &jac)) return none;
+  const size_t corner_rows = 2 * corners.size();
+  auto group_of = [&](size_t row) { return row < corner_rows ? 0 : 1 + static_cast<int>((row - corner_rows) % 3); };
+
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.num_cols, jac.num_cols);
+  for (int row = 0; row < jac.num_rows; ++row) {
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
+      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) normal(jac.cols[a], jac.cols[b]) += jac.values[a] * jac.values[b];
+    }
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  if (ldlt.info() != Eigen::Success) return none;
+  const Eigen::MatrixXd inverse = ldlt.solve(Eigen::MatrixXd::Identity(jac.num_cols, jac.num_cols));
+
+  // Studentised residuals r_i / sqrt(1 - h_i), h_i = j_i^T N^-1 j_i the
+  // row's leverage; rows the parameters nearly absorb (1 - h_i < 0.05) say
+  // nothing of the noise.
+  std::array<std::vector<double>, kGroups> studentised;
+  for (int row = 0; row < jac.num_rows; ++row) {
+    double h = 0;
+    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
+      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) h += jac.values[a] * jac.values[b] * inverse(jac.cols[a], jac.cols[b]);
+    }
+    if (1.0 - h >= 0.05) studentised[group_of(static_cast<size_t>(row))].push_back(residuals[static_cast<size_t>(row)] / std::sqrt(1.0 - h));
+  }
+  std::array<double, kGroups> factor;
+  for (int g = 0; g < kGroups; ++g) {
+    const size_t used = studentised[g].size();
+    const double scale = RobustScale(std::move(studentised[g]));
+    factor[g] = used >= 10 && scale > 1e-12 ? std::clamp(scale, 0.1, 10.0) : 1.0;
+  }
+  return {factor[0], factor[1], factor[2], factor[3]};
+}
+
 }  // namespace
+
+NoiseScale NoiseScale::operator*(const NoiseScale& o) const {
+  return {corners * o.corners, along * o.along, across * o.across, rotation * o.rotation};
+}
+
+double NoiseScale::MaxRelativeChange() const {
+  double m = 0;
+  for (double v : {corners, along, across, rotation}) m = std::max(m, std::abs(v - 1.0));
+  return m;
+}
 
 bool OdomCameraRefinementOptions::Check(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -165,6 +242,8 @@ bool OdomCameraRefinementOptions::Check(std::string* why) const {
     return fail("relative odometry sigmas must be >= 0");
   }
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (noise_rounds < 0) return fail("noise_rounds must be >= 0");
+  if (!(noise_tolerance > 0)) return fail("noise_tolerance must be > 0");
   return true;
 }
 
@@ -203,47 +282,82 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
     bases[k] = {b.x(), b.y(), b.z()};
   }
 
-  ceres::Problem problem;
-  for (size_t k = 0; k < n; ++k) {
-    const RigFrame& f = frames[result.frames_used[k]];
-    for (const CornerObservation& c : f.view.corners) {
-      auto* cost = new ceres::AutoDiffCostFunction<ChainCornerCost, 2, 4, 3, 4, 3, 3>(
-          new ChainCornerCost(camera, c.p_in_target, c.pixel, options.pixel_sigma));
-      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_corners), xq, xt, tq, tt, bases[k].data());
-      ++result.num_corners;
-    }
-  }
-  std::vector<Eigen::Vector3d> measured(n);
+  // The odometry steps between consecutive used frames, and their measured motion and assumed sigma.
+  std::vector<std::vector<Eigen::Vector2d>> wheel_steps(n > 0 ? n - 1 : 0);
+  std::vector<Eigen::Vector3d> measured(n), step_sigma(n);
+  // Each frame-to-frame step's sigma is floor + rel * its motion; a step
+  // between used frames i < j (frames between did not see the target) sums
+  // them in quadrature: per-frame noise is independent, so a spin in place
+  // of 2 pi over 40 frames is known to about rel / sqrt(40) of its angle,
+  // not rel.
+  auto frame_step_sigma = [&](const Eigen::Vector3d& m) {
+    const double length = m.head<2>().norm();
+    return Eigen::Vector3d(options.odom_sigma_translation_m + options.odom_sigma_translation_rel * length,
+                           options.odom_sigma_lateral_m + options.odom_sigma_lateral_rel * length,
+                           options.odom_sigma_rotation_rad + options.odom_sigma_rotation_rel * std::abs(m.z()));
+  };
   for (size_t k = 0; k + 1 < n; ++k) {
     const size_t i = result.frames_used[k], j = result.frames_used[k + 1];
-    std::vector<Eigen::Vector2d> steps;
-    if (use_wheels) {
-      for (size_t s = i; s < j; ++s) steps.push_back(*frames[s + 1].wheel_angles - *frames[s].wheel_angles);
-      measured[k] = Planar(IntegrateDiffDrive(w0, steps));
-    } else {
-      measured[k] = Planar(frames[i].odom_from_base.Inverse() * frames[j].odom_from_base);
+    Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+    for (size_t s = i; s < j; ++s) {
+      Eigen::Vector3d m;
+      if (use_wheels) {
+        wheel_steps[k].push_back(*frames[s + 1].wheel_angles - *frames[s].wheel_angles);
+        m = Planar(IntegrateDiffDrive(w0, {wheel_steps[k].back()}));
+      } else {
+        m = Planar(frames[s].odom_from_base.Inverse() * frames[s + 1].odom_from_base);
+      }
+      variance += frame_step_sigma(m).cwiseAbs2();
     }
-    const double gap = std::sqrt(static_cast<double>(j - i));
-    const double length = measured[k].head<2>().norm();
-    const Eigen::Vector3d sigma(gap * options.odom_sigma_translation_m + options.odom_sigma_translation_rel * length,
-                                gap * options.odom_sigma_lateral_m + options.odom_sigma_lateral_rel * length,
-                                gap * options.odom_sigma_rotation_rad + options.odom_sigma_rotation_rel * std::abs(measured[k].z()));
-    if (use_wheels) {
-      auto* cost = new ceres::AutoDiffCostFunction<WheelOdometryCost, 3, 3, 3, 3>(
-          new WheelOdometryCost(std::move(steps), sigma, w0, options.wheel_rotation_in_wheel_units));
-      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_odometry), bases[k].data(), bases[k + 1].data(), wheels);
-    } else {
-      auto* cost = new ceres::AutoDiffCostFunction<OdometryCost, 3, 3, 3>(new OdometryCost(measured[k], sigma));
-      problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_odometry), bases[k].data(), bases[k + 1].data());
+    measured[k] = use_wheels ? Planar(IntegrateDiffDrive(w0, wheel_steps[k]))
+                             : Planar(frames[i].odom_from_base.Inverse() * frames[j].odom_from_base);
+    step_sigma[k] = variance.cwiseSqrt();
+  }
+
+  // One problem per noise round: the assumed sigmas times `scale` (corners;
+  // odometry along, across, rotation).
+  struct Built {
+    std::unique_ptr<ceres::Problem> problem;
+    std::vector<ceres::ResidualBlockId> corner_ids, odometry_ids;
+  };
+  auto build = [&](const NoiseScale& scale) {
+    Built b;
+    b.problem = std::make_unique<ceres::Problem>();
+    ceres::Problem& problem = *b.problem;
+    for (size_t k = 0; k < n; ++k) {
+      const RigFrame& f = frames[result.frames_used[k]];
+      for (const CornerObservation& c : f.view.corners) {
+        auto* cost = new ceres::AutoDiffCostFunction<ChainCornerCost, 2, 4, 3, 4, 3, 3>(
+            new ChainCornerCost(camera, c.p_in_target, c.pixel, options.pixel_sigma * scale.corners));
+        b.corner_ids.push_back(problem.AddResidualBlock(cost, new ceres::HuberLoss(options.huber_corners), xq, xt, tq,
+                                                        tt, bases[k].data()));
+      }
     }
-  }
-  problem.SetManifold(xq, new ceres::EigenQuaternionManifold());
-  problem.SetManifold(tq, new ceres::EigenQuaternionManifold());
-  problem.SetManifold(xt, new ceres::SubsetManifold(3, {2}));  // z: the given height
-  problem.SetParameterBlockConstant(bases[0].data());           // gauge
-  if (use_wheels) {
-    for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(wheels, i, 1e-4);
-  }
+    for (size_t k = 0; k + 1 < n; ++k) {
+      const Eigen::Vector3d sigma = step_sigma[k].cwiseProduct(Eigen::Vector3d(scale.along, scale.across, scale.rotation));
+      ceres::LossFunction* loss = new ceres::HuberLoss(options.huber_odometry);
+      if (use_wheels) {
+        auto* cost = new ceres::AutoDiffCostFunction<WheelOdometryCost, 3, 3, 3, 3>(
+            new WheelOdometryCost(wheel_steps[k], sigma, w0, options.wheel_rotation_in_wheel_units));
+        b.odometry_ids.push_back(problem.AddResidualBlock(cost, loss, bases[k].data(), bases[k + 1].data(), wheels));
+      } else {
+        auto* cost = new ceres::AutoDiffCostFunction<OdometryCost, 3, 3, 3>(new OdometryCost(measured[k], sigma));
+        b.odometry_ids.push_back(problem.AddResidualBlock(cost, loss, bases[k].data(), bases[k + 1].data()));
+      }
+    }
+    problem.SetManifold(xq, new ceres::EigenQuaternionManifold());
+    problem.SetManifold(tq, new ceres::EigenQuaternionManifold());
+    problem.SetManifold(xt, new ceres::SubsetManifold(3, {2}));  // z: the given height
+    problem.SetParameterBlockConstant(bases[0].data());           // gauge
+    if (use_wheels) {
+      for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(wheels, i, 1e-4);
+    }
+    return b;
+  };
+
+  std::vector<double*> free_blocks = {xq, xt, tq, tt};
+  for (size_t k = 1; k < n; ++k) free_blocks.push_back(bases[k].data());
+  if (use_wheels) free_blocks.push_back(wheels);
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -252,13 +366,32 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
   solver_options.function_tolerance = 1e-10;
   solver_options.parameter_tolerance = 1e-10;
   ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  result.iterations = static_cast<int>(summary.iterations.size());
+  NoiseScale scale;
+  Built built;
+  for (int round = 0;; ++round) {
+    built = build(scale);
+    ceres::Solve(solver_options, built.problem.get(), &summary);
+    result.iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable()) throw Error("odom-camera refinement failed: " + summary.message);
+    if (round >= options.noise_rounds) {
+      if (round > 0) {
+        result.warnings.push_back("the residual noise scales did not settle in " + std::to_string(round) +
+                                  " rounds: the parameter sigmas are less certain");
+      }
+      break;
+    }
+    const NoiseScale step = ResidualNoiseScale(*built.problem, built.corner_ids, built.odometry_ids, free_blocks);
+    result.noise_rounds = round + 1;
+    if (step.MaxRelativeChange() < options.noise_tolerance) break;
+    scale = scale * step;
+  }
+  result.noise_scale = scale;
+  result.num_corners = static_cast<int>(built.corner_ids.size());
   result.solver_report = summary.BriefReport();
-  if (!summary.IsSolutionUsable()) throw Error("odom-camera refinement failed: " + summary.message);
   if (summary.termination_type == ceres::NO_CONVERGENCE) {
     result.warnings.push_back("refinement stopped at max_iterations before converging");
   }
+  ceres::Problem& problem = *built.problem;
 
   result.base_from_camera = Rigid3(Eigen::Quaterniond(xq[3], xq[0], xq[1], xq[2]), Eigen::Vector3d(xt[0], xt[1], xt[2]));
   result.angles = MountAnglesOf(result.base_from_camera.RotationMatrix());
@@ -284,14 +417,7 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
   result.reprojection_rms_px = std::sqrt(sum_px / std::max(1, result.num_corners));
   double sum_t = 0, sum_r = 0;
   for (size_t k = 0; k + 1 < n; ++k) {
-    Eigen::Vector3d m = measured[k];
-    if (use_wheels) {
-      std::vector<Eigen::Vector2d> steps;
-      for (size_t s = result.frames_used[k]; s < result.frames_used[k + 1]; ++s) {
-        steps.push_back(*frames[s + 1].wheel_angles - *frames[s].wheel_angles);
-      }
-      m = Planar(IntegrateDiffDrive(*result.wheels, steps));
-    }
+    const Eigen::Vector3d m = use_wheels ? Planar(IntegrateDiffDrive(*result.wheels, wheel_steps[k])) : measured[k];
     double rel[3];
     RelativePlanar(bases[k].data(), bases[k + 1].data(), rel);
     sum_t += (Eigen::Vector2d(rel[0], rel[1]) - m.head<2>()).squaredNorm();
@@ -309,8 +435,11 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
     std::vector<std::pair<const double*, const double*>> blocks = {{xq, xq}, {xt, xt}};
     if (use_wheels) blocks.push_back({wheels, wheels});
     if (covariance.Compute(blocks, &problem)) {
+      // Without noise rounds, the posterior variance factor chi^2 / dof of
+      // the whole problem; with them, each group's sigma already is its
+      // residuals' robust scale.
       const int dof = summary.num_residuals_reduced - summary.num_effective_parameters_reduced;
-      const double s2 = dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
+      const double s2 = options.noise_rounds > 0 ? 1.0 : dof > 0 ? 2.0 * summary.final_cost / dof : 1.0;
       Eigen::Matrix3d cq;
       covariance.GetCovarianceBlockInTangentSpace(xq, xq, cq.data());
       const Eigen::Matrix3d J = MountAngleJacobian(result.base_from_camera.rotation);

@@ -120,6 +120,8 @@ YAML::Node OdomCameraProvenance(const CalibOdomCameraOptions& options, const Cal
   res["corners"] = f.num_corners;
   res["odometry_rms_translation_m"] = DoubleNode(f.odometry_rms_translation_m);
   res["odometry_rms_rotation_deg"] = DoubleNode(f.odometry_rms_rotation_deg);
+  // The factors on the assumed sigmas the residuals showed: corners, odometry along, across, rotation.
+  res["noise_scale"] = DoublesNode({f.noise_scale.corners, f.noise_scale.along, f.noise_scale.across, f.noise_scale.rotation});
   res["closed_form_rms_axis_deg"] = DoubleNode(r.initial.rms_axis_deg);
   res["closed_form_rms_translation_m"] = DoubleNode(r.initial.rms_translation_m);
   e["results"] = res;
@@ -138,6 +140,9 @@ std::string OdomCameraSummary(const CalibOdomCameraResult& r) {
   s << "  refined over " << f.frames_used.size() << " frames, " << f.num_corners << " corners: reprojection rms "
     << Fmt(f.reprojection_rms_px, 3) << " px; odometry residual per step " << Fmt(f.odometry_rms_translation_m * 1000, 2)
     << " mm, " << Fmt(f.odometry_rms_rotation_deg, 3) << " deg\n";
+  s << "  noise seen in the residuals (" << f.noise_rounds << " rounds), times the assumed sigma: corners "
+    << Fmt(f.noise_scale.corners, 2) << ", odometry along " << Fmt(f.noise_scale.along, 2) << ", across "
+    << Fmt(f.noise_scale.across, 2) << ", rotation " << Fmt(f.noise_scale.rotation, 2) << "\n";
   s << "  T_base_camera: yaw " << Fmt(f.angles.yaw * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(0), 3)
     << " deg, pitch " << Fmt(f.angles.pitch * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(1), 3) << " deg, roll "
     << Fmt(f.angles.roll * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(2), 3) << " deg\n";
@@ -173,6 +178,7 @@ bool CalibOdomCameraOptions::Check(std::string* why) const {
   if (camera_height && !(*camera_height > 0 && *camera_height < 10)) return fail("--camera-height must be in (0, 10) m");
   if (min_corners < 4) return fail("min_corners must be >= 4");
   if (!(max_pnp_rms_px > 0)) return fail("max_pnp_rms_px must be > 0");
+  if (!(max_wheel_base_sigma > 0)) return fail("max_wheel_base_sigma must be > 0");
   return pairs.Check(why) && init.Check(why) && refine.Check(why) && aprilgrid.Check(why) && checkerboard.Check(why) &&
          cross_check.Check(why);
 }
@@ -265,6 +271,13 @@ CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& optio
     result.warnings.push_back("the motion determines the extrinsic poorly (sigma up to " +
                               Fmt(result.refined.sigma_angles_deg.maxCoeff(), 2) + " deg, " +
                               Fmt(result.refined.sigma_xy_m.maxCoeff() * 1000, 1) + " mm): drive longer, turn both ways");
+  }
+  if (result.refined.wheels && result.refined.covariance_ok) {
+    const double rel = result.refined.sigma_wheels_m(2) / result.refined.wheels->wheel_base;
+    if (rel > options.max_wheel_base_sigma) {
+      result.warnings.push_back("the drive pins the wheel base only to +-" + Fmt(100 * rel, 2) +
+                                " % (1 sigma): spin in place a few whole turns during the recording");
+    }
   }
 
   // The bundle.

@@ -54,6 +54,8 @@ struct CalibOdomCameraOptions {
   int min_corners = 12;
   // Frames whose PnP reprojection RMS exceeds this (px) are not used.
   double max_pnp_rms_px = 2.0;
+  // Warn when the estimated wheel base's 1 sigma exceeds this (relative).
+  double max_wheel_base_sigma = 0.005;
   MotionPairOptions pairs;
   PlanarHandEyeOptions init;
   OdomCameraRefinementOptions refine;

@@ -202,21 +202,29 @@ std::vector<Pose2> IntegrateArcs(const Pose2& start, const std::vector<ArcStep>&
   return poses;
 }
 
-// The drive in front of the board (frames - 1 arcs), heading always within
-// plan.max_heading_offset of the bearing to the board's centre:
+// The drive in front of the board (frames - 1 arcs):
 //  1. in-place turns left and right of the bearing (about a quarter of the
-//     frames, at least one whole swing of 24 frames);
-//  2. arcs driven forwards towards the board and backwards away from it
+//     board-drive frames, at least one whole swing of 24 frames);
+//  2. `spins` whole turns in place, alternating left and right, at about
+//     spin_step rad per frame (the board is out of view for most of each):
+//     2 pi of known rotation is what pins the wheel base;
+//  3. arcs driven forwards towards the board and backwards away from it
 //     (distance 1.15 -> 0.85 -> 1.15 x plan.distance, speed ~ sin), the
 //     heading swinging about the bearing at an incommensurate period, so
 //     rotations of both signs come with translations of varied direction.
+// Outside the spins the heading stays within plan.max_heading_offset of the
+// bearing to the board's centre.
+int SpinFrames(double spin_step) { return static_cast<int>(std::ceil(2 * kPi / spin_step)); }
+
 std::vector<ArcStep> BoardDriveArcs(const BoardDrive& plan, Pose2 pose, const Eigen::Vector2d& board_xy, double step,
-                                    int frames) {
+                                    int frames, int spins, double spin_step) {
   auto bearing = [&](const Pose2& p) { return std::atan2(board_xy.y() - p.y, board_xy.x() - p.x); };
   auto wrap = [](double a) { return std::remainder(a, 2 * kPi); };
   const double swing = std::clamp(0.75 * plan.max_heading_offset, 0.05, 0.3);
   const int turn_period = 24;
-  const int n_turn = std::max(turn_period, (frames / 4) / turn_period * turn_period);
+  const int per_spin = SpinFrames(spin_step);
+  const int n_spin = spins * per_spin;
+  const int n_turn = std::max(turn_period, ((frames - n_spin) / 4) / turn_period * turn_period);
   const double drive_period = std::max(24.0, 2 * kPi * 0.15 * plan.distance / step);
   const double heading_period = 0.37 * drive_period;
   const double max_turn = 0.08;  // rad per frame
@@ -228,8 +236,15 @@ std::vector<ArcStep> BoardDriveArcs(const BoardDrive& plan, Pose2 pose, const Ei
     double want;
     if (k <= n_turn) {
       want = yaw0 + swing * std::sin(2 * kPi * k / turn_period);
+    } else if (k <= n_turn + n_spin) {
+      // Exactly 2 pi per spin (the swings end at yaw0), left first.
+      const int spin = (k - n_turn - 1) / per_spin;
+      a.dth = (spin % 2 == 0 ? 1.0 : -1.0) * 2 * kPi / per_spin;
+      arcs.push_back(a);
+      pose = ApplyArc(pose, a);
+      continue;
     } else {
-      const double j = k - n_turn;
+      const double j = k - n_turn - n_spin;
       a.ds = step * std::sin(2 * kPi * j / drive_period) * (2 * kPi * 0.15 * plan.distance / step / drive_period);
       want = bearing(pose) + swing * std::sin(2 * kPi * j / heading_period);
     }
@@ -305,6 +320,13 @@ bool SimCalibOdomOptions::Check(std::string* why) const {
   if (frames < 10) return fail("frames must be >= 10");
   if (!(speed > 0 && speed < 2)) return fail("speed must be in (0, 2) m/s");
   if (!(frame_rate > 0)) return fail("frame_rate must be > 0");
+  if (spins < 0 || spins > 20) return fail("spins must be in 0..20");
+  if (!(spin_rate > 0.1 && spin_rate <= 4)) return fail("spin rate must be in (0.1, 4] rad/s");
+  if (spins > 0 && frames - spins * SpinFrames(spin_rate / frame_rate) < 48) {
+    return fail(std::to_string(spins) + " spins at " + FormatDouble(spin_rate) + " rad/s take " +
+                std::to_string(spins * SpinFrames(spin_rate / frame_rate)) + " of the " + std::to_string(frames) +
+                " frames; at least 48 must be left for the drive facing the board (raise frames or spin rate)");
+  }
   if (!(odom_noise_translation >= 0 && odom_noise_rotation >= 0)) return fail("odometry noise must be >= 0");
   if (!(wheel_param_error >= 0 && wheel_param_error < 0.2)) return fail("wheel parameter error must be in [0, 0.2)");
   if (encoder_ticks_per_rev < 0) return fail("encoder ticks per revolution must be >= 0");
@@ -429,7 +451,7 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   const double step = options.speed / options.frame_rate;
   const Pose2 start_pose{centre_world.x() - 1.15 * drive.distance, rng.Uniform(-0.1, 0.1) * drive.distance, 0.0};
   const std::vector<ArcStep> arcs = BoardDriveArcs(drive, start_pose, Eigen::Vector2d(centre_world.x(), 0.0), step,
-                                                   options.frames);
+                                                   options.frames, options.spins, options.spin_rate / options.frame_rate);
   std::vector<Pose2> path = IntegrateArcs(start_pose, arcs);
   const WheelOdometryParams nominal;
   WheelOdometryParams wheels = nominal;
@@ -517,6 +539,9 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
                       {"T_odom_target", RigidJson(odom_from_target)},
                       {"target", target.Describe()},
                       {"board_distance_m", drive.distance},
+                      {"spins", options.spins},
+                      {"spin_rate_rad_s", options.spin_rate},
+                      {"edge_samples_per_axis", options.edge_samples_per_axis},
                       {"odometry_noise", {{"translation_relative", options.odom_noise_translation},
                                           {"rotation_rad_per_frame", options.odom_noise_rotation}}},
                       {"odometry_note", "the odometry file integrates the written wheel angles with the nominal wheels"},

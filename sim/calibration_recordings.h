@@ -68,10 +68,12 @@ struct SimCalibIntrinsicsOptions {
 struct SimCalibOdomOptions {
   std::filesystem::path target;      // Kalibr target.yaml of the wall board
   std::filesystem::path out;         // dataset root to write
-  int frames = 160;
+  int frames = 240;                  // all of them, spins included
   int width = 640;
   int height = 480;
   std::string distortion = "none";   // none | radtan | equidistant
+  int spins = 2;                     // whole turns in place (left, right, ...): they pin the wheel base
+  double spin_rate = 1.5;            // rad/s of the spins
   double hfov_deg = 70.0;
   double speed = 0.15;               // m/s, peak speed of the arcs
   double frame_rate = 10.0;          // Hz
@@ -79,8 +81,10 @@ struct SimCalibOdomOptions {
   double odom_noise_rotation = 0.002;    // rad, per frame pair
   double wheel_param_error = 0.005;  // relative std of the true wheel radii and base vs nominal
   int encoder_ticks_per_rev = 4096;  // wheel-angle quantisation (0: none)
-  int edge_samples_per_axis = 0;     // anti-aliasing rays per axis on pixels an edge crosses (0: none;
-                                     // 6 puts corners near 0.1 px but renders ~5x slower)
+  int edge_samples_per_axis = 4;     // anti-aliasing rays per axis on pixels an edge crosses (0: none).
+                                     // Corner RMS 0.41 / 0.23 / 0.15 / 0.11 px at 0 / 2 / 3 / 4 (4: ~2.4x
+                                     // the time of 0); the aliasing of 0 is the same in every recording of
+                                     // a rig and biased the calibrated yaw by 0.18 deg
   uint64_t seed = 1;                 // the room, rig, true wheels and drive
   uint64_t noise_seed = 0;           // odometry and sensor noise (0: from `seed`); another
                                      // noise_seed is another recording of the same rig

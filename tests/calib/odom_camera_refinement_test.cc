@@ -12,11 +12,12 @@ using testing::kDeg;
 using testing::SimulateDrive;
 using testing::SyntheticRig;
 
-OdomCameraRefinementResult Calibrate(const SyntheticRig& rig, const DriveOptions& o) {
+OdomCameraRefinementResult Calibrate(const SyntheticRig& rig, const DriveOptions& o,
+                                     const OdomCameraRefinementOptions& refine = {}) {
   const auto drive = SimulateDrive(rig, o);
   const MotionPairSelection sel = SelectMotionPairs(drive.frames, MotionPairOptions{});
   const PlanarHandEyeResult init = SolvePlanarHandEye(sel.pairs, rig.translation.z(), PlanarHandEyeOptions{});
-  return RefineOdomCamera(rig.camera, drive.frames, init, WheelOdometryParams{}, OdomCameraRefinementOptions{});
+  return RefineOdomCamera(rig.camera, drive.frames, init, WheelOdometryParams{}, refine);
 }
 
 // Realistic odometry noise (1% per wheel increment + 0.002 rad) and 0.3 px corners.
@@ -67,6 +68,49 @@ TEST(OdomCameraRefinement, WheelParametersWithinHalfPercent) {
   EXPECT_NEAR(r.angles.yaw / kDeg, rig.angles.yaw / kDeg, 0.1);
   EXPECT_NEAR(r.base_from_camera.translation.x(), rig.translation.x(), 0.005);
   EXPECT_GT(r.sigma_wheels_m.minCoeff(), 0.0);
+}
+
+// The noise rounds find the corners' true noise: 0.3 px against the assumed
+// 0.5 px (factor 0.6), and 0.9 px (factor 1.8) when the assumption is low.
+TEST(OdomCameraRefinement, NoiseRoundsFindTheCornerNoise) {
+  SyntheticRig rig;
+  DriveOptions d;
+  d.frames = 150;
+  for (const double assumed : {0.5, 0.3 / 1.8}) {
+    OdomCameraRefinementOptions o;
+    o.pixel_sigma = assumed;
+    const OdomCameraRefinementResult r = Calibrate(rig, d, o);
+    EXPECT_NEAR(r.noise_scale.corners * assumed, d.pixel_noise, 0.03) << "assumed " << assumed;
+    EXPECT_GE(r.noise_rounds, 1);
+    EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  }
+  OdomCameraRefinementOptions off;
+  off.noise_rounds = 0;
+  const OdomCameraRefinementResult r = Calibrate(rig, d, off);
+  EXPECT_EQ(r.noise_rounds, 0);
+  EXPECT_DOUBLE_EQ(r.noise_scale.corners, 1.0);
+}
+
+// The wheel base's sigma follows the odometry's own noise, not the corners':
+// with the wheel-angle noise 4x the default, the reported sigma grows about
+// 4x and still covers the error. (One variance factor for the whole problem
+// is set by the thousands of corners; it reported the sigma of the default
+// noise for both.)
+TEST(OdomCameraRefinement, WheelSigmaFollowsTheOdometryNoise) {
+  SyntheticRig rig;
+  DriveOptions quiet, noisy;
+  quiet.record_wheels = noisy.record_wheels = true;
+  quiet.frames = noisy.frames = 150;
+  noisy.wheel_noise_abs = 4 * quiet.wheel_noise_abs;
+  noisy.wheel_noise_rel = 4 * quiet.wheel_noise_rel;
+  const OdomCameraRefinementResult a = Calibrate(rig, quiet);
+  const OdomCameraRefinementResult b = Calibrate(rig, noisy);
+  ASSERT_TRUE(a.wheels && b.wheels && a.covariance_ok && b.covariance_ok);
+  const double ratio = b.sigma_wheels_m(2) / a.sigma_wheels_m(2);
+  EXPECT_GT(ratio, 2.5);
+  EXPECT_LT(ratio, 6.0);
+  EXPECT_LT(std::abs(b.wheels->wheel_base - rig.true_wheels.wheel_base), 3 * b.sigma_wheels_m(2));
+  EXPECT_GT(b.noise_scale.rotation, 2.0 * a.noise_scale.rotation);
 }
 
 }  // namespace

@@ -10,8 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "calib/aprilgrid_detector.h"
 #include "calib/rig_calibration.h"
 #include "capture/dataset/calibration_target.h"
+#include "capture/dataset/sequence.h"
 #include "core/atomic_file.h"
 #include "core/calibration_bundle.h"
 #include "sim/calibration_recordings.h"
@@ -55,8 +57,9 @@ TEST(RigSimE2E, GroundPlaneFromRenderedPairs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "ground_report" / "ground_pairs.png"));
 }
 
-// One rendered `sim calib-odom` recording (640 x 480, 160 frames, the whole
-// board in view, wheel angles with slip and per-frame rotation noise)
+// One rendered `sim calib-odom` recording with the defaults (640 x 480,
+// 240 frames: swings facing the board, two whole spins in place, then arcs;
+// anti-aliased edges; wheel angles with slip and per-frame rotation noise)
 // calibrated by `calib odom-camera` with real AprilGrid detection.
 struct RenderedDriveResult {
   Rigid3 truth, estimate;
@@ -88,7 +91,6 @@ RenderedDriveResult CalibrateRenderedDrive(const org::testing::TestDir& dir, con
   o.calibration = dir / name / "calibration.yaml";
   o.target = dir / "target.yaml";
   o.quiet = true;
-  o.refine.wheel_rotation_in_wheel_units = true;
   const CalibOdomCameraResult r = RunCalibOdomCameraImpl(o);
   RenderedDriveResult out;
   out.truth = RigidFromJson(truth.at("T_base_camera"));
@@ -100,18 +102,14 @@ RenderedDriveResult CalibrateRenderedDrive(const org::testing::TestDir& dir, con
   return out;
 }
 
-// Disabled (2026-12-13, session 3): on two recordings of the sim's seed-1
-// rig rendered by this session's renderer, pitch, roll, x and y meet the
-// issue's tolerances (+0.005 deg, +0.004 deg, -2.3 mm, +2.6 mm) and the two
-// recordings agree within their sigmas, but yaw is +0.18 deg off in both
-// (the same systematic error: it comes from the rendered corners, not the
-// noise) and the wheel base +0.7 % / -1.4 %. On the same rig rendered by
-// the renderer of 20:18 UTC, yaw was +0.04 deg (sigma 0.055), x 0.0 mm,
-// y +0.8 mm, wheels +0.04 %, -0.15 %, +0.35 %: all within tolerance; with
-// the true corners (DISABLED_ProjectedCornersOnARecordedDrive) every
-// parameter is within tolerance. The two renders also take ~70 s of CPU
-// (the binary must stay under 60 s). Run with --gtest_also_run_disabled_tests.
-TEST(RigSimE2E, DISABLED_OdomCameraFromRenderedDrives) {
+// Two recordings of one rig (the sim's seed 1; noise seeds 0 and 2), each
+// rendered in ~55 s on two cores. Measured 2026-12-14: yaw -0.020 / -0.031
+// deg, pitch and roll within 0.001 deg, x -0.8 / -0.9 mm, y -0.5 / -0.1 mm,
+// wheel base -0.22 / -0.17 % (sigma 0.31 %). Before the anti-aliasing and
+// the spins, the aliased corners (0.41 px RMS, the same in every recording)
+// put the yaw 0.18 deg off, and the board-only drive pinned the wheel base
+// to 1.2 % (1 sigma) only.
+TEST(RigSimE2E, OdomCameraFromRenderedDrives) {
   org::testing::TestDir dir;
   const RenderedDriveResult runs[2] = {CalibrateRenderedDrive(dir, "drive_a", 0),
                                        CalibrateRenderedDrive(dir, "drive_b", 2)};
@@ -201,7 +199,7 @@ TEST(RigSimE2E, DISABLED_ProjectedCornersOnARecordedDrive) {
   o.calibration = dir / "calibration.yaml";
   o.target = drive / "target.yaml";
   o.quiet = true;
-  o.refine.wheel_rotation_in_wheel_units = std::getenv("ORG_RIG_PLAIN_ROTATION") == nullptr;
+  o.refine.wheel_rotation_in_wheel_units = std::getenv("ORG_RIG_WHEEL_UNITS") != nullptr;
   const CalibOdomCameraResult r = RunCalibOdomCameraImpl(o, source);
   std::printf("%s", r.summary.c_str());
   const MountAngles est = MountAnglesOf(r.refined.base_from_camera.RotationMatrix());
@@ -215,6 +213,50 @@ TEST(RigSimE2E, DISABLED_ProjectedCornersOnARecordedDrive) {
               r.refined.wheels ? 100 * (r.refined.wheels->wheel_radius_left / w.at("wheel_radius_left").get<double>() - 1) : 0.0,
               r.refined.wheels ? 100 * (r.refined.wheels->wheel_radius_right / w.at("wheel_radius_right").get<double>() - 1) : 0.0,
               r.refined.wheels ? 100 * (r.refined.wheels->wheel_base / w.at("wheel_base").get<double>() - 1) : 0.0);
+}
+
+// Diagnostic (not run by default): on an existing `org sim calib-odom`
+// recording (ORG_RIG_DRIVE=dir), the AprilGrid detector's corners against
+// the true projections: overall mean and RMS of the error, and the mean
+// horizontal error against the frame's yaw rate (a bias that follows the
+// turns would bias the extrinsic yaw).
+TEST(RigSimE2E, DISABLED_DetectedCornersAgainstTruth) {
+  const char* env = std::getenv("ORG_RIG_DRIVE");
+  if (env == nullptr) GTEST_SKIP() << "set ORG_RIG_DRIVE";
+  const std::filesystem::path drive(env);
+  const nlohmann::json truth = nlohmann::json::parse(ReadTextFile(drive / "ground_truth.json"));
+  const Rigid3 true_x = RigidFromJson(truth.at("T_base_camera"));
+  const Rigid3 odom_from_target = RigidFromJson(truth.at("T_odom_target"));
+  const CalibrationTarget target = CalibrationTarget::Read(drive / "target.yaml");
+  const CalibrationBundle nominal = CalibrationBundle::Read(drive / "calibration.yaml");
+  const DatasetSelection sel = ResolveDatasetPath(drive);
+  ASSERT_EQ(sel.sequences.size(), 1u);
+  const Sequence seq = Sequence::Open(sel.root, sel.sequences[0]);
+  AprilgridDetector detector(target);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double sq = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < seq.size(); ++i) {
+    const auto& p = truth.at("poses").at(i);
+    const Rigid3 base = PlanarPose(p.at(2).get<double>(), p.at(3).get<double>(), p.at(4).get<double>());
+    const Rigid3 cam_from_target = true_x.Inverse() * base.Inverse() * odom_from_target;
+    const TargetView view = detector.Detect(seq.ReadImage(i), seq.frames()[i].name).view;
+    Eigen::Vector2d fsum = Eigen::Vector2d::Zero();
+    for (const CornerObservation& c : view.corners) {
+      const Eigen::Vector2d e = c.pixel - nominal.camera.Project(cam_from_target * c.p_in_target);
+      fsum += e;
+      sq += e.squaredNorm();
+    }
+    sum += fsum;
+    n += view.corners.size();
+    const double yaw_rate = i + 1 < seq.size() ? truth.at("poses").at(i + 1).at(4).get<double>() - p.at(4).get<double>() : 0;
+    std::printf("frame %3zu: %2zu corners, mean error %+.3f %+.3f px, yaw step %+.4f rad\n", i, view.corners.size(),
+                view.corners.empty() ? 0.0 : fsum.x() / view.corners.size(),
+                view.corners.empty() ? 0.0 : fsum.y() / view.corners.size(), yaw_rate);
+  }
+  ASSERT_GT(n, 0u);
+  std::printf("all frames: %zu corners, mean error %+.4f %+.4f px, rms %.4f px\n", n, sum.x() / n, sum.y() / n,
+              std::sqrt(sq / n));
 }
 
 }  // namespace

@@ -100,6 +100,8 @@ TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
   o.target = dir / "target.yaml";
   o.out = dir / "drive";
   o.frames = 16;
+  o.spins = 0;
+  o.edge_samples_per_axis = 0;
   o.width = 200;
   o.height = 150;
   o.progress.quiet = true;
@@ -157,6 +159,56 @@ TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
     EXPECT_NEAR(written.x(), x, 1e-5) << i;
     EXPECT_NEAR(written.y(), y, 1e-5) << i;
   }
+}
+
+}  // namespace
+}  // namespace org::sim
+
+namespace org::sim {
+namespace {
+
+// The spins: whole turns in place after the first swings, left then right,
+// each exactly 2 pi, the position unchanged; the board is out of view for
+// most of each. Too many spins for the frames are refused.
+TEST(SimCalibOdom, SpinsTurnWholeCirclesInPlace) {
+  testing::TestDir dir;
+  AprilgridParams p;
+  p.tag_cols = p.tag_rows = 3;
+  p.tag_size = 0.1;
+  CalibrationTarget::Aprilgrid(p).Write(dir / "target.yaml");
+  SimCalibOdomOptions o;
+  o.target = dir / "target.yaml";
+  o.out = dir / "drive";
+  o.spins = 2;
+  o.spin_rate = 3.0;  // 0.3 rad per frame: 21 frames per spin
+  o.frames = 2 * 21 + 48;
+  o.edge_samples_per_axis = 0;
+  o.width = 96;
+  o.height = 72;
+  o.progress.quiet = true;
+  SimulateCalibOdom(o);
+  const nlohmann::json truth = ReadJson(dir / "drive" / "ground_truth.json");
+  EXPECT_EQ(truth["spins"].get<int>(), 2);
+  const auto& poses = truth["poses"];
+  ASSERT_EQ(poses.size(), 90u);
+  // The swings take 24 frames (a quarter of the 48, at least one swing).
+  const int start = 24;
+  const double yaw0 = poses[start][4].get<double>();
+  EXPECT_NEAR(poses[start + 21][4].get<double>(), yaw0 + 2 * M_PI, 1e-9);
+  EXPECT_NEAR(poses[start + 42][4].get<double>(), yaw0, 1e-9);
+  int out_of_view = 0;
+  for (int k = start; k <= start + 42; ++k) {
+    EXPECT_NEAR(poses[k][2].get<double>(), poses[start][2].get<double>(), 1e-9) << k;
+    EXPECT_NEAR(poses[k][3].get<double>(), poses[start][3].get<double>(), 1e-9) << k;
+    out_of_view += poses[k][5].get<bool>() ? 0 : 1;
+  }
+  EXPECT_GT(out_of_view, 30);
+
+  SimCalibOdomOptions bad = o;
+  bad.frames = 2 * 21 + 47;
+  std::string why;
+  EXPECT_FALSE(bad.Check(&why));
+  EXPECT_NE(why.find("at least 48"), std::string::npos) << why;
 }
 
 }  // namespace
