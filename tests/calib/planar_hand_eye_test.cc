@@ -112,5 +112,30 @@ TEST(MotionPairs, DropsFramesWithoutTargetAndSaysWhy) {
   }
 }
 
+// Weak motion is reported: pairs that all turn one way, and too little
+// rotation in all; a drive with both and enough has no warning.
+TEST(PlanarHandEye, WarnsOfTurningOneWayAndOfLittleRotation) {
+  SyntheticRig rig;
+  const auto drive = SimulateDrive(rig, DriveOptions{});
+  const MotionPairSelection sel = SelectMotionPairs(drive.frames, MotionPairOptions{});
+  const PlanarHandEyeResult both = SolvePlanarHandEye(sel.pairs, rig.translation.z(), PlanarHandEyeOptions{});
+  EXPECT_TRUE(both.warnings.empty()) << both.warnings.front();
+
+  std::vector<MotionPair> left;
+  for (const MotionPair& p : sel.pairs) {
+    if (p.odom_rotation_rad > 0) left.push_back(p);
+  }
+  ASSERT_GT(left.size(), 20u);
+  const PlanarHandEyeResult one_way = SolvePlanarHandEye(left, rig.translation.z(), PlanarHandEyeOptions{});
+  ASSERT_EQ(one_way.warnings.size(), 1u);
+  EXPECT_NE(one_way.warnings[0].find("turned one way only (left)"), std::string::npos) << one_way.warnings[0];
+
+  PlanarHandEyeOptions demanding;
+  demanding.min_total_rotation_deg = 1e5;
+  const PlanarHandEyeResult little = SolvePlanarHandEye(sel.pairs, rig.translation.z(), demanding);
+  ASSERT_EQ(little.warnings.size(), 1u);
+  EXPECT_NE(little.warnings[0].find("little rotation"), std::string::npos) << little.warnings[0];
+}
+
 }  // namespace
 }  // namespace org::calib

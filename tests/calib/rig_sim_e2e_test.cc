@@ -92,6 +92,16 @@ RenderedDriveResult CalibrateRenderedDrive(const org::testing::TestDir& dir, con
   o.target = dir / "target.yaml";
   o.quiet = true;
   const CalibOdomCameraResult r = RunCalibOdomCameraImpl(o);
+  // The spins pin the wheel base (no warning); a demand of 0.1 % is warned
+  // of, and a dry run writes nothing.
+  EXPECT_EQ(r.summary.find("pins the wheel base only"), std::string::npos) << r.summary;
+  const std::string written = ReadTextFile(o.calibration);
+  CalibOdomCameraOptions demanding = o;
+  demanding.max_wheel_base_sigma = 0.001;
+  demanding.dry_run = true;
+  const CalibOdomCameraResult warned = RunCalibOdomCameraImpl(demanding);
+  EXPECT_NE(warned.summary.find("pins the wheel base only"), std::string::npos) << warned.summary;
+  EXPECT_EQ(ReadTextFile(o.calibration), written);
   RenderedDriveResult out;
   out.truth = RigidFromJson(truth.at("T_base_camera"));
   out.true_wheels = truth.at("wheels");

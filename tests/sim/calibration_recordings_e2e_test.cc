@@ -90,21 +90,29 @@ TEST(SimGroundPairs, PairsFollowTheFloorHomographyOfTheWrittenCalibration) {
   EXPECT_NEAR(truth["ground"]["distance"].get<double>(), calib.ground.distance, 1e-12);
 }
 
-TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
-  testing::TestDir dir;
+// A small, quick calib-odom recording's options: an AprilGrid of n x n
+// 10 cm tags written to DIR/target.yaml, no anti-aliasing, no spins, into
+// DIR/drive.
+SimCalibOdomOptions SmallCalibOdom(const testing::TestDir& dir, int tags, int width, int height, int frames) {
   AprilgridParams p;
-  p.tag_cols = p.tag_rows = 4;
+  p.tag_cols = p.tag_rows = tags;
   p.tag_size = 0.1;
   CalibrationTarget::Aprilgrid(p).Write(dir / "target.yaml");
   SimCalibOdomOptions o;
   o.target = dir / "target.yaml";
   o.out = dir / "drive";
-  o.frames = 16;
+  o.frames = frames;
   o.spins = 0;
   o.edge_samples_per_axis = 0;
-  o.width = 200;
-  o.height = 150;
+  o.width = width;
+  o.height = height;
   o.progress.quiet = true;
+  return o;
+}
+
+TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
+  testing::TestDir dir;
+  const SimCalibOdomOptions o = SmallCalibOdom(dir, 4, 200, 150, 16);
   SimulateCalibOdom(o);
   const Sequence seq = Sequence::Open(dir / "drive", SequenceId{"train", "00_CalibDrive", "001"});
   EXPECT_EQ(seq.size(), 16u);
@@ -161,31 +169,14 @@ TEST(SimCalibOdom, WritesAnOrgSequenceThatSeesTheBoard) {
   }
 }
 
-}  // namespace
-}  // namespace org::sim
-
-namespace org::sim {
-namespace {
-
 // The spins: whole turns in place after the first swings, left then right,
 // each exactly 2 pi, the position unchanged; the board is out of view for
 // most of each. Too many spins for the frames are refused.
 TEST(SimCalibOdom, SpinsTurnWholeCirclesInPlace) {
   testing::TestDir dir;
-  AprilgridParams p;
-  p.tag_cols = p.tag_rows = 3;
-  p.tag_size = 0.1;
-  CalibrationTarget::Aprilgrid(p).Write(dir / "target.yaml");
-  SimCalibOdomOptions o;
-  o.target = dir / "target.yaml";
-  o.out = dir / "drive";
+  SimCalibOdomOptions o = SmallCalibOdom(dir, 3, 96, 72, 2 * 21 + 48);
   o.spins = 2;
   o.spin_rate = 3.0;  // 0.3 rad per frame: 21 frames per spin
-  o.frames = 2 * 21 + 48;
-  o.edge_samples_per_axis = 0;
-  o.width = 96;
-  o.height = 72;
-  o.progress.quiet = true;
   SimulateCalibOdom(o);
   const nlohmann::json truth = ReadJson(dir / "drive" / "ground_truth.json");
   EXPECT_EQ(truth["spins"].get<int>(), 2);
