@@ -5,16 +5,13 @@
 #include <memory>
 
 #include "apps/command_groups.h"
+#include "apps/dataset_inputs.h"
 #include "capture/dataset/dataset_check.h"
 #include "core/error.h"
 #include "core/logging.h"
 
 namespace org::apps {
 namespace {
-
-constexpr const char* kRootsHelp =
-    "Dataset roots (folders holding image/, odometry/, ...) or sequence image folders "
-    "ROOT/image/<split>/<scene>/<seq>; several may be given";
 
 void AddInfoCommand(CLI::App& dataset) {
   auto roots = std::make_shared<std::vector<std::string>>();
@@ -25,8 +22,7 @@ void AddInfoCommand(CLI::App& dataset) {
       "frames, distance travelled by the robot base (m, summed over the odometry rows), duration (s,\n"
       "first to last odometry time) and image size, with a totals row. Exits 1 if a root is missing\n"
       "or a sequence cannot be opened (run 'org dataset check' for every problem).");
-  cmd->add_option("roots", *roots, kRootsHelp)->required();
-  cmd->add_option("--split", options->split, "Only this split (train or test); default: all");
+  AddDatasetInputs(cmd, "roots", roots.get(), &options->split, "Only this split");
   cmd->callback([roots, options] {
     options->progress.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> paths(roots->begin(), roots->end());
@@ -50,8 +46,7 @@ void AddCheckCommand(CLI::App& dataset) {
       "image (decodes, 8-bit, the calibration's camera size); every label (8-bit single channel, the\n"
       "size of its image, belongs to an image); and that names, order and counts agree. Prints EVERY\n"
       "problem as '<file>[:<line>]: <what>', then a summary line. Exits 0 when clean, 1 otherwise.");
-  cmd->add_option("roots", *roots, kRootsHelp)->required();
-  cmd->add_option("--split", options->split, "Only this split (train or test); default: all");
+  AddDatasetInputs(cmd, "roots", roots.get(), &options->split, "Only this split");
   auto quick = std::make_shared<bool>(false);
   auto no_calibration = std::make_shared<bool>(false);
   auto no_timestamps = std::make_shared<bool>(false);

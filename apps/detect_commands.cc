@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/command_groups.h"
+#include "apps/dataset_inputs.h"
 #include "capture/dataset/sequence.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -17,9 +18,6 @@
 
 namespace org::apps {
 namespace {
-
-constexpr const char* kInputsHelp =
-    "Dataset roots (ORG layout, formats.md s.2) or sequence image folders ROOT/image/<split>/<scene>/<seq>";
 
 void AddTrainCommand(CLI::App& root) {
   struct Args {
@@ -38,9 +36,8 @@ void AddTrainCommand(CLI::App& root) {
       "features, all samples) and AGR (19 features, samples with tracked edge points), 50 trees\n"
       "each. Prints samples, out-of-bag errors and a feature importance table.\n"
       "Example: org train data/sim-train -o model.orgmodel --variants");
-  cmd->add_option("roots", args->roots, kInputsHelp)->required()->check(CLI::ExistingPath);
+  AddDatasetInputs(cmd, "roots", &args->roots, &o.split, "Split to train on")->check(CLI::ExistingPath);
   cmd->add_option("-o,--output", args->output, "Model file to write (*.orgmodel)")->required();
-  cmd->add_option("--split", o.split, "Split to train on ('' = all)")->capture_default_str();
   cmd->add_flag("--variants", o.variants,
                 "Also train the ablation forests AGR-no-homography-error and AGR-no-deviation-angle");
   cmd->add_option("--working-width", o.detector.working_width, "Working width in px (images are resized to it)")
@@ -79,12 +76,11 @@ void AddDetectCommand(CLI::App& root) {
       "otherwise obstacles outlined), and OUT/detections.jsonl with one JSON line per frame: each\n"
       "obstacle's box (px), score and floor footprint in the robot base frame (m).\n"
       "Example: org detect data/sample --model data/models/default.orgmodel -o out/");
-  cmd->add_option("inputs", args->inputs, kInputsHelp)->required()->check(CLI::ExistingPath);
+  AddDatasetInputs(cmd, "inputs", &args->inputs, &o.split, "Only this split")->check(CLI::ExistingPath);
   cmd->add_option("--model", args->model, "Trained model (*.orgmodel)")->capture_default_str();
   cmd->add_option("--calib", args->calib, "Calibration bundle (default: ROOT/calibration.yaml)")
       ->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "Output folder")->required();
-  cmd->add_option("--split", o.split, "Only this split ('' = all)")->capture_default_str();
   cmd->add_option("--variant", o.variant, "Scoring: AR, AGR, AGR-no-homography-error, AGR-no-deviation-angle, AGR+AR")
       ->capture_default_str();
   cmd->add_option("--working-width", o.working_width, "Working width in px (0 = the model's)")->capture_default_str();

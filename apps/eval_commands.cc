@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apps/command_groups.h"
+#include "apps/dataset_inputs.h"
 #include "core/error.h"
 #include "core/logging.h"
 #include "detect/eval_runner.h"
@@ -56,8 +57,7 @@ void AddEvalCommands(CLI::App& root) {
       "Writes OUTDIR/report.json, OUTDIR/roc.png and OUTDIR/roc_<variant>.csv (the authors'\n"
       "CSV columns) and prints a table like the paper's.\n"
       "Example: org eval data/sim-test --model model.orgmodel -o eval/ --variants");
-  eval->add_option("roots", cmd->roots, "Dataset roots (ORG layout, formats.md s.2)")->required()->check(CLI::ExistingPath);
-  eval->add_option("--split", o.split, "Split to evaluate")->capture_default_str();
+  AddDatasetInputs(eval, "roots", &cmd->roots, &o.split, "Split to evaluate")->check(CLI::ExistingPath);
   eval->add_option("--model", o.model_path, "Trained model (*.orgmodel, from org train)")->required()->check(CLI::ExistingFile);
   eval->add_option("--calib", o.calib_path, "Calibration bundle for every root (default: ROOT/calibration.yaml)")
       ->check(CLI::ExistingFile);
