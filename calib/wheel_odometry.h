@@ -1,7 +1,7 @@
 #pragma once
 
-// Differential-drive wheel odometry: wheel rotation angles -> planar motion,
-// and the optional per-frame wheel-angle file of a recording.
+// Differential-drive wheel odometry: wheel rotation angles -> planar motion.
+// (The per-frame wheel-angle file of a recording: capture/dataset/wheel_angles.h.)
 //
 // Model (Censi, Franchi, Marchionni, Oriolo 2013): over one step the wheels
 // turn by dl, dr (rad) at constant rate; with wheel radii rl, rr and wheel
@@ -14,12 +14,6 @@
 // in J = (J21, J22) = (-rl / b, rr / b): dth = J21 dl + J22 dr, and for fixed
 // J the translation is linear in b (rl = -J21 b, rr = J22 b), which is what
 // the closed-form calibration uses.
-//
-// Wheel-angle file (an extension of formats.md s.2, optional; written by the
-// simulator and by recorders that log encoders):
-//   ROOT/odometry/<split>/<scene>/<scene>_<seq>_wheels.txt
-//   one line per image: frame name, time (s), left and right wheel angle (rad,
-//   cumulative, unwrapped); '#' starts a comment line.
 
 #include <filesystem>
 #include <string>
@@ -27,24 +21,11 @@
 
 #include <Eigen/Core>
 
-#include "capture/dataset/sequence.h"
+#include "capture/dataset/wheel_angles.h"
 #include "core/calibration_bundle.h"
 #include "core/rigid3.h"
 
 namespace org::calib {
-
-struct WheelAngleRecord {
-  std::string frame_name;
-  double time = 0.0;        // s
-  double left_rad = 0.0;    // cumulative left wheel angle
-  double right_rad = 0.0;   // cumulative right wheel angle
-};
-
-// Path of a sequence's wheel-angle file (may not exist).
-std::filesystem::path WheelAnglesPath(const SequencePaths& paths);
-// Reads the file; errors name the file and line (column count, numbers).
-std::vector<WheelAngleRecord> ReadWheelAnglesFile(const std::filesystem::path& path);
-void WriteWheelAnglesFile(const std::filesystem::path& path, const std::vector<WheelAngleRecord>& records);
 
 // One step of the arc model: (dx, dy, dth) of the base in its start frame.
 template <typename T>

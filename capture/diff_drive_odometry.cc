@@ -11,6 +11,7 @@ bool DiffDriveOptions::Check(std::string* why) const {
   };
   if (!(meters_per_tick_left > 0) || !(meters_per_tick_right > 0)) return fail("meters_per_tick must be > 0");
   if (!(wheel_base > 0)) return fail("wheel_base must be > 0");
+  if (!(radians_per_tick > 0)) return fail("radians_per_tick must be > 0");
   if (!(max_wheel_speed > 0)) return fail("max_wheel_speed must be > 0");
   return true;
 }
@@ -85,6 +86,8 @@ bool DiffDriveOdometry::Update(double time, const kobuki::BasicSensorData& basic
   state_.v = d / dt;
   state_.w = dtheta / dt;
   state_.distance += std::abs(d);
+  state_.wheel_left_rad += dl_ticks * options_.radians_per_tick;
+  state_.wheel_right_rad += dr_ticks * options_.radians_per_tick;
   state_.time = time;
   ++counters_.updates;
   reanchor();

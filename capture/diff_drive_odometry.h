@@ -33,6 +33,8 @@ struct DiffDriveOptions {
   double meters_per_tick_right = 0.000085292090;
   // Distance between the wheel contact points (m).
   double wheel_base = 0.230;
+  // Wheel rotation per encoder tick (rad), for PlanarState's wheel angles.
+  double radians_per_tick = kRadiansPerTick;
   // Where the heading comes from.
   HeadingSource heading_source = HeadingSource::kEncoders;
   // A wheel faster than this (m/s) between two packets is a tick jump: the
@@ -51,6 +53,11 @@ struct PlanarState {
   double x = 0.0, y = 0.0, yaw = 0.0;  // m, m, rad (unwrapped)
   double v = 0.0, w = 0.0;  // m/s, rad/s (last step)
   double distance = 0.0;    // m travelled (path length)
+  // The wheels' own cumulative rotation (rad, unwrapped encoder ticks times
+  // radians_per_tick, 0 at the first packet): the input of the wheel
+  // calibration (capture/dataset/wheel_angles.h), independent of the wheel
+  // constants the pose was integrated with.
+  double wheel_left_rad = 0.0, wheel_right_rad = 0.0;
 };
 
 struct OdometryCounters {

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 
+#include "capture/dataset/wheel_angles.h"
 #include "capture/kobuki_simulator.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -92,6 +93,7 @@ FrameWriter::FrameWriter(const SequencePaths& paths, FrameWriterOptions options)
   std::filesystem::create_directories(pending_dir_);
   odometry_fd_ = OpenAppend(paths_.OdometryPath(), "# name t x y z qx qy qz qw vx vy vz wx wy wz");
   timestamp_fd_ = OpenAppend(paths_.TimestampPath(), "# name image_time odometry_time");
+  if (options_.write_wheel_angles) wheels_fd_ = OpenAppend(WheelAnglesPath(paths_), kWheelAnglesHeader);
   counters_.queue_capacity = options_.queue_capacity;
   last_sync_ = MonotonicSeconds();
   const int threads = options_.threads > 0 ? options_.threads
@@ -208,6 +210,10 @@ void FrameWriter::Commit(Done* d) {
     }
     AppendLine(odometry_fd_, line);
     AppendLine(timestamp_fd_, name + ' ' + FormatDouble(d->meta.image_time) + ' ' + FormatDouble(d->meta.odometry_time));
+    if (wheels_fd_ >= 0) {
+      AppendLine(wheels_fd_, WheelAnglesLine({name, d->meta.image_time, d->meta.pose.wheel_left_rad,
+                                              d->meta.pose.wheel_right_rad}));
+    }
     ok = true;
   } catch (const std::exception& e) {
     error = e.what();
@@ -246,6 +252,7 @@ void FrameWriter::SyncText(bool force) {
   last_sync_ = now;
   if (odometry_fd_ >= 0) ::fsync(odometry_fd_);
   if (timestamp_fd_ >= 0) ::fsync(timestamp_fd_);
+  if (wheels_fd_ >= 0) ::fsync(wheels_fd_);
 }
 
 void FrameWriter::Finish() {
@@ -267,7 +274,8 @@ void FrameWriter::Finish() {
   SyncText(true);
   if (odometry_fd_ >= 0) ::close(odometry_fd_);
   if (timestamp_fd_ >= 0) ::close(timestamp_fd_);
-  odometry_fd_ = timestamp_fd_ = -1;
+  if (wheels_fd_ >= 0) ::close(wheels_fd_);
+  odometry_fd_ = timestamp_fd_ = wheels_fd_ = -1;
   std::error_code ec;
   std::filesystem::remove(pending_dir_, ec);  // only if empty
 }

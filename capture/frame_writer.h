@@ -51,6 +51,11 @@ struct FrameWriterOptions {
   bool fsync_images = true;
   // Seconds between fsyncs of the odometry and timestamp files.
   double text_sync_interval_s = 1.0;
+  // Also write each frame's wheel angles (PlanarState::wheel_*_rad) to
+  // <scene>_<seq>_wheels.txt beside the odometry file
+  // (capture/dataset/wheel_angles.h): what `calib odom-camera` calibrates
+  // the wheel radii and base from.
+  bool write_wheel_angles = true;
   bool Check(std::string* why) const;
 };
 
@@ -111,6 +116,7 @@ class FrameWriter {
   std::filesystem::path pending_dir_;
   int odometry_fd_ = -1;
   int timestamp_fd_ = -1;
+  int wheels_fd_ = -1;
 
   mutable std::mutex queue_mutex_;
   std::condition_variable queue_cv_;

@@ -64,6 +64,8 @@ PoseQuery PoseInterpolator::Query(double t) const {
   q.pose.y = a.y + alpha * (b.y - a.y);
   q.pose.yaw = a.yaw + alpha * WrapAngle(b.yaw - a.yaw);
   q.pose.distance = a.distance + alpha * (b.distance - a.distance);
+  q.pose.wheel_left_rad = a.wheel_left_rad + alpha * (b.wheel_left_rad - a.wheel_left_rad);
+  q.pose.wheel_right_rad = a.wheel_right_rad + alpha * (b.wheel_right_rad - a.wheel_right_rad);
   q.pose.v = b.v;
   q.pose.w = b.w;
   q.odometry_time = (t - a.time <= b.time - t) ? a.time : b.time;

@@ -5,7 +5,8 @@
 // For an image at time t with odometry samples a (t_a <= t) and b (t_b >= t),
 // alpha = (t - t_a) / (t_b - t_a); position is linear,
 // p = p_a + alpha (p_b - p_a), and heading follows the shortest arc,
-// yaw = yaw_a + alpha * wrap(yaw_b - yaw_a). The pose is given only if both
+// yaw = yaw_a + alpha * wrap(yaw_b - yaw_a); the wheel angles and the
+// distance travelled are linear too. The pose is given only if both
 // neighbours exist and lie within `max_gap_s` of t: an image taken while the
 // base was silent is flagged, never given a stale pose.
 //

@@ -11,6 +11,7 @@
 #include "capture/dataset/calibration_target.h"
 #include "capture/dataset/ground_pairs.h"
 #include "capture/dataset/sequence.h"
+#include "capture/dataset/wheel_angles.h"
 #include "core/atomic_file.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
@@ -487,9 +488,8 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   Progress progress("sim calib-odom", path.size(), options.progress);
   json poses = json::array();
   int board_frames = 0;
-  std::string wheel_text =
-      "# org sim calib-odom: wheel angles per image (encoder " + std::to_string(options.encoder_ticks_per_rev) +
-      " ticks/rev)\n# frame time left_wheel_angle_rad right_wheel_angle_rad\n";
+  std::string wheel_text = "# org sim calib-odom: wheel angles per image (encoder " +
+                           std::to_string(options.encoder_ticks_per_rev) + " ticks/rev)\n" + kWheelAnglesHeader + "\n";
   for (size_t i = 0; i < path.size(); ++i) {
     const Rigid3 odom_from_camera = path[i].ToRigid3() * base_from_camera;
     RenderOptions render;
@@ -500,17 +500,12 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
     const bool all_in = WholeTargetInView(target, camera, odom_from_camera.Inverse() * odom_from_target);
     board_frames += all_in ? 1 : 0;
     poses.push_back({records[i].frame_name, times[i], path[i].x, path[i].y, path[i].yaw, all_in});
-    wheel_text += records[i].frame_name + " " + FormatDouble(times[i]) + " " + FormatDouble(wheel_angles[i].x()) + " " +
-                  FormatDouble(wheel_angles[i].y()) + "\n";
+    wheel_text += WheelAnglesLine({records[i].frame_name, times[i], wheel_angles[i].x(), wheel_angles[i].y()}) + "\n";
     progress.Add(1);
   }
   writer.Finish();
   progress.Finish();
-  // ODOMETRY_DIR/<scene>_<seq>_wheels.txt beside <scene>_<seq>_odom.txt (calib/wheel_odometry.h).
-  const fs::path odom_path = writer.paths().OdometryPath();
-  std::string stem = odom_path.filename().string();
-  if (stem.size() > 9 && stem.compare(stem.size() - 9, 9, "_odom.txt") == 0) stem.resize(stem.size() - 9);
-  const fs::path wheels_path = odom_path.parent_path() / (stem + "_wheels.txt");
+  const fs::path wheels_path = WheelAnglesPath(writer.paths());
   WriteFileAtomic(wheels_path, wheel_text);
 
   // calibration.yaml: true intrinsics, nominal mount (true height, level, at the base origin).

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "capture/dataset/png_info.h"
+#include "capture/dataset/wheel_angles.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -117,6 +118,7 @@ class Checker {
     // Odometry rows: one per image, same names, increasing frame numbers.
     CheckRows(paths, paths.OdometryPath(), true, images);
     CheckRows(paths, paths.TimestampPath(), options_.require_timestamps, images);
+    CheckRows(paths, WheelAnglesPath(paths), false, images);  // optional: wheel angles
 
     // Images.
     std::map<int, cv::Size> sizes;
@@ -163,13 +165,14 @@ class Checker {
     return images;
   }
 
-  // Checks one odometry or timestamp file against the images; returns the
-  // frame numbers of its valid rows.
+  // Checks one odometry, timestamp or wheel-angle file against the images;
+  // returns the frame numbers of its valid rows.
   std::vector<int> CheckRows(const SequencePaths& paths, const fs::path& file, bool required,
                              const std::map<int, fs::path>& images) {
     std::error_code ec;
     const bool odometry = file == paths.OdometryPath();
-    const std::string kind = odometry ? "odometry" : "timestamp";
+    const bool wheels = file == WheelAnglesPath(paths);
+    const std::string kind = odometry ? "odometry" : wheels ? "wheel-angle" : "timestamp";
     if (!fs::exists(file, ec)) {
       if (required) Problem(file, "missing " + kind + " file (one row per image)");
       return {};
@@ -181,6 +184,8 @@ class Checker {
     try {
       if (odometry) {
         for (const auto& r : ReadOdometryFile(file, &row_problems, &lines)) names.push_back(r.frame_name);
+      } else if (wheels) {
+        for (const auto& r : ReadWheelAnglesFile(file, &lines)) names.push_back(r.frame_name);
       } else {
         for (const auto& r : ReadTimestampFile(file, &row_problems, &lines)) names.push_back(r.frame_name);
       }

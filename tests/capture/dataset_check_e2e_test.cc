@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "capture/dataset/sequence.h"
+#include "capture/dataset/wheel_angles.h"
 #include "core/atomic_file.h"
 #include "core/calibration_bundle.h"
 #include "tests/support/test_dir.h"
@@ -157,6 +159,32 @@ TEST_F(DatasetCheckE2E, DamagedCopyListsEveryDamage) {
   EXPECT_EQ(status, 1);
   EXPECT_THAT(both, HasSubstr("checked 2 roots, 4 sequences"));
   EXPECT_THAT(both, Not(HasSubstr((dir_.path() / "clean" / "image").string())));
+}
+
+// The optional wheel-angle file: checked like the odometry when present (a
+// clean one counts as a text file), never required.
+TEST_F(DatasetCheckE2E, WheelAngleFileIsCheckedWhenPresent) {
+  const SequencePaths a{dir_.path() / "clean", kA};
+  const Sequence seq = Sequence::Open(a.root, kA);
+  std::vector<WheelAngleRecord> rows;
+  for (const Frame& f : seq.frames()) rows.push_back({f.name, f.odometry.time, 0.1 * rows.size(), -0.1 * rows.size()});
+  WriteWheelAnglesFile(WheelAnglesPath(a), rows);
+  DatasetCheckOptions options;
+  options.progress.quiet = true;
+  DatasetCheckReport report = RunDatasetCheckImpl({a.root}, options);
+  EXPECT_TRUE(report.ok()) << ::testing::PrintToString(report.problems);
+  EXPECT_EQ(report.text_files, 6u);
+
+  rows.pop_back();  // the last image has no row
+  WriteWheelAnglesFile(WheelAnglesPath(a), rows);
+  report = RunDatasetCheckImpl({a.root}, options);
+  ASSERT_EQ(report.problems.size(), 1u) << ::testing::PrintToString(report.problems);
+  EXPECT_THAT(report.problems[0], HasSubstr(WheelAnglesPath(a).string() + ": no wheel-angle row for image"));
+
+  ReplaceLine(WheelAnglesPath(a), 3, "01_Hall_001_0000002 0.1 0.2");
+  report = RunDatasetCheckImpl({a.root}, options);
+  ASSERT_FALSE(report.problems.empty());
+  EXPECT_THAT(report.problems[0], HasSubstr(WheelAnglesPath(a).string() + ":3: expected 4 columns"));
 }
 
 TEST_F(DatasetCheckE2E, InfoPrintsTheTable) {

@@ -71,6 +71,23 @@ TEST(DiffDriveOdometry, TickJumpRejectedAndCounted) {
   EXPECT_LT(odo.state().x - x, 0.01);
 }
 
+// The wheel angles are the unwrapped ticks times radians_per_tick, whatever
+// the wheel constants; a rejected tick jump adds nothing.
+TEST(DiffDriveOdometry, WheelAnglesCountTicksAcrossWrapAndJumps) {
+  DiffDriveOptions o;
+  o.meters_per_tick_left = 2 * o.meters_per_tick_left;  // wrong wheels must not matter
+  DiffDriveOdometry odo(o);
+  odo.Update(0.0, Ticks(65500, 100), std::nullopt);
+  ASSERT_TRUE(odo.Update(0.02, Ticks(65500 + 60, 100 - 30), std::nullopt));  // left wraps past 65535
+  EXPECT_NEAR(odo.state().wheel_left_rad, 60 * o.radians_per_tick, 1e-12);
+  EXPECT_NEAR(odo.state().wheel_right_rad, -30 * o.radians_per_tick, 1e-12);
+  EXPECT_FALSE(odo.Update(0.04, Ticks(65560 + 20000, 70), std::nullopt));
+  EXPECT_NEAR(odo.state().wheel_left_rad, 60 * o.radians_per_tick, 1e-12);
+  ASSERT_TRUE(odo.Update(0.06, Ticks(65560 + 20010, 80), std::nullopt));  // from the re-anchored ticks
+  EXPECT_NEAR(odo.state().wheel_left_rad, 70 * o.radians_per_tick, 1e-12);
+  EXPECT_NEAR(odo.state().wheel_right_rad, -20 * o.radians_per_tick, 1e-12);
+}
+
 TEST(DiffDriveOdometry, GyroHeadingAcrossWrap) {
   DiffDriveOptions o;
   o.heading_source = HeadingSource::kGyro;

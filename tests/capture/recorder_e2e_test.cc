@@ -10,6 +10,8 @@
 
 #include "capture/dataset/dataset_check.h"
 #include "capture/dataset/sequence.h"
+#include "capture/dataset/wheel_angles.h"
+#include "capture/diff_drive_odometry.h"
 #include "capture/record_session.h"
 #include "capture/kobuki_simulator.h"
 #include "capture/sequence_recorder.h"
@@ -126,6 +128,26 @@ TEST(RecordE2e, SimulatedBaseAndCameraPassDatasetCheck) {
   const size_t n = ExpectPosesMatchScript(root, id, ReadSimulatorFile(dir / "traj.yaml").segments);
   EXPECT_GE(n, 25u);
   EXPECT_LE(n, 31u);
+
+  // The wheel angles: one row per image, in order, and the heading they
+  // imply with Kobuki's wheels is the odometry's (both come from the same
+  // ticks, interpolated linearly at the same times).
+  const Sequence seq = Sequence::Open(root, id);
+  const std::vector<WheelAngleRecord> wheels = ReadWheelAnglesFile(WheelAnglesPath(seq.paths()));
+  ASSERT_EQ(wheels.size(), seq.size());
+  const DiffDriveOptions kobuki;
+  const double r = kobuki.meters_per_tick_left / kobuki.radians_per_tick;
+  double turned = 0;
+  for (size_t i = 0; i < wheels.size(); ++i) {
+    EXPECT_EQ(wheels[i].frame_name, seq.frames()[i].name);
+    const double yaw = std::remainder(YawOf(seq.frames()[i].odometry.odom_from_base.rotation) -
+                                          YawOf(seq.frames()[0].odometry.odom_from_base.rotation), 2 * M_PI);
+    const double from_wheels = r / kobuki.wheel_base *
+                               ((wheels[i].right_rad - wheels[0].right_rad) - (wheels[i].left_rad - wheels[0].left_rad));
+    EXPECT_NEAR(yaw, std::remainder(from_wheels, 2 * M_PI), 1e-6) << wheels[i].frame_name;
+    turned = std::max(turned, std::abs(from_wheels));
+  }
+  EXPECT_GT(turned, 0.5);  // the arc turned 0.9 rad
 }
 
 TEST(RecordE2e, NextSequenceNumberAndMinTravel) {

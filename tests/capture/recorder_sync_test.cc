@@ -80,6 +80,21 @@ TEST(PoseInterpolator, LinearPositionShortestArcHeading) {
   EXPECT_EQ(q.odometry_time, 1.02);
 }
 
+TEST(PoseInterpolator, WheelAnglesAreLinear) {
+  PoseInterpolator interp;
+  PlanarState a = Sample(1.00, 0.0, 0.0), b = Sample(1.02, 0.2, 0.0);
+  a.wheel_left_rad = 1.0;
+  a.wheel_right_rad = -2.0;
+  b.wheel_left_rad = 1.4;
+  b.wheel_right_rad = -1.0;
+  interp.Add(a);
+  interp.Add(b);
+  const PoseQuery q = interp.Query(1.005);
+  ASSERT_EQ(q.status, PoseStatus::kOk);
+  EXPECT_NEAR(q.pose.wheel_left_rad, 1.1, 1e-12);
+  EXPECT_NEAR(q.pose.wheel_right_rad, -1.75, 1e-12);
+}
+
 TEST(PoseInterpolator, FlagsInsteadOfStalePoses) {
   PoseInterpolatorOptions o;
   o.max_gap_s = 0.05;
