@@ -23,11 +23,14 @@ void AddOdomCameraCommand(CLI::App& calib) {
       "and PnP with the bundle's intrinsics; motion pairs with enough rotation or translation (the\n"
       "summary says why pairs were dropped); closed-form planar hand-eye (roll and pitch from the\n"
       "rotation axes of the camera motions, then yaw, x, y - and the wheel radii and base when the\n"
-      "recording has odometry/<split>/<scene>/<scene>_<seq>_wheels.txt - by linear least squares with\n"
-      "trimming of outliers); then a joint Ceres refinement over all frames with a robust loss.\n"
+      "recording has odometry/<split>/<scene>/<scene>_<seq>_wheels.txt, as `org record` writes it -\n"
+      "by linear least squares with trimming of outliers); then a joint Ceres refinement over all\n"
+      "frames with a robust loss, each residual group's noise re-estimated from its own residuals.\n"
       "The camera height is NOT observable from planar motion: it is --camera-height, else the\n"
       "bundle's ground.distance (measure it with `org calib ground`). Reports residuals and 1-sigma\n"
-      "of every parameter, warns when the motion cannot determine the answer. Writes T_base_camera\n"
+      "of every parameter, warns when the motion cannot determine the answer (no turns, one turning\n"
+      "direction, little rotation; a wheel base known worse than --max-wheel-base-sigma: spin in\n"
+      "place a few whole turns while recording). Writes T_base_camera\n"
       "(and odometry) into calibration.yaml with a provenance entry, other sections kept; a drive\n"
       "top view in odom_camera_report/. Nothing is written on an error.");
   cmd->add_option("sequence", options->sequence,
@@ -81,8 +84,9 @@ void AddOdomCameraCommand(CLI::App& calib) {
                   "Refinement: odometry rotation noise per step (rad)")
       ->capture_default_str();
   cmd->add_flag("--wheel-noise-in-angles", options->refine.wheel_rotation_in_wheel_units,
-                "Refinement: weigh the wheels' rotation residual in wheel-angle units (when the wheels' rotation "
-                "noise per frame is large against the rotation per frame; removes the wheel base's bias then)");
+                "Refinement: weigh the wheels' rotation residual in wheel-angle units (when the wheels'\n"
+                "rotation noise per frame is large against the rotation per frame, e.g. a drive without\n"
+                "spins in place; it removes the wheel base's errors-in-variables bias then)");
   cmd->add_option("--max-iterations", options->refine.max_iterations, "Refinement: Ceres iterations")
       ->capture_default_str();
   cmd->add_option("--decimate", options->aprilgrid.quad_decimate, "AprilGrid: quad detection decimation")
