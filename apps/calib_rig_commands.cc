@@ -30,9 +30,9 @@ void AddOdomCameraCommand(CLI::App& calib) {
       "bundle's ground.distance (measure it with `org calib ground`). Reports residuals and 1-sigma\n"
       "of every parameter, warns when the motion cannot determine the answer (no turns, one turning\n"
       "direction, little rotation; a wheel base known worse than --max-wheel-base-sigma: spin in\n"
-      "place a few whole turns while recording). Writes T_base_camera\n"
-      "(and odometry) into calibration.yaml with a provenance entry, other sections kept; a drive\n"
-      "top view in odom_camera_report/. Nothing is written on an error.");
+      "place a few whole turns while recording). Writes T_base_camera (and odometry) into\n"
+      "calibration.yaml with a provenance entry, other sections kept; a drive top view in\n"
+      "odom_camera_report/. Nothing is written on an error.");
   cmd->add_option("sequence", options->sequence,
                   "The recording: ORG dataset root with one sequence, or ROOT/image/<split>/<scene>/<seq>")
       ->required();
