@@ -11,19 +11,12 @@
 #include <opencv2/core/eigen.hpp>
 
 #include "core/error.h"
+#include "core/fixed_format.h"
 
 namespace org::calib {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-std::string Fmt(double v, int precision = 3) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 // Spread of 2D points across their principal line relative to along it.
 double SpreadRatio(const std::vector<Eigen::Vector2d>& points) {
@@ -42,7 +35,7 @@ void CheckNotCollinear(const std::vector<Eigen::Vector2d>& points, const std::st
   const double ratio = SpreadRatio(points);
   if (ratio < options.min_spread_ratio) {
     throw Error("ground pairs: the points in " + image + " are collinear (spread across their line " +
-                Fmt(ratio, 4) + " of the spread along it, need >= " + Fmt(options.min_spread_ratio, 4) +
+                FormatFixed(ratio, 4) + " of the spread along it, need >= " + FormatFixed(options.min_spread_ratio, 4) +
                 "): mark floor points that span an area, not a line");
   }
   if (points.size() != 4) return;
@@ -332,8 +325,8 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
   }
   if (input.cam_b_from_cam_a && input.cam_b_from_cam_a->translation.norm() < options.min_translation_m) {
     throw Error("ground pairs: the two robot poses are the same (camera moved " +
-                Fmt(input.cam_b_from_cam_a->translation.norm() * 1000, 1) + " mm, need >= " +
-                Fmt(options.min_translation_m * 1000, 1) +
+                FormatFixed(input.cam_b_from_cam_a->translation.norm() * 1000, 1) + " mm, need >= " +
+                FormatFixed(options.min_translation_m * 1000, 1) +
                 " mm): the floor cannot be recovered from pairs at identical poses; drive the robot between the two images");
   }
 
@@ -413,7 +406,7 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
   double max_t = 0;
   for (const auto& dec : result.decompositions) max_t = std::max(max_t, dec.translation_over_distance.norm());
   if (result.decompositions.empty() || max_t < options.min_translation_over_distance) {
-    throw Error("ground pairs: the homography is a near-pure rotation (|t|/d = " + Fmt(max_t, 5) +
+    throw Error("ground pairs: the homography is a near-pure rotation (|t|/d = " + FormatFixed(max_t, 5) +
                 "): the floor normal cannot be recovered; the robot must translate between the two images");
   }
   std::vector<int> candidates;
@@ -446,19 +439,19 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
     if (dec.rotation_error_deg > options.max_rotation_disagreement_deg ||
         dec.translation_angle_deg > options.max_translation_angle_deg) {
       throw Error("ground pairs: no decomposition of the homography agrees with the odometry (best: rotation off by " +
-                  Fmt(dec.rotation_error_deg, 2) + " deg, translation direction off by " +
-                  Fmt(dec.translation_angle_deg, 1) + " deg); check pose_a/pose_b, T_base_camera and the pairs");
+                  FormatFixed(dec.rotation_error_deg, 2) + " deg, translation direction off by " +
+                  FormatFixed(dec.translation_angle_deg, 1) + " deg); check pose_a/pose_b, T_base_camera and the pairs");
     }
     result.selection = std::to_string(result.decompositions.size()) + " decompositions, " +
                        std::to_string(num_visible) + " with the points in front of both cameras; chose the one agreeing with odometry (rotation " +
-                       Fmt(dec.rotation_error_deg, 2) + " deg, translation direction " +
-                       Fmt(dec.translation_angle_deg, 1) + " deg off)";
+                       FormatFixed(dec.rotation_error_deg, 2) + " deg, translation direction " +
+                       FormatFixed(dec.translation_angle_deg, 1) + " deg off)";
     // Planar robot: the camera's rotation axis is the floor normal.
     const Eigen::AngleAxisd aa{Eigen::Matrix3d(R_known)};
     if (aa.angle() > 2.0 / kRadToDeg) {
       const double axis_deg = std::min(VectorAngleDeg(aa.axis(), dec.normal), VectorAngleDeg(-aa.axis(), dec.normal));
       if (axis_deg > 10.0) {
-        result.warnings.push_back("the rotation axis of the odometry motion is " + Fmt(axis_deg, 1) +
+        result.warnings.push_back("the rotation axis of the odometry motion is " + FormatFixed(axis_deg, 1) +
                                   " deg from the estimated floor normal (a planar robot has them parallel)");
       }
     }
@@ -476,7 +469,7 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
                        std::to_string(num_visible) +
                        " with the points in front of both cameras; no robot poses given, so chose by the stated "
                        "assumption that the floor normal is the one closest to (" +
-                       Fmt(prior.x(), 2) + ", " + Fmt(prior.y(), 2) + ", " + Fmt(prior.z(), 2) +
+                       FormatFixed(prior.x(), 2) + ", " + FormatFixed(prior.y(), 2) + ", " + FormatFixed(prior.z(), 2) +
                        ") in the camera frame (camera looking ahead, image y down)";
   }
   const HomographyDecomposition& chosen = result.decompositions[result.chosen];
@@ -493,7 +486,7 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
   } else if (input.known_distance) {
     plane.distance = *input.known_distance;
     result.warnings.push_back("no robot poses in the pairs file: d (camera height) is the given " +
-                              Fmt(plane.distance, 4) + " m, not measured");
+                              FormatFixed(plane.distance, 4) + " m, not measured");
   } else {
     throw Error("ground pairs: the camera height d cannot be recovered without the two robot poses (pose_a, pose_b); "
                 "give them in the pairs file or pass the measured height (--camera-height)");
@@ -515,7 +508,7 @@ GroundFromPairsResult EstimateGroundFromPairs(const GroundFromPairsInput& input,
   }
   if (result.num_inliers < static_cast<int>(n)) {
     result.warnings.push_back(std::to_string(n - result.num_inliers) + " of " + std::to_string(n) +
-                              " pairs are outliers (transfer error > " + Fmt(options.ransac_threshold_px, 1) +
+                              " pairs are outliers (transfer error > " + FormatFixed(options.ransac_threshold_px, 1) +
                               " px) and were left out");
   }
   result.ground = plane;

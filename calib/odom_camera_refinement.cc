@@ -4,14 +4,18 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <ceres/ceres.h>
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "calib/arrow_tridiagonal_inverse.h"
 #include "calib/reprojection_cost.h"
+#include "calib/robust_scale.h"
 #include "calib/wheel_odometry.h"
 #include "core/error.h"
+#include "core/fixed_format.h"
 #include "core/progress.h"
 
 namespace org::calib {
@@ -150,15 +154,6 @@ Eigen::Matrix3d MountAngleJacobian(const Eigen::Quaterniond& q) {
   return J;
 }
 
-// Robust scale (1.4826 x median |r|) of whitened residuals.
-double RobustScale(std::vector<double> r) {
-  if (r.empty()) return 1.0;
-  for (double& v : r) v = std::abs(v);
-  const auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
-  std::nth_element(r.begin(), mid, r.end());
-  return 1.4826 * *mid;
-}
-
 // Residual groups of the problem: 0 corners (both rows of a corner block);
 // 1, 2, 3 the along, across and rotation rows of an odometry block.
 constexpr int kGroups = 4;
@@ -171,9 +166,81 @@ constexpr int kGroups = 4;
 // gets weighted up again, and collapses (as in Foerstner's variance
 // component estimation, which divides by the redundancy n_g - sum h_i). A
 // group with under 10 usable rows keeps its sigma (factor 1).
+// Where a Jacobian column lives in the arrow-tridiagonal normal matrix:
+// the first `head` and the last `tail` columns are globals, the 3 * frames
+// between them the per-frame base poses.
+struct ColumnLayout {
+  int head = 0, frames = 0, tail = 0;
+  int Globals() const { return head + tail; }
+  // -1 for a global column (its index in *global), else the frame (its
+  // offset 0..2 in *offset).
+  int Frame(int col, int* global, int* offset) const {
+    if (col < head) {
+      *global = col;
+      return -1;
+    }
+    if (col < head + 3 * frames) {
+      *offset = (col - head) % 3;
+      return (col - head) / 3;
+    }
+    *global = col - 3 * frames;
+    return -1;
+  }
+};
+
+// N = J'J of the rows, by blocks, with a ridge of 1e-9 of each diagonal
+// entry plus 1e-12 of the largest (directions no residual touches, e.g. a
+// gauge, then stay harmless: no row has a component along them). nullopt if a row couples frames more
+// than one apart (not arrow-tridiagonal).
+std::optional<ArrowTridiagonal> NormalBlocks(const ceres::CRSMatrix& jac, const ColumnLayout& layout) {
+  ArrowTridiagonal n = ArrowTridiagonal::Zero(layout.Globals(), layout.frames);
+  for (int row = 0; row < jac.num_rows; ++row) {
+    for (int i = jac.rows[row]; i < jac.rows[row + 1]; ++i) {
+      int gi = 0, oi = 0;
+      const int fi = layout.Frame(jac.cols[i], &gi, &oi);
+      for (int j = jac.rows[row]; j < jac.rows[row + 1]; ++j) {
+        int gj = 0, oj = 0;
+        const int fj = layout.Frame(jac.cols[j], &gj, &oj);
+        const double v = jac.values[i] * jac.values[j];
+        if (fi < 0 && fj < 0) {
+          n.a(gi, gj) += v;
+        } else if (fi < 0) {
+          n.c[static_cast<size_t>(fj)](gi, oj) += v;
+        } else if (fj < 0) {
+          continue;  // the transpose of C
+        } else if (fi == fj) {
+          n.d[static_cast<size_t>(fi)](oi, oj) += v;
+        } else if (fj == fi + 1) {
+          n.u[static_cast<size_t>(fi)](oi, oj) += v;
+        } else if (fi != fj + 1) {
+          return std::nullopt;
+        }
+      }
+    }
+  }
+  double scale = n.a.rows() > 0 ? n.a.diagonal().maxCoeff() : 0.0;
+  for (const Eigen::Matrix3d& d : n.d) scale = std::max(scale, d.diagonal().maxCoeff());
+  const double floor = 1e-12 * std::max(scale, 1e-30);
+  for (Eigen::Index i = 0; i < n.a.rows(); ++i) n.a(i, i) += 1e-9 * n.a(i, i) + floor;
+  for (Eigen::Matrix3d& d : n.d) d.diagonal() += 1e-9 * d.diagonal() + Eigen::Vector3d::Constant(floor);
+  return n;
+}
+
+// Entry (col_i, col_j) of N^-1 from its selected blocks (both columns of one row).
+double InverseEntry(const ArrowTridiagonalInverse& s, const ColumnLayout& layout, int col_i, int col_j) {
+  int gi = 0, oi = 0, gj = 0, oj = 0;
+  const int fi = layout.Frame(col_i, &gi, &oi), fj = layout.Frame(col_j, &gj, &oj);
+  if (fi < 0 && fj < 0) return s.aa(gi, gj);
+  if (fi < 0) return s.ak[static_cast<size_t>(fj)](gi, oj);
+  if (fj < 0) return s.ak[static_cast<size_t>(fi)](gj, oi);
+  if (fi == fj) return s.kk[static_cast<size_t>(fi)](oi, oj);
+  if (fj == fi + 1) return s.next[static_cast<size_t>(fi)](oi, oj);
+  return s.next[static_cast<size_t>(fj)](oj, oi);
+}
+
 NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& corners,
                               const std::vector<ceres::ResidualBlockId>& odometry,
-                              const std::vector<double*>& free_blocks) {
+                              const std::vector<double*>& free_blocks, const ColumnLayout& layout) {
   ceres::Problem::EvaluateOptions eval;
   eval.parameter_blocks = free_blocks;
   eval.residual_blocks = corners;
@@ -183,18 +250,13 @@ NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::
   ceres::CRSMatrix jac;
   NoiseScale none;
   if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, &jac)) return none;
+  if (jac.num_cols != layout.Globals() + 3 * layout.frames) return none;
   const size_t corner_rows = 2 * corners.size();
   auto group_of = [&](size_t row) { return row < corner_rows ? 0 : 1 + static_cast<int>((row - corner_rows) % 3); };
-
-  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(jac.num_cols, jac.num_cols);
-  for (int row = 0; row < jac.num_rows; ++row) {
-    for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
-      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) normal(jac.cols[a], jac.cols[b]) += jac.values[a] * jac.values[b];
-    }
-  }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
-  if (ldlt.info() != Eigen::Success) return none;
-  const Eigen::MatrixXd inverse = ldlt.solve(Eigen::MatrixXd::Identity(jac.num_cols, jac.num_cols));
+  const std::optional<ArrowTridiagonal> normal = NormalBlocks(jac, layout);
+  if (!normal) return none;
+  const std::optional<ArrowTridiagonalInverse> inverse = InvertArrowTridiagonal(*normal);
+  if (!inverse) return none;
 
   // Studentised residuals r_i / sqrt(1 - h_i), h_i = j_i^T N^-1 j_i the
   // row's leverage; rows the parameters nearly absorb (1 - h_i < 0.05) say
@@ -203,7 +265,9 @@ NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::
   for (int row = 0; row < jac.num_rows; ++row) {
     double h = 0;
     for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
-      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) h += jac.values[a] * jac.values[b] * inverse(jac.cols[a], jac.cols[b]);
+      for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) {
+        h += jac.values[a] * jac.values[b] * InverseEntry(*inverse, layout, jac.cols[a], jac.cols[b]);
+      }
     }
     if (1.0 - h >= 0.05) studentised[group_of(static_cast<size_t>(row))].push_back(residuals[static_cast<size_t>(row)] / std::sqrt(1.0 - h));
   }
@@ -358,6 +422,8 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
   std::vector<double*> free_blocks = {xq, xt, tq, tt};
   for (size_t k = 1; k < n; ++k) free_blocks.push_back(bases[k].data());
   if (use_wheels) free_blocks.push_back(wheels);
+  // Tangent sizes: rotation 3, x and y 2 (z is fixed), target 3 + 3, then the bases, then the wheels.
+  const ColumnLayout layout{11, static_cast<int>(n) - 1, use_wheels ? 3 : 0};
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -368,21 +434,24 @@ OdomCameraRefinementResult RefineOdomCamera(const CameraModel& camera, const std
   ceres::Solver::Summary summary;
   NoiseScale scale;
   Built built;
+  double last_change = 0;
   for (int round = 0;; ++round) {
     built = build(scale);
     ceres::Solve(solver_options, built.problem.get(), &summary);
     result.iterations += static_cast<int>(summary.iterations.size());
     if (!summary.IsSolutionUsable()) throw Error("odom-camera refinement failed: " + summary.message);
     if (round >= options.noise_rounds) {
-      if (round > 0) {
-        result.warnings.push_back("the residual noise scales did not settle in " + std::to_string(round) +
-                                  " rounds: the parameter sigmas are less certain");
+      if (last_change > 0.25) {
+        result.warnings.push_back("the residual noise scales still moved by " + FormatFixed(100 * last_change, 0) + " %" +
+                                  " in the last of " + std::to_string(round) +
+                                  " rounds: the parameter sigmas are less certain (raise --noise-rounds)");
       }
       break;
     }
-    const NoiseScale step = ResidualNoiseScale(*built.problem, built.corner_ids, built.odometry_ids, free_blocks);
+    const NoiseScale step = ResidualNoiseScale(*built.problem, built.corner_ids, built.odometry_ids, free_blocks, layout);
     result.noise_rounds = round + 1;
-    if (step.MaxRelativeChange() < options.noise_tolerance) break;
+    last_change = step.MaxRelativeChange();
+    if (last_change < options.noise_tolerance) break;
     scale = scale * step;
   }
   result.noise_scale = scale;

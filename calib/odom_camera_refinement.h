@@ -82,7 +82,9 @@ struct OdomCameraRefinementOptions {
   // solve again, at most this often (0: the assumed sigmas, and the
   // covariance scaled by chi^2 / dof), until no scale moves more than
   // noise_tolerance (relative).
-  int noise_rounds = 10;
+  // Each round is a Ceres solve (warm-started); a group whose assumed sigma
+  // is far off may need several (sim drives: 3).
+  int noise_rounds = 6;
   double noise_tolerance = 0.05;
   // Compute parameter sigmas (ceres::Covariance).
   bool compute_covariance = true;

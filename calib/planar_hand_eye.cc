@@ -6,8 +6,10 @@
 
 #include <Eigen/Dense>
 
+#include "calib/robust_scale.h"
 #include "calib/wheel_odometry.h"
 #include "core/error.h"
+#include "core/fixed_format.h"
 
 namespace org::calib {
 namespace {
@@ -24,19 +26,6 @@ Eigen::Matrix3d NominalRotation() {
   return r;
 }
 
-std::string Fmt(double v, int precision) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
-
-double RobustSigma(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return 1.4826 * v[v.size() / 2];
-}
 
 Eigen::Vector3d RotationVector(const Eigen::Quaterniond& q) {
   const Eigen::AngleAxisd aa(q);
@@ -201,7 +190,7 @@ PlanarHandEyeResult SolvePlanarHandEye(const std::vector<MotionPair>& pairs, dou
   }
   if (turning < options.min_turning_pairs) {
     throw Error("odom-camera: the drive is (nearly) a straight line: only " + std::to_string(turning) +
-                " motion pairs turn by >= " + Fmt(options.min_axis_rotation_deg, 1) + " deg (need " +
+                " motion pairs turn by >= " + FormatFixed(options.min_axis_rotation_deg, 1) + " deg (need " +
                 std::to_string(options.min_turning_pairs) +
                 "); roll, pitch and the camera's x, y are not observable without turns");
   }
@@ -210,8 +199,8 @@ PlanarHandEyeResult SolvePlanarHandEye(const std::vector<MotionPair>& pairs, dou
                               "); turning both ways makes the solution better conditioned");
   }
   if (total_rotation * kRadToDeg < options.min_total_rotation_deg) {
-    result.warnings.push_back("little rotation: the motion pairs turn " + Fmt(total_rotation * kRadToDeg, 1) +
-                              " deg in all (want >= " + Fmt(options.min_total_rotation_deg, 0) + ")");
+    result.warnings.push_back("little rotation: the motion pairs turn " + FormatFixed(total_rotation * kRadToDeg, 1) +
+                              " deg in all (want >= " + FormatFixed(options.min_total_rotation_deg, 0) + ")");
   }
 
   Eigen::Vector3d u(0, -1, 0);
@@ -296,8 +285,8 @@ PlanarHandEyeResult SolvePlanarHandEye(const std::vector<MotionPair>& pairs, dou
       if (angle >= min_axis) axis_in.push_back(axis_res[k]);
     }
     if (round == options.trim_iterations) break;
-    const double s_axis = std::max(RobustSigma(axis_in), 1e-5);
-    const double s_trans = std::max(RobustSigma(trans_in), 1e-5);
+    const double s_axis = std::max(RobustScale(axis_in), 1e-5);
+    const double s_trans = std::max(RobustScale(trans_in), 1e-5);
     bool changed = false;
     for (size_t k = 0; k < n; ++k) {
       const bool keep = axis_res[k] <= options.trim_k * s_axis && trans_res[k] <= options.trim_k * s_trans;
@@ -330,8 +319,8 @@ PlanarHandEyeResult SolvePlanarHandEye(const std::vector<MotionPair>& pairs, dou
     w.wheel_radius_left = -J21 * b;
     w.wheel_radius_right = J22 * b;
     if (!(w.wheel_base > 0) || !(w.wheel_radius_left > 0) || !(w.wheel_radius_right > 0)) {
-      result.warnings.push_back("wheel parameters came out non-positive (rl " + Fmt(w.wheel_radius_left, 4) + ", rr " +
-                                Fmt(w.wheel_radius_right, 4) + ", b " + Fmt(w.wheel_base, 4) +
+      result.warnings.push_back("wheel parameters came out non-positive (rl " + FormatFixed(w.wheel_radius_left, 4) + ", rr " +
+                                FormatFixed(w.wheel_radius_right, 4) + ", b " + FormatFixed(w.wheel_base, 4) +
                                 "); not estimated: check the wheel-angle file's signs");
     } else {
       result.wheels = w;

@@ -14,6 +14,7 @@
 #include "core/atomic_file.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
+#include "core/fixed_format.h"
 #include "core/ground_homography.h"
 #include "core/logging.h"
 #include "core/progress.h"
@@ -25,14 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-std::string Fmt(double v, int precision) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
 
 YAML::Node StringList(const std::vector<std::string>& items) {
   YAML::Node n(YAML::NodeType::Sequence);
@@ -135,24 +128,24 @@ std::string OdomCameraSummary(const CalibOdomCameraResult& r) {
   std::ostringstream s;
   s << "odom-camera: " << r.frames << " frames, " << r.frames_with_target << " with the target; "
     << r.selection.Summary(r.frames) << "\n";
-  s << "  closed form (" << r.initial.num_inliers << " inlier pairs): rotation-axis rms " << Fmt(r.initial.rms_axis_deg, 3)
-    << " deg, translation rms " << Fmt(r.initial.rms_translation_m * 1000, 2) << " mm\n";
+  s << "  closed form (" << r.initial.num_inliers << " inlier pairs): rotation-axis rms " << FormatFixed(r.initial.rms_axis_deg, 3)
+    << " deg, translation rms " << FormatFixed(r.initial.rms_translation_m * 1000, 2) << " mm\n";
   s << "  refined over " << f.frames_used.size() << " frames, " << f.num_corners << " corners: reprojection rms "
-    << Fmt(f.reprojection_rms_px, 3) << " px; odometry residual per step " << Fmt(f.odometry_rms_translation_m * 1000, 2)
-    << " mm, " << Fmt(f.odometry_rms_rotation_deg, 3) << " deg\n";
+    << FormatFixed(f.reprojection_rms_px, 3) << " px; odometry residual per step " << FormatFixed(f.odometry_rms_translation_m * 1000, 2)
+    << " mm, " << FormatFixed(f.odometry_rms_rotation_deg, 3) << " deg\n";
   s << "  noise seen in the residuals (" << f.noise_rounds << " rounds), times the assumed sigma: corners "
-    << Fmt(f.noise_scale.corners, 2) << ", odometry along " << Fmt(f.noise_scale.along, 2) << ", across "
-    << Fmt(f.noise_scale.across, 2) << ", rotation " << Fmt(f.noise_scale.rotation, 2) << "\n";
-  s << "  T_base_camera: yaw " << Fmt(f.angles.yaw * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(0), 3)
-    << " deg, pitch " << Fmt(f.angles.pitch * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(1), 3) << " deg, roll "
-    << Fmt(f.angles.roll * kRadToDeg, 3) << " +- " << Fmt(f.sigma_angles_deg(2), 3) << " deg\n";
-  s << "                 x " << Fmt(t.x(), 4) << " +- " << Fmt(f.sigma_xy_m(0), 4) << " m, y " << Fmt(t.y(), 4) << " +- "
-    << Fmt(f.sigma_xy_m(1), 4) << " m, z " << Fmt(t.z(), 4) << " m (not observable from planar motion: "
+    << FormatFixed(f.noise_scale.corners, 2) << ", odometry along " << FormatFixed(f.noise_scale.along, 2) << ", across "
+    << FormatFixed(f.noise_scale.across, 2) << ", rotation " << FormatFixed(f.noise_scale.rotation, 2) << "\n";
+  s << "  T_base_camera: yaw " << FormatFixed(f.angles.yaw * kRadToDeg, 3) << " +- " << FormatFixed(f.sigma_angles_deg(0), 3)
+    << " deg, pitch " << FormatFixed(f.angles.pitch * kRadToDeg, 3) << " +- " << FormatFixed(f.sigma_angles_deg(1), 3) << " deg, roll "
+    << FormatFixed(f.angles.roll * kRadToDeg, 3) << " +- " << FormatFixed(f.sigma_angles_deg(2), 3) << " deg\n";
+  s << "                 x " << FormatFixed(t.x(), 4) << " +- " << FormatFixed(f.sigma_xy_m(0), 4) << " m, y " << FormatFixed(t.y(), 4) << " +- "
+    << FormatFixed(f.sigma_xy_m(1), 4) << " m, z " << FormatFixed(t.z(), 4) << " m (not observable from planar motion: "
     << r.height_source << ")\n";
   if (f.wheels) {
-    s << "  wheels: radius left " << Fmt(f.wheels->wheel_radius_left * 1000, 3) << " +- " << Fmt(f.sigma_wheels_m(0) * 1000, 3)
-      << " mm, right " << Fmt(f.wheels->wheel_radius_right * 1000, 3) << " +- " << Fmt(f.sigma_wheels_m(1) * 1000, 3)
-      << " mm, base " << Fmt(f.wheels->wheel_base * 1000, 2) << " +- " << Fmt(f.sigma_wheels_m(2) * 1000, 2) << " mm\n";
+    s << "  wheels: radius left " << FormatFixed(f.wheels->wheel_radius_left * 1000, 3) << " +- " << FormatFixed(f.sigma_wheels_m(0) * 1000, 3)
+      << " mm, right " << FormatFixed(f.wheels->wheel_radius_right * 1000, 3) << " +- " << FormatFixed(f.sigma_wheels_m(1) * 1000, 3)
+      << " mm, base " << FormatFixed(f.wheels->wheel_base * 1000, 2) << " +- " << FormatFixed(f.sigma_wheels_m(2) * 1000, 2) << " mm\n";
   }
   if (r.cross_check) s << "  " << r.cross_check->message << "\n";
   for (const std::string& w : r.warnings) s << "  warning: " << w << "\n";
@@ -211,7 +204,7 @@ CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& optio
     result.height_source = "from the bundle's ground.distance, measured by org calib ground";
   } else {
     result.height_source = "from the bundle's ground.distance, NOT measured by org calib ground";
-    result.warnings.push_back("the camera height " + Fmt(height, 3) +
+    result.warnings.push_back("the camera height " + FormatFixed(height, 3) +
                               " m is the bundle's ground.distance, which org calib ground did not measure; run it or pass --camera-height");
   }
 
@@ -244,7 +237,7 @@ CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& optio
       }
       const double rms = ViewReprojectionRms(bundle.camera, view, *pose);
       if (rms > options.max_pnp_rms_px) {
-        ++frame_drops["frames with PnP rms above " + Fmt(options.max_pnp_rms_px, 1) + " px"];
+        ++frame_drops["frames with PnP rms above " + FormatFixed(options.max_pnp_rms_px, 1) + " px"];
         continue;
       }
       f.cam_from_target = pose;
@@ -269,13 +262,13 @@ CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& optio
   for (const std::string& w : result.refined.warnings) result.warnings.push_back(w);
   if (result.refined.covariance_ok && (result.refined.sigma_angles_deg.maxCoeff() > 0.5 || result.refined.sigma_xy_m.maxCoeff() > 0.02)) {
     result.warnings.push_back("the motion determines the extrinsic poorly (sigma up to " +
-                              Fmt(result.refined.sigma_angles_deg.maxCoeff(), 2) + " deg, " +
-                              Fmt(result.refined.sigma_xy_m.maxCoeff() * 1000, 1) + " mm): drive longer, turn both ways");
+                              FormatFixed(result.refined.sigma_angles_deg.maxCoeff(), 2) + " deg, " +
+                              FormatFixed(result.refined.sigma_xy_m.maxCoeff() * 1000, 1) + " mm): drive longer, turn both ways");
   }
   if (result.refined.wheels && result.refined.covariance_ok) {
     const double rel = result.refined.sigma_wheels_m(2) / result.refined.wheels->wheel_base;
     if (rel > options.max_wheel_base_sigma) {
-      result.warnings.push_back("the drive pins the wheel base only to +-" + Fmt(100 * rel, 2) +
+      result.warnings.push_back("the drive pins the wheel base only to +-" + FormatFixed(100 * rel, 2) +
                                 " % (1 sigma): spin in place a few whole turns during the recording");
     }
   }
@@ -335,17 +328,17 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
 
   std::ostringstream s;
   s << "ground: " << g.inlier.size() << " pairs (" << g.num_inliers << " inliers), " << g.selection << "\n";
-  s << "  normal (" << Fmt(g.ground.normal.x(), 5) << ", " << Fmt(g.ground.normal.y(), 5) << ", " << Fmt(g.ground.normal.z(), 5)
-    << ") +- " << (g.normal_sigma_deg >= 0 ? Fmt(g.normal_sigma_deg, 3) + " deg" : std::string("n/a")) << ", d "
-    << Fmt(g.ground.distance, 4) << " m +- "
-    << (g.distance_sigma_m >= 0 ? Fmt(g.distance_sigma_m * 1000, 2) + " mm" : std::string("n/a"))
+  s << "  normal (" << FormatFixed(g.ground.normal.x(), 5) << ", " << FormatFixed(g.ground.normal.y(), 5) << ", " << FormatFixed(g.ground.normal.z(), 5)
+    << ") +- " << (g.normal_sigma_deg >= 0 ? FormatFixed(g.normal_sigma_deg, 3) + " deg" : std::string("n/a")) << ", d "
+    << FormatFixed(g.ground.distance, 4) << " m +- "
+    << (g.distance_sigma_m >= 0 ? FormatFixed(g.distance_sigma_m * 1000, 2) + " mm" : std::string("n/a"))
     << (g.distance_from_motion ? " (from the odometry's translation)" : " (given, not measured)") << "\n";
   if (g.pixel_sigma_px >= 0) {
-    s << "  sigmas from the residuals: pixel noise " << Fmt(g.pixel_sigma_px, 3) << " px per marked coordinate ("
+    s << "  sigmas from the residuals: pixel noise " << FormatFixed(g.pixel_sigma_px, 3) << " px per marked coordinate ("
       << g.sigma_dof << " degrees of freedom); the odometry's motion is taken as exact\n";
   }
-  s << "  transfer error rms " << Fmt(g.rms_px, 3) << " px; per pair:";
-  for (size_t i = 0; i < g.residual_px.size(); ++i) s << " " << Fmt(g.residual_px[i], 2) << (g.inlier[i] ? "" : "(out)");
+  s << "  transfer error rms " << FormatFixed(g.rms_px, 3) << " px; per pair:";
+  for (size_t i = 0; i < g.residual_px.size(); ++i) s << " " << FormatFixed(g.residual_px[i], 2) << (g.inlier[i] ? "" : "(out)");
   s << "\n  " << result.cross_check.message << "\n";
   for (const std::string& w : g.warnings) s << "  warning: " << w << "\n";
   result.summary = s.str();
