@@ -25,6 +25,7 @@ bool ProposalOptions::Check(std::string* why) const {
   if (!(min_score >= 0.f)) out << "proposals.min_score must be >= 0, got " << min_score << "; ";
   if (max_boxes < 1) out << "proposals.max_boxes must be >= 1, got " << max_boxes << "; ";
   if (refine_top < 0) out << "proposals.refine_top must be >= 0, got " << refine_top << "; ";
+  if (tighten_inset_px < 0) out << "proposals.tighten_inset_px must be >= 0, got " << tighten_inset_px << "; ";
   if (!(edge_min_mag >= 0.f && edge_min_mag < 1.f)) out << "proposals.edge_min_mag must be in [0, 1), got " << edge_min_mag << "; ";
   if (!(edge_merge_thr > 0.f)) out << "proposals.edge_merge_thr must be > 0, got " << edge_merge_thr << "; ";
   if (!(cluster_min_mag >= 0.f)) out << "proposals.cluster_min_mag must be >= 0, got " << cluster_min_mag << "; ";
@@ -97,6 +98,8 @@ struct EdgeBoxScorer::State {
   std::vector<int> col_run_offset, col_runs;
   cv::Mat row_run_index, col_run_index;       // CV_32S: index of the pixel's run within its row / column
   std::vector<float> scale_norm;              // (half width + half height)^-kappa
+  // Each group's bounding box (inclusive), by id (index 0 unused).
+  std::vector<int> group_x0, group_y0, group_x1, group_y1;
 };
 
 struct EdgeBoxScorer::Scratch {
@@ -126,7 +129,14 @@ static void BuildCornerIntegrals(EdgeBoxScorer::State* state) {
   EdgeBoxScorer::State& s = *state;
   const EdgeGroups& g = s.groups;
   const int n = g.count();
-  std::vector<int> x0(n + 1, s.cols), y0(n + 1, s.rows), x1(n + 1, -1), y1(n + 1, -1);
+  std::vector<int>& x0 = s.group_x0;
+  std::vector<int>& y0 = s.group_y0;
+  std::vector<int>& x1 = s.group_x1;
+  std::vector<int>& y1 = s.group_y1;
+  x0.assign(n + 1, s.cols);
+  y0.assign(n + 1, s.rows);
+  x1.assign(n + 1, -1);
+  y1.assign(n + 1, -1);
   for (int r = 0; r < s.rows; ++r) {
     const int* id = g.ids.ptr<int>(r);
     for (int c = 0; c < s.cols; ++c) {
@@ -508,6 +518,117 @@ static std::vector<Box> ScreenWindows(const EdgeBoxScorer::State& s, const std::
   return boxes;
 }
 
+// Tightening (ProposalOptions::tighten): the bounding box of the groups whose
+// bounding box lies in the interior of `box` (the groups its score can
+// count), moved `inset` px in on each side, or `box` itself when there is
+// none. The first and last rows
+// holding a pixel of such a group are found by walking the row runs inward
+// from the top and bottom sides; then the columns, between those rows.
+static Box TightenBox(const EdgeBoxScorer::State& s, const Box& box, int inset) {
+  if (box.c1 - box.c0 < 2 || box.r1 - box.r0 < 2) return box;
+  auto interior = [&](int j) {
+    return j > 0 && s.group_x0[j] > box.c0 && s.group_x1[j] < box.c1 && s.group_y0[j] > box.r0 &&
+           s.group_y1[j] < box.r1;
+  };
+  auto row_holds = [&](int r) {
+    const int offset = s.row_run_offset[r];
+    const int last = s.row_run_index.at<int>(r, box.c1 - 1);
+    for (int i = s.row_run_index.at<int>(r, box.c0 + 1); i <= last; ++i) {
+      if (interior(s.row_runs[offset + i])) return true;
+    }
+    return false;
+  };
+  int top = box.r0 + 1;
+  while (top < box.r1 && !row_holds(top)) ++top;
+  if (top >= box.r1) return box;
+  int bottom = box.r1 - 1;
+  while (!row_holds(bottom)) --bottom;  // stops at `top` at the latest
+  auto column_holds = [&](int c) {
+    const int offset = s.col_run_offset[c];
+    const int last = s.col_run_index.at<int>(bottom, c);
+    for (int i = s.col_run_index.at<int>(top, c); i <= last; ++i) {
+      if (interior(s.col_runs[offset + i])) return true;
+    }
+    return false;
+  };
+  int left = box.c0 + 1;
+  while (!column_holds(left)) ++left;
+  int right = box.c1 - 1;
+  while (!column_holds(right)) --right;
+  Box out = box;
+  // The inset keeps at least one pixel in each direction.
+  const int inset_c = std::min(inset, (right - left) / 2), inset_r = std::min(inset, (bottom - top) / 2);
+  out.c0 = left + inset_c;
+  out.r0 = top + inset_r;
+  out.c1 = right - inset_c;
+  out.r1 = bottom - inset_r;
+  return out;
+}
+
+// Greedy NMS of boxes sorted by Better at IoU beta (adaptive when eta < 1),
+// stopping at max_boxes. Boxes whose areas differ by more than 1/threshold
+// cannot overlap more than it, so kept boxes are binned by log area.
+static std::vector<Box> GreedyNms(const std::vector<Box>& boxes, const ProposalOptions& o) {
+  std::vector<Box> kept;
+  float threshold = o.beta;
+  if (threshold >= 0.999f) {
+    kept.assign(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.max_boxes));
+    return kept;
+  }
+  const float log_step = std::log(1.f / o.beta);
+  std::vector<std::vector<int>> bins;
+  auto bin_of = [&](const Box& b) {
+    return static_cast<int>(std::log(static_cast<float>(b.Width()) * b.Height()) / log_step);
+  };
+  for (const Box& b : boxes) {
+    if (static_cast<int>(kept.size()) >= o.max_boxes) break;
+    const int bin = bin_of(b);
+    const int reach = static_cast<int>(std::ceil(std::log(1.f / threshold) / log_step));
+    bool keep = true;
+    for (int k = std::max(0, bin - reach); keep && k <= bin + reach; ++k) {
+      if (k >= static_cast<int>(bins.size())) break;
+      for (int idx : bins[k]) {
+        if (IoU(b, kept[idx]) > threshold) {
+          keep = false;
+          break;
+        }
+      }
+    }
+    if (!keep) continue;
+    if (bin >= static_cast<int>(bins.size())) bins.resize(bin + 1);
+    bins[bin].push_back(static_cast<int>(kept.size()));
+    kept.push_back(b);
+    if (o.eta < 1.f && threshold > 0.5f) threshold *= o.eta;
+  }
+  return kept;
+}
+
+static bool WithinSizeLimits(const Box& b, const ProposalOptions& o, float min_area) {
+  const float w = static_cast<float>(b.Width()), h = static_cast<float>(b.Height());
+  return w * h >= min_area && std::max(w / h, h / w) <= o.max_aspect_ratio;
+}
+
+// ProposalOptions::tighten on the boxes NMS kept (in decreasing score): each
+// is tightened when that keeps it within the size limits, then NMS runs
+// again, as tightening can bring boxes together (several windows around an
+// object shrink to the same box). Scores are unchanged, so is the order.
+static std::vector<Box> TightenAndSuppress(const EdgeBoxScorer::State& s, const ProposalOptions& o,
+                                           std::vector<Box> kept) {
+  const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
+  cv::parallel_for_(cv::Range(0, static_cast<int>(kept.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const Box t = TightenBox(s, kept[i], o.tighten_inset_px);
+      if (WithinSizeLimits(t, o, min_area)) {
+        kept[i].c0 = t.c0;
+        kept[i].r0 = t.r0;
+        kept[i].c1 = t.c1;
+        kept[i].r1 = t.r1;
+      }
+    }
+  }, 16);
+  return GreedyNms(kept, o);
+}
+
 // Refinement of the refine_top best windows, size limits, greedy NMS at
 // beta (adaptive when eta < 1) stopping at max_boxes. *complete: NMS
 // stopped at max_boxes (rather than running out of boxes).
@@ -527,47 +648,11 @@ static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const P
   phase = Clock::now();
   const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
   boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
-                             [&](const Box& b) {
-                               const float w = static_cast<float>(b.Width()), h = static_cast<float>(b.Height());
-                               return w * h < min_area || std::max(w / h, h / w) > o.max_aspect_ratio;
-                             }),
+                             [&](const Box& b) { return !WithinSizeLimits(b, o, min_area); }),
               boxes.end());
   std::sort(boxes.begin(), boxes.end(), Better);
 
-  // Boxes whose areas differ by more than 1/threshold cannot overlap more
-  // than it, so kept boxes are binned by log area.
-  std::vector<Box> kept;
-  *complete = false;
-  float threshold = o.beta;
-  if (threshold < 0.999f) {
-    const float log_step = std::log(1.f / o.beta);
-    std::vector<std::vector<int>> bins;
-    auto bin_of = [&](const Box& b) {
-      return static_cast<int>(std::log(static_cast<float>(b.Width()) * b.Height()) / log_step);
-    };
-    for (const Box& b : boxes) {
-      if (static_cast<int>(kept.size()) >= o.max_boxes) break;
-      const int bin = bin_of(b);
-      const int reach = static_cast<int>(std::ceil(std::log(1.f / threshold) / log_step));
-      bool keep = true;
-      for (int k = std::max(0, bin - reach); keep && k <= bin + reach; ++k) {
-        if (k >= static_cast<int>(bins.size())) break;
-        for (int idx : bins[k]) {
-          if (IoU(b, kept[idx]) > threshold) {
-            keep = false;
-            break;
-          }
-        }
-      }
-      if (!keep) continue;
-      if (bin >= static_cast<int>(bins.size())) bins.resize(bin + 1);
-      bins[bin].push_back(static_cast<int>(kept.size()));
-      kept.push_back(b);
-      if (o.eta < 1.f && threshold > 0.5f) threshold *= o.eta;
-    }
-  } else {
-    kept.assign(boxes.begin(), boxes.begin() + std::min<size_t>(boxes.size(), o.max_boxes));
-  }
+  std::vector<Box> kept = GreedyNms(boxes, o);
   *complete = static_cast<int>(kept.size()) >= o.max_boxes;
   stats->nms_ms += MillisecondsSince(phase);
   return kept;
@@ -632,6 +717,11 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
     // Exact when NMS filled max_boxes from boxes >= T and the refined ones
     // were the best refine_top of all; otherwise try the next threshold.
     if (threshold <= o.min_score || (complete && static_cast<int>(boxes.size()) >= refine_needed)) break;
+  }
+  if (o.tighten) {
+    phase = Clock::now();
+    kept = TightenAndSuppress(s, o, std::move(kept));
+    st.tighten_ms = MillisecondsSince(phase);
   }
   st.threshold = threshold;
   st.scored = boxes.size();

@@ -45,6 +45,26 @@ struct ProposalOptions {
   // can matter instead of min_score (same result, see EdgeBoxScorer;
   // false screens every window at min_score, for tests and comparisons).
   bool rank_pruning = true;
+  // Tighten each box to the edges it scores: its sides move inward to the
+  // bounding box of the edge groups lying wholly inside its interior (the
+  // ones that can count), keeping its objectness. The objectness is highest
+  // for sides a pixel or two outside an object's edges (groups touching a
+  // side weigh 0), so an untightened box is ~2 px too large on every side:
+  // at the working size that costs a 20x10 px wallet half its pixel IoU. On
+  // the validation render (issue 4 note, session 4) it raised the obstacles
+  // with a proposal at pixel IoU >= 0.5 from 43% to 52% (wallets 74% to 94%).
+  // Done after NMS (the boxes NMS keeps, hence rank pruning, are unchanged),
+  // followed by a second NMS of the tightened boxes; a box whose tightened
+  // form breaks the size limits stays as it was.
+  bool tighten = true;
+  // Then each side moves this many px further in (when the box stays within
+  // the limits): the thin edges of a narrow object lie just outside it (the
+  // coarse scales' gradient peaks move outward, and NMS keeps one of the two
+  // pixels at a step). 1 px raised the validation obstacles with a proposal
+  // at pixel IoU >= 0.7 from 12% to 17% (wallets 32% to 47%), but a model
+  // retrained with it found fewer of them (ITPR 14.4% against 17.4% at 0,
+  // within noise), so it is off.
+  int tighten_inset_px = 0;
   bool Check(std::string* why) const;
 };
 
@@ -58,12 +78,13 @@ struct ProposalStats {
   size_t candidates = 0;  // sliding-window boxes looked at (twice when retried)
   size_t bounded = 0;     // of them with O(1) upper bounds >= their threshold (searched)
   size_t scored = 0;      // windows with objectness >= threshold (best refine_top refined)
-  size_t kept = 0;        // after size limits and NMS
+  size_t kept = 0;        // after size limits and NMS (and tightening)
   int groups = 0;         // edge groups
   float threshold = 0;    // the screening threshold T of rank pruning (min_score without)
   bool retried = false;   // T was too high: the windows were screened again at min_score
   // Wall time of the phases: windows (bounds and scores), refinement, NMS.
   double screen_ms = 0, refine_ms = 0, nms_ms = 0;
+  double tighten_ms = 0;  // tightening and the second NMS (ProposalOptions::tighten)
 };
 
 // The scorer behind ProposeBoxes, for callers that also need the objectness
@@ -76,7 +97,12 @@ struct ProposalStats {
 // max_aspect_ratio, positions (1-alpha)/(1+alpha) of the box size apart, so
 // that neighbouring windows overlap by IoU ~ alpha; every window scoring at
 // least min_score (or the refine_top best of them) is refined by coordinate
-// descent on its sides, then greedy NMS at IoU beta keeps at most max_boxes.
+// descent on its sides, then greedy NMS at IoU beta keeps at most max_boxes;
+// with `tighten`, each kept box is then shrunk to the bounding box of the
+// groups wholly inside its interior (read off the row and column runs,
+// stopping at the first row / column holding one), its score unchanged, and
+// NMS runs once more on the tightened boxes (so a few fewer than max_boxes
+// may come back).
 //
 // Speed, with the same result as scoring every window exactly:
 //  - bounds: the groups cut by a window's sides have weight 0 and, groups

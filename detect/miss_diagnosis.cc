@@ -45,6 +45,29 @@ cv::Mat Grown(const cv::Mat& mask, int px) {
 
 }  // namespace
 
+double BestPossibleBoxIoU(const cv::Mat& mask, const cv::Rect& box) {
+  ORG_CHECK(mask.type() == CV_8U) << "diagnosis: the instance mask must be 8-bit";
+  const cv::Rect b = box & cv::Rect(0, 0, mask.cols, mask.rows);
+  if (b.area() <= 0) return 0;
+  cv::Mat ii;
+  cv::integral(mask(b) != 0, ii, CV_32S);  // 255 per pixel
+  const int area = ii.at<int>(b.height, b.width) / 255;
+  if (area == 0) return 0;
+  const int step = std::max(1, (std::max(b.width, b.height) + 47) / 48);
+  double best = 0;
+  for (int x0 = 0; x0 < b.width; x0 += step) {
+    for (int x1 = b.width; x1 > x0; x1 -= step) {
+      for (int y0 = 0; y0 < b.height; y0 += step) {
+        for (int y1 = b.height; y1 > y0; y1 -= step) {
+          const int in = (ii.at<int>(y1, x1) - ii.at<int>(y0, x1) - ii.at<int>(y1, x0) + ii.at<int>(y0, x0)) / 255;
+          best = std::max(best, static_cast<double>(in) / ((x1 - x0) * (y1 - y0) + area - in));
+        }
+      }
+    }
+  }
+  return best;
+}
+
 const std::array<const char*, 4> kSizeBinNames = {"<300", "300-1k", "1k-4k", ">=4k"};
 
 int SizeBin(int area_px) {
@@ -69,6 +92,7 @@ bool DiagnosisOptions::Check(std::string* why) const {
 std::string MissCauseToString(MissCause c) {
   switch (c) {
     case MissCause::kFound: return "found";
+    case MissCause::kNoBoxFits: return "no box fits";
     case MissCause::kNoProposal: return "no proposal";
     case MissCause::kLowScore: return "low score";
     case MissCause::kNotInMap: return "not in map";
@@ -123,6 +147,7 @@ void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label) {
     for (const cv::Rect& r : map_boxes) rec.in_map = rec.in_map || overlap.IoU(r, static_cast<int>(k)) >= options_.good_iou;
     const cv::Mat mask = gt.components == static_cast<int>(k + 1);
     rec.map_median = MedianOver(result.probability, mask);
+    rec.best_possible_iou = BestPossibleBoxIoU(mask, rec.box);
     instances_.push_back(rec);
   }
   cv::Mat map16;
@@ -139,7 +164,8 @@ DiagnosisSummary MissDiagnosis::Finish(double threshold) const {
   for (const InstanceRecord& r : instances_) {
     MissCause c = MissCause::kFound;
     if (!(r.map_median > threshold)) {
-      if (r.best_score < 0) c = MissCause::kNoProposal;
+      if (r.best_score < 0 && r.best_possible_iou < options_.good_iou) c = MissCause::kNoBoxFits;
+      else if (r.best_score < 0) c = MissCause::kNoProposal;
       else if (!(r.best_score > map_min_score_)) c = MissCause::kLowScore;
       else if (!r.in_map) c = MissCause::kNotInMap;
       else c = MissCause::kBelowThreshold;
@@ -195,6 +221,7 @@ nlohmann::json DiagnosisSummary::ToJson() const {
                     {"box", {r.box.x, r.box.y, r.box.width, r.box.height}},
                     {"fill", r.fill},
                     {"best_proposal_iou", r.best_proposal_iou},
+                    {"best_possible_iou", r.best_possible_iou},
                     {"best_score", r.best_score},
                     {"good_box_has_geometry", r.good_box_has_geometry},
                     {"in_map", r.in_map},
@@ -217,8 +244,8 @@ std::string DiagnosisSummary::Table() const {
   out << "diagnosis at threshold " << std::setprecision(3) << threshold << " (" << frames << " frames, "
       << instances.size() << " GT instances)\n";
   // Misses by cause (rows) and size (columns).
-  const std::array<MissCause, 5> order = {MissCause::kFound, MissCause::kNoProposal, MissCause::kLowScore,
-                                          MissCause::kNotInMap, MissCause::kBelowThreshold};
+  const std::array<MissCause, 6> order = {MissCause::kFound,    MissCause::kNoBoxFits, MissCause::kNoProposal,
+                                          MissCause::kLowScore, MissCause::kNotInMap,  MissCause::kBelowThreshold};
   std::array<int, 4> per_bin{};
   for (const InstanceRecord& r : instances) ++per_bin[SizeBin(r.area_px)];
   out << std::left << std::setw(22) << "instances (label px)" << std::right;
@@ -252,7 +279,8 @@ std::string DiagnosisSummary::Table() const {
         << (all ? median / all : 0) << "\n";
   }
   out << "  (means per row; fill: area / bounding box; best IoU: best proposal's pixel IoU; score: best score\n"
-         "   of the proposals with IoU >= 0.5; median: the map's median over the instance)\n";
+         "   of the proposals with IoU >= 0.5; median: the map's median over the instance; no box fits: no box\n"
+         "   at all reaches IoU 0.5 with the shape)\n";
   // False blobs by place.
   out << std::left << std::setw(22) << "false blobs" << std::right << std::setw(9) << "count" << std::setw(9)
       << "/frame" << std::setw(12) << "median px" << std::setw(12) << "pixels" << "\n";

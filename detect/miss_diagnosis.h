@@ -7,6 +7,12 @@
 // Per GT instance (8-connected component of label >= 2) of every frame:
 //   best_proposal_iou  max over the proposals of the pixel IoU
 //                      |box & instance| / |box | instance| (the training target);
+//   best_possible_iou  the same max over every box (the target's ceiling): the
+//                      best box lies inside the instance's bounding box
+//                      (clipping to it only removes non-instance pixels), so
+//                      its sub-boxes are searched, with integral images; on a
+//                      grid of max(1, ceil(side / 48)) px for large instances
+//                      (then a lower bound);
 //   best_score         max forest score of the proposals with IoU >= good_iou;
 //   in_map             a box kept for the map (score > 0.25, NMS, top tau_b)
 //                      has IoU >= good_iou with it;
@@ -18,6 +24,8 @@
 //                      half of its pixels exceed t, i.e. (up to ties) iff
 //                      map_median > t.
 // At the operating threshold t a missed instance gets the first cause of:
+//   kNoBoxFits     no box at all reaches IoU good_iou (a thin or curved
+//                  shape: cables, whose fill is ~0.2);
 //   kNoProposal    no proposal with IoU >= good_iou (proposal recall);
 //   kLowScore      such proposals exist, none scored above the map's min score;
 //   kNotInMap      one scored above it but NMS / top tau_b dropped all of them;
@@ -52,9 +60,9 @@ struct DiagnosisOptions {
   bool Check(std::string* why) const;
 };
 
-enum class MissCause { kFound, kNoProposal, kLowScore, kNotInMap, kBelowThreshold };
+enum class MissCause { kFound, kNoBoxFits, kNoProposal, kLowScore, kNotInMap, kBelowThreshold };
 enum class BlobPlace { kHalo, kWall, kFloor };
-std::string MissCauseToString(MissCause c);   // "found", "no proposal", ...
+std::string MissCauseToString(MissCause c);   // "found", "no box fits", "no proposal", ...
 std::string BlobPlaceToString(BlobPlace p);   // "near obstacle", "at wall", "floor"
 
 struct InstanceRecord {
@@ -63,6 +71,7 @@ struct InstanceRecord {
   cv::Rect box;
   float fill = 0;             // area / its bounding box's area (thin cables and stool legs: low)
   double best_proposal_iou = 0;
+  double best_possible_iou = 0;  // of any box (see above)
   float best_score = -1;      // -1: no proposal with IoU >= good_iou
   bool good_box_has_geometry = false;  // the best-scored good box had geometry
   bool in_map = false;
@@ -103,6 +112,10 @@ class MissDiagnosis {
   std::vector<cv::Mat> maps_;    // CV_16U, map * 65535
   std::vector<cv::Mat> labels_;
 };
+
+// The best pixel IoU of any box with the instance `mask` (CV_8U, != 0 on it)
+// whose bounding box is `box` (see best_possible_iou above).
+double BestPossibleBoxIoU(const cv::Mat& mask, const cv::Rect& box);
 
 // The size bin of an instance (label px): "<300", "300-1k", "1k-4k", ">=4k".
 int SizeBin(int area_px);

@@ -90,12 +90,21 @@ TEST_F(BoxProposals, Deterministic) {
 }
 
 TEST_F(BoxProposals, NmsAndMaxBoxes) {
-  ProposalOptions options;
-  options.max_boxes = 5;
-  const std::vector<BoxProposal> few = ProposeBoxes(*edges_, options);
-  ASSERT_EQ(few.size(), 5u);
-  for (size_t i = 0; i < few.size(); ++i) {
-    for (size_t j = i + 1; j < few.size(); ++j) EXPECT_LE(IoU(few[i].box, few[j].box), 0.75f);
+  for (bool tighten : {false, true}) {
+    ProposalOptions options;
+    options.max_boxes = 5;
+    options.tighten = tighten;
+    const std::vector<BoxProposal> few = ProposeBoxes(*edges_, options);
+    // Tightening can bring kept boxes together; the second NMS drops those.
+    if (tighten) {
+      ASSERT_GE(few.size(), 3u);
+      ASSERT_LE(few.size(), 5u);
+    } else {
+      ASSERT_EQ(few.size(), 5u);
+    }
+    for (size_t i = 0; i < few.size(); ++i) {
+      for (size_t j = i + 1; j < few.size(); ++j) EXPECT_LE(IoU(few[i].box, few[j].box), 0.75f) << tighten;
+    }
   }
 }
 
@@ -125,6 +134,50 @@ TEST_F(BoxProposals, AgreesWithOpenCvEdgeBoxes) {
   // Similar numbers of proposals (same grid, scoring and NMS).
   EXPECT_GT(proposals_->size(), rects.size() / 3);
   EXPECT_LT(proposals_->size(), rects.size() * 3);
+}
+
+// Small and thin objects at the working size (a 16 x 8 px wallet, a 4 x 20 px
+// stool leg, a 10 x 10 px box) on a grainy floor, few boxes, one refined:
+// most of the detector's boxes are unrefined windows (refine_top 1000 of
+// 3000) whose sides lie a few pixels off; tightened, they hug the objects'
+// edges. With the inset, the edges (just outside a narrow object) go too.
+TEST(EdgeBoxTightening, SmallAndThinObjectsGetTightBoxes) {
+  const std::vector<cv::Rect> objects = {{60, 50, 16, 8}, {150, 40, 4, 20}, {230, 110, 10, 10}};
+  cv::Mat image(180, 320, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(150, 140, 150), cv::Scalar(4, 4, 4));
+  for (const cv::Rect& r : objects) cv::rectangle(image, r, cv::Scalar(40, 40, 200), cv::FILLED);
+  const EdgeMap edges = CreateEdgeDetector({})->Detect(image);
+  auto boxes_of = [&](bool tighten, int inset, int refine_top) {
+    ProposalOptions o;
+    o.max_boxes = 30;
+    o.refine_top = refine_top;
+    o.tighten = tighten;
+    o.tighten_inset_px = inset;
+    std::vector<cv::Rect2f> boxes;
+    float previous = 1e30f;
+    for (const BoxProposal& p : ProposeBoxes(edges, o)) {
+      boxes.push_back(p.box);
+      EXPECT_LE(p.objectness, previous);  // tightening moves sides, not scores
+      previous = p.objectness;
+    }
+    return boxes;
+  };
+  const std::vector<cv::Rect2f> loose = boxes_of(false, 0, 1), tight = boxes_of(true, 0, 1),
+                                inset = boxes_of(true, 1, 1000);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const cv::Rect& object = objects[i];
+    const float before = BestIoU(loose, object, loose.size());
+    const float after = BestIoU(tight, object, tight.size());
+    // The wallet and the leg: 0.56 -> 0.79 and 0.32 -> 0.67 (the box's best
+    // window is already at its edges, 1 px outside: 0.69 both ways).
+    if (i < 2) {
+      EXPECT_GT(after, before + 0.1f) << object << " untightened " << before;
+    }
+    EXPECT_GE(after, before) << object;
+    EXPECT_GE(after, 0.6f) << object;
+    EXPECT_GE(BestIoU(inset, object, inset.size()), 0.8f) << object;
+  }
 }
 
 // A random edge map: random rectangles and lines drawn on a rendered image

@@ -1,6 +1,7 @@
 #include "detect/miss_diagnosis.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 
@@ -83,6 +84,32 @@ TEST(MissDiagnosis, FalseBlobsByPlace) {
   ASSERT_EQ(t.false_blobs.size(), 2u);
   EXPECT_EQ(t.false_blobs[0].place, BlobPlace::kWall);
   EXPECT_EQ(t.false_blobs[1].place, BlobPlace::kFloor);
+}
+
+TEST(MissDiagnosis, ThinShapesThatNoBoxFitsAreToldApart) {
+  // A 1 px diagonal cable of 41 px (a box on n of its pixels holds n^2, so
+  // the best IoU is max_n n / (n^2 + 41 - n) = 6 / 71) and a square, neither
+  // with a proposal.
+  cv::Mat label(100, 200, CV_8U, cv::Scalar(1));
+  cv::line(label, cv::Point(20, 20), cv::Point(60, 60), cv::Scalar(2), 1);
+  label(cv::Rect(120, 30, 12, 12)).setTo(2);
+  FrameResult result;
+  result.probability = cv::Mat(100, 200, CV_32F, cv::Scalar(0));
+  result.boxes = {Box(150, 60, 10, 10, 0.9f)};
+  MissDiagnosis diagnosis;
+  diagnosis.AddFrame(result, label);
+  const DiagnosisSummary s = diagnosis.Finish(0.5);
+  ASSERT_EQ(s.instances.size(), 2u);
+  EXPECT_NEAR(s.instances[0].best_possible_iou, 6.0 / 71.0, 1e-9);
+  EXPECT_DOUBLE_EQ(s.instances[1].best_possible_iou, 1.0);
+  EXPECT_EQ(s.causes, (std::vector<MissCause>{MissCause::kNoBoxFits, MissCause::kNoProposal}));
+  EXPECT_NE(s.Table().find("no box fits"), std::string::npos);
+  EXPECT_EQ(s.ToJson()["instances"][0]["cause"], "no box fits");
+  // An L of two bars: the best box is one bar (IoU 10 / 19), not the whole (19 / 100).
+  cv::Mat l_shape(20, 20, CV_8U, cv::Scalar(0));
+  l_shape(cv::Rect(0, 0, 1, 10)).setTo(1);
+  l_shape(cv::Rect(0, 9, 10, 1)).setTo(1);
+  EXPECT_NEAR(BestPossibleBoxIoU(l_shape, cv::Rect(0, 0, 10, 10)), 10.0 / 19.0, 1e-9);
 }
 
 TEST(MissDiagnosis, RejectsBadOptionsAndSizes) {
