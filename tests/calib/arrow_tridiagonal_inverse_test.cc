@@ -62,7 +62,9 @@ TEST(ArrowTridiagonalInverse, SelectedBlocksEqualTheDenseInverse) {
     for (int k = 0; k < m; ++k) {
       EXPECT_LT((s->ak[k] - dense.block(0, g + 3 * k, g, 3)).cwiseAbs().maxCoeff(), tol) << k;
       EXPECT_LT((s->kk[k] - dense.block(g + 3 * k, g + 3 * k, 3, 3)).cwiseAbs().maxCoeff(), tol) << k;
-      if (k + 1 < m) EXPECT_LT((s->next[k] - dense.block(g + 3 * k, g + 3 * k + 3, 3, 3)).cwiseAbs().maxCoeff(), tol) << k;
+      if (k + 1 < m) {
+        EXPECT_LT((s->next[k] - dense.block(g + 3 * k, g + 3 * k + 3, 3, 3)).cwiseAbs().maxCoeff(), tol) << k;
+      }
     }
   }
 }

@@ -55,7 +55,9 @@ TEST(TrainingSamples, CountsAndSmallTargetsBecomeZero) {
   for (const auto& s : samples) {
     own += s.proposal < 0;
     zero += s.target == 0.f;
-    if (s.proposal == 40) EXPECT_EQ(s.target, 0.f);
+    if (s.proposal == 40) {
+      EXPECT_EQ(s.target, 0.f);
+    }
   }
   EXPECT_EQ(own, 1);
   EXPECT_LE(samples.size(), 5u + 1u + 4u + 3u);
