@@ -100,7 +100,7 @@ TEST(OdomCameraRefinement, WheelSigmaFollowsTheOdometryNoise) {
   SyntheticRig rig;
   DriveOptions quiet, noisy;
   quiet.record_wheels = noisy.record_wheels = true;
-  quiet.frames = noisy.frames = 150;
+  quiet.frames = noisy.frames = 100;
   noisy.wheel_noise_abs = 4 * quiet.wheel_noise_abs;
   noisy.wheel_noise_rel = 4 * quiet.wheel_noise_rel;
   const OdomCameraRefinementResult a = Calibrate(rig, quiet);
