@@ -158,61 +158,61 @@ Eigen::Matrix3d MountAngleJacobian(const Eigen::Quaterniond& q) {
 // 1, 2, 3 the along, across and rotation rows of an odometry block.
 constexpr int kGroups = 4;
 
-// The factor each group's sigma is off by, from its whitened residuals at
-// the solution: the robust scale of its studentised residuals
-// r_i / sqrt(1 - h_i), with h_i = j_i^T N^-1 j_i (N = J^T J of the whole
-// problem) the share of row i the parameters absorb. Without it a group
-// that is weighted up fits the parameters better, shows smaller residuals,
-// gets weighted up again, and collapses (as in Foerstner's variance
-// component estimation, which divides by the redundancy n_g - sum h_i). A
-// group with under 10 usable rows keeps its sigma (factor 1).
-// Where a Jacobian column lives in the arrow-tridiagonal normal matrix:
-// the first `head` and the last `tail` columns are globals, the 3 * frames
-// between them the per-frame base poses.
+// The Jacobian's columns: the first `head` and the last `tail` are
+// globals, the 3 * frames between them the per-frame base poses.
 struct ColumnLayout {
   int head = 0, frames = 0, tail = 0;
   int Globals() const { return head + tail; }
-  // -1 for a global column (its index in *global), else the frame (its
-  // offset 0..2 in *offset).
-  int Frame(int col, int* global, int* offset) const {
-    if (col < head) {
-      *global = col;
-      return -1;
-    }
-    if (col < head + 3 * frames) {
-      *offset = (col - head) % 3;
-      return (col - head) / 3;
-    }
-    *global = col - 3 * frames;
-    return -1;
-  }
+  int Columns() const { return Globals() + 3 * frames; }
 };
+
+// Where one column lives in the arrow-tridiagonal normal matrix: a global
+// (frame -1, index among the globals) or a frame's pose (index 0..2).
+struct ColumnPlace {
+  int frame = -1;
+  int index = 0;
+};
+
+std::vector<ColumnPlace> ColumnPlaces(const ColumnLayout& layout) {
+  std::vector<ColumnPlace> places(static_cast<size_t>(layout.Columns()));
+  for (int col = 0; col < layout.Columns(); ++col) {
+    ColumnPlace& p = places[static_cast<size_t>(col)];
+    if (col < layout.head) {
+      p.index = col;
+    } else if (col < layout.head + 3 * layout.frames) {
+      p.frame = (col - layout.head) / 3;
+      p.index = (col - layout.head) % 3;
+    } else {
+      p.index = col - 3 * layout.frames;
+    }
+  }
+  return places;
+}
 
 // N = J'J of the rows, by blocks, with a ridge of 1e-9 of each diagonal
 // entry plus 1e-12 of the largest (directions no residual touches, e.g. a
-// gauge, then stay harmless: no row has a component along them). nullopt if a row couples frames more
-// than one apart (not arrow-tridiagonal).
-std::optional<ArrowTridiagonal> NormalBlocks(const ceres::CRSMatrix& jac, const ColumnLayout& layout) {
+// gauge, then stay harmless: no row has a component along them). nullopt
+// if a row couples frames more than one apart (not arrow-tridiagonal).
+std::optional<ArrowTridiagonal> NormalBlocks(const ceres::CRSMatrix& jac, const ColumnLayout& layout,
+                                             const std::vector<ColumnPlace>& places) {
   ArrowTridiagonal n = ArrowTridiagonal::Zero(layout.Globals(), layout.frames);
   for (int row = 0; row < jac.num_rows; ++row) {
     for (int i = jac.rows[row]; i < jac.rows[row + 1]; ++i) {
-      int gi = 0, oi = 0;
-      const int fi = layout.Frame(jac.cols[i], &gi, &oi);
+      const ColumnPlace& pi = places[static_cast<size_t>(jac.cols[i])];
       for (int j = jac.rows[row]; j < jac.rows[row + 1]; ++j) {
-        int gj = 0, oj = 0;
-        const int fj = layout.Frame(jac.cols[j], &gj, &oj);
+        const ColumnPlace& pj = places[static_cast<size_t>(jac.cols[j])];
         const double v = jac.values[i] * jac.values[j];
-        if (fi < 0 && fj < 0) {
-          n.a(gi, gj) += v;
-        } else if (fi < 0) {
-          n.c[static_cast<size_t>(fj)](gi, oj) += v;
-        } else if (fj < 0) {
+        if (pi.frame < 0 && pj.frame < 0) {
+          n.a(pi.index, pj.index) += v;
+        } else if (pi.frame < 0) {
+          n.c[static_cast<size_t>(pj.frame)](pi.index, pj.index) += v;
+        } else if (pj.frame < 0) {
           continue;  // the transpose of C
-        } else if (fi == fj) {
-          n.d[static_cast<size_t>(fi)](oi, oj) += v;
-        } else if (fj == fi + 1) {
-          n.u[static_cast<size_t>(fi)](oi, oj) += v;
-        } else if (fi != fj + 1) {
+        } else if (pi.frame == pj.frame) {
+          n.d[static_cast<size_t>(pi.frame)](pi.index, pj.index) += v;
+        } else if (pj.frame == pi.frame + 1) {
+          n.u[static_cast<size_t>(pi.frame)](pi.index, pj.index) += v;
+        } else if (pi.frame != pj.frame + 1) {
           return std::nullopt;
         }
       }
@@ -226,17 +226,24 @@ std::optional<ArrowTridiagonal> NormalBlocks(const ceres::CRSMatrix& jac, const 
   return n;
 }
 
-// Entry (col_i, col_j) of N^-1 from its selected blocks (both columns of one row).
-double InverseEntry(const ArrowTridiagonalInverse& s, const ColumnLayout& layout, int col_i, int col_j) {
-  int gi = 0, oi = 0, gj = 0, oj = 0;
-  const int fi = layout.Frame(col_i, &gi, &oi), fj = layout.Frame(col_j, &gj, &oj);
-  if (fi < 0 && fj < 0) return s.aa(gi, gj);
-  if (fi < 0) return s.ak[static_cast<size_t>(fj)](gi, oj);
-  if (fj < 0) return s.ak[static_cast<size_t>(fi)](gj, oi);
-  if (fi == fj) return s.kk[static_cast<size_t>(fi)](oi, oj);
-  if (fj == fi + 1) return s.next[static_cast<size_t>(fi)](oi, oj);
-  return s.next[static_cast<size_t>(fj)](oj, oi);
+// Entry (i, j) of N^-1 from its selected blocks (both columns of one row).
+double InverseEntry(const ArrowTridiagonalInverse& s, const ColumnPlace& i, const ColumnPlace& j) {
+  if (i.frame < 0 && j.frame < 0) return s.aa(i.index, j.index);
+  if (i.frame < 0) return s.ak[static_cast<size_t>(j.frame)](i.index, j.index);
+  if (j.frame < 0) return s.ak[static_cast<size_t>(i.frame)](j.index, i.index);
+  if (i.frame == j.frame) return s.kk[static_cast<size_t>(i.frame)](i.index, j.index);
+  if (j.frame == i.frame + 1) return s.next[static_cast<size_t>(i.frame)](i.index, j.index);
+  return s.next[static_cast<size_t>(j.frame)](j.index, i.index);
 }
+
+// The factor each group's sigma is off by, from its whitened residuals at
+// the solution: the robust scale of its studentised residuals
+// r_i / sqrt(1 - h_i), with h_i = j_i^T N^-1 j_i (N = J^T J of the whole
+// problem) the share of row i the parameters absorb. Without it a group
+// that is weighted up fits the parameters better, shows smaller residuals,
+// gets weighted up again, and collapses (as in Foerstner's variance
+// component estimation, which divides by the redundancy n_g - sum h_i). A
+// group with under 10 usable rows keeps its sigma (factor 1).
 
 NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& corners,
                               const std::vector<ceres::ResidualBlockId>& odometry,
@@ -250,10 +257,11 @@ NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::
   ceres::CRSMatrix jac;
   NoiseScale none;
   if (!problem.Evaluate(eval, nullptr, &residuals, nullptr, &jac)) return none;
-  if (jac.num_cols != layout.Globals() + 3 * layout.frames) return none;
+  if (jac.num_cols != layout.Columns()) return none;
   const size_t corner_rows = 2 * corners.size();
   auto group_of = [&](size_t row) { return row < corner_rows ? 0 : 1 + static_cast<int>((row - corner_rows) % 3); };
-  const std::optional<ArrowTridiagonal> normal = NormalBlocks(jac, layout);
+  const std::vector<ColumnPlace> places = ColumnPlaces(layout);
+  const std::optional<ArrowTridiagonal> normal = NormalBlocks(jac, layout, places);
   if (!normal) return none;
   const std::optional<ArrowTridiagonalInverse> inverse = InvertArrowTridiagonal(*normal);
   if (!inverse) return none;
@@ -266,10 +274,13 @@ NoiseScale ResidualNoiseScale(ceres::Problem& problem, const std::vector<ceres::
     double h = 0;
     for (int a = jac.rows[row]; a < jac.rows[row + 1]; ++a) {
       for (int b = jac.rows[row]; b < jac.rows[row + 1]; ++b) {
-        h += jac.values[a] * jac.values[b] * InverseEntry(*inverse, layout, jac.cols[a], jac.cols[b]);
+        h += jac.values[a] * jac.values[b] *
+             InverseEntry(*inverse, places[static_cast<size_t>(jac.cols[a])], places[static_cast<size_t>(jac.cols[b])]);
       }
     }
-    if (1.0 - h >= 0.05) studentised[group_of(static_cast<size_t>(row))].push_back(residuals[static_cast<size_t>(row)] / std::sqrt(1.0 - h));
+    if (1.0 - h >= 0.05) {
+      studentised[group_of(static_cast<size_t>(row))].push_back(residuals[static_cast<size_t>(row)] / std::sqrt(1.0 - h));
+    }
   }
   std::array<double, kGroups> factor;
   for (int g = 0; g < kGroups; ++g) {

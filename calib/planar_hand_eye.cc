@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include <Eigen/Dense>
 
@@ -25,7 +24,6 @@ Eigen::Matrix3d NominalRotation() {
       0, -1, 0;
   return r;
 }
-
 
 Eigen::Vector3d RotationVector(const Eigen::Quaterniond& q) {
   const Eigen::AngleAxisd aa(q);

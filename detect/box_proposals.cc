@@ -617,13 +617,8 @@ static std::vector<Box> TightenAndSuppress(const EdgeBoxScorer::State& s, const 
   const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
   cv::parallel_for_(cv::Range(0, static_cast<int>(kept.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
-      const Box t = TightenBox(s, kept[i], o.tighten_inset_px);
-      if (WithinSizeLimits(t, o, min_area)) {
-        kept[i].c0 = t.c0;
-        kept[i].r0 = t.r0;
-        kept[i].c1 = t.c1;
-        kept[i].r1 = t.r1;
-      }
+      const Box t = TightenBox(s, kept[i], o.tighten_inset_px);  // same score
+      if (WithinSizeLimits(t, o, min_area)) kept[i] = t;
     }
   }, 16);
   return GreedyNms(kept, o);

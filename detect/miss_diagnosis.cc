@@ -9,16 +9,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "detect/box_features.h"
 #include "detect/training_samples.h"
 
 namespace org::detect {
 namespace {
-
-cv::Rect ToPixels(const cv::Rect2f& r, cv::Size size) {
-  const int x0 = static_cast<int>(std::lround(r.x)), y0 = static_cast<int>(std::lround(r.y));
-  const int x1 = static_cast<int>(std::lround(r.x + r.width)), y1 = static_cast<int>(std::lround(r.y + r.height));
-  return cv::Rect(x0, y0, x1 - x0, y1 - y0) & cv::Rect(0, 0, size.width, size.height);
-}
 
 float MedianOver(const cv::Mat& map, const cv::Mat& mask) {
   std::vector<float> v;
@@ -125,9 +120,9 @@ void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label) {
   const InstanceOverlap overlap(label, gt);
   std::vector<cv::Rect> boxes, map_boxes;
   for (const ScoredBox& b : result.boxes) {
-    if (b.extra_index < 0) boxes.push_back(ToPixels(b.box, size));
+    if (b.extra_index < 0) boxes.push_back(ToPixelRect(b.box, size));
   }
-  for (const ScoredBox& b : result.map_boxes) map_boxes.push_back(ToPixels(b.box, size));
+  for (const ScoredBox& b : result.map_boxes) map_boxes.push_back(ToPixelRect(b.box, size));
   for (size_t k = 0; k < gt.boxes.size(); ++k) {
     InstanceRecord rec;
     rec.frame = frame;

@@ -488,8 +488,7 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
   Progress progress("sim calib-odom", path.size(), options.progress);
   json poses = json::array();
   int board_frames = 0;
-  std::string wheel_text = "# org sim calib-odom: wheel angles per image (encoder " +
-                           std::to_string(options.encoder_ticks_per_rev) + " ticks/rev)\n" + kWheelAnglesHeader + "\n";
+  std::vector<WheelAngleRecord> wheel_records;
   for (size_t i = 0; i < path.size(); ++i) {
     const Rigid3 odom_from_camera = path[i].ToRigid3() * base_from_camera;
     RenderOptions render;
@@ -500,13 +499,15 @@ SimRecordingSummary SimulateCalibOdom(const SimCalibOdomOptions& options) {
     const bool all_in = WholeTargetInView(target, camera, odom_from_camera.Inverse() * odom_from_target);
     board_frames += all_in ? 1 : 0;
     poses.push_back({records[i].frame_name, times[i], path[i].x, path[i].y, path[i].yaw, all_in});
-    wheel_text += WheelAnglesLine({records[i].frame_name, times[i], wheel_angles[i].x(), wheel_angles[i].y()}) + "\n";
+    wheel_records.push_back({records[i].frame_name, times[i], wheel_angles[i].x(), wheel_angles[i].y()});
     progress.Add(1);
   }
   writer.Finish();
   progress.Finish();
   const fs::path wheels_path = WheelAnglesPath(writer.paths());
-  WriteFileAtomic(wheels_path, wheel_text);
+  WriteWheelAnglesFile(wheels_path, wheel_records,
+                       "org sim calib-odom: wheel angles per image (encoder " +
+                           std::to_string(options.encoder_ticks_per_rev) + " ticks/rev)");
 
   // calibration.yaml: true intrinsics, nominal mount (true height, level, at the base origin).
   CalibrationBundle bundle = MakeRigBundle(camera, BaseFromCamera(cam_h, 0.0, 0.0, 0.0));

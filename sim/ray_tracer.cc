@@ -157,12 +157,13 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
                                     : ShadeSurface(scene, second, options.reflection_shadows, DecalAt(scene, second));
   }
   reflected /= static_cast<float>(samples);
-  result.mirrored = true;
-  result.base = surface * static_cast<float>(1.0 - w);
-  result.reflected = reflected;
-  result.weight = static_cast<float>(w);
-  result.reflected_depth = reflected_depth;
-  result.color = result.base + reflected * result.weight;
+  MirrorTerm& m = result.mirror;
+  m.mirrored = true;
+  m.base = surface * static_cast<float>(1.0 - w);
+  m.reflected = reflected;
+  m.weight = static_cast<float>(w);
+  m.reflected_depth = reflected_depth;
+  result.color = m.base + reflected * m.weight;
   return result;
 }
 

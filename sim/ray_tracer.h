@@ -36,16 +36,20 @@ struct TraceOptions {
                                      // pixels, so one ray per pixel looks smooth there)
 };
 
-struct TraceResult {
-  Color color{0, 0, 0};  // linear RGB
-  uint8_t label = 0;
-  double depth = 0;      // t of the primary hit (inf when nothing)
-  // Floor hits with the mirror term: color = base + weight * reflected.
-  bool mirrored = false;
+// The mirror term of a floor hit: color = base + weight * reflected.
+struct MirrorTerm {
+  bool mirrored = false;      // a floor hit with a reflection (else the rest is unset)
   Color base{0, 0, 0};        // (1 - w) * shaded floor
   Color reflected{0, 0, 0};   // mean colour of the reflected rays
   float weight = 0;           // w
   double reflected_depth = 0; // length of the first reflected ray (inf when it left the scene)
+};
+
+struct TraceResult {
+  Color color{0, 0, 0};  // linear RGB
+  uint8_t label = 0;
+  double depth = 0;      // t of the primary hit (inf when nothing)
+  MirrorTerm mirror;
 };
 
 // `pixel_key`: a hash of frame and pixel, for per-pixel randomness (the

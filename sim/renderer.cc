@@ -90,35 +90,28 @@ Color PixelAverage(const Scene& scene, const CameraModel& camera, const Eigen::M
   return Color(sum / static_cast<float>(m * m));
 }
 
-// The mirror term of one pixel's centre ray (glossy floors).
-struct MirrorSample {
-  bool mirrored = false;
-  Color base{0, 0, 0};
-  Color reflected{0, 0, 0};
-  float weight = 0;
-  float reflected_depth = 0;
-};
-
 // Colour of each mirrored pixel = base + w * (mean reflected colour of the
 // mirrored pixels within `radius` whose reflected ray length differs by at
 // most `tolerance` relative; rays that left the scene match each other).
-void FilterGlossyReflections(const std::vector<MirrorSample>& mirror, int w, int h, int radius, double tolerance,
+void FilterGlossyReflections(const std::vector<MirrorTerm>& mirror, int w, int h, int radius, double tolerance,
                              std::vector<Color>* linear) {
   const float tol = static_cast<float>(tolerance);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       for (int x = 0; x < w; ++x) {
-        const MirrorSample& c = mirror[static_cast<size_t>(y) * w + x];
+        const MirrorTerm& c = mirror[static_cast<size_t>(y) * w + x];
         if (!c.mirrored) continue;
-        const bool c_inf = std::isinf(c.reflected_depth);
+        // Depths compared in float, as they were stored before.
+        const float c_depth = static_cast<float>(c.reflected_depth);
+        const bool c_inf = std::isinf(c_depth);
         Color sum(0, 0, 0);
         int count = 0;
         for (int v = std::max(0, y - radius); v <= std::min(h - 1, y + radius); ++v) {
           for (int u = std::max(0, x - radius); u <= std::min(w - 1, x + radius); ++u) {
-            const MirrorSample& o = mirror[static_cast<size_t>(v) * w + u];
+            const MirrorTerm& o = mirror[static_cast<size_t>(v) * w + u];
             if (!o.mirrored) continue;
-            const bool similar = c_inf ? std::isinf(o.reflected_depth)
-                                       : std::abs(o.reflected_depth - c.reflected_depth) <= tol * c.reflected_depth;
+            const float o_depth = static_cast<float>(o.reflected_depth);
+            const bool similar = c_inf ? std::isinf(o_depth) : std::abs(o_depth - c_depth) <= tol * c_depth;
             if (!similar) continue;
             sum += o.reflected;
             ++count;
@@ -156,7 +149,7 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
   std::vector<Color> linear(static_cast<size_t>(w) * h);
   const bool filter_gloss = n == 1 && options.glossy_filter_radius > 0 && scene.gloss_roughness > 0 &&
                             options.trace.reflections && scene.reflection_strength > 0;
-  std::vector<MirrorSample> mirror(filter_gloss ? linear.size() : 0);
+  std::vector<MirrorTerm> mirror(filter_gloss ? linear.size() : 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       auto* label = view.label.ptr<uint8_t>(y);
@@ -167,10 +160,7 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
         label[x] = res.label;
         depth[x] = static_cast<float>(res.depth);
         Color colour = res.color;
-        if (filter_gloss && res.mirrored) {
-          mirror[static_cast<size_t>(y) * w + x] = MirrorSample{true, res.base, res.reflected, res.weight,
-                                                                static_cast<float>(res.reflected_depth)};
-        }
+        if (filter_gloss) mirror[static_cast<size_t>(y) * w + x] = res.mirror;
         if (n > 1) {
           float spread = 0;
           colour = PixelAverage(scene, camera, r, origin, options.trace, key, x, y, n, &spread);

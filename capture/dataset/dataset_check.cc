@@ -116,9 +116,9 @@ class Checker {
     std::map<int, fs::path> images = ListImages(paths);
 
     // Odometry rows: one per image, same names, increasing frame numbers.
-    CheckRows(paths, paths.OdometryPath(), true, images);
-    CheckRows(paths, paths.TimestampPath(), options_.require_timestamps, images);
-    CheckRows(paths, WheelAnglesPath(paths), false, images);  // optional: wheel angles
+    CheckRows(paths, RowFile::kOdometry, true, images);
+    CheckRows(paths, RowFile::kTimestamps, options_.require_timestamps, images);
+    CheckRows(paths, RowFile::kWheelAngles, false, images);  // optional
 
     // Images.
     std::map<int, cv::Size> sizes;
@@ -165,37 +165,40 @@ class Checker {
     return images;
   }
 
-  // Checks one odometry, timestamp or wheel-angle file against the images;
-  // returns the frame numbers of its valid rows.
-  std::vector<int> CheckRows(const SequencePaths& paths, const fs::path& file, bool required,
-                             const std::map<int, fs::path>& images) {
+  enum class RowFile { kOdometry, kTimestamps, kWheelAngles };
+
+  // Checks a sequence's odometry, timestamp or wheel-angle file (one row per
+  // image) against its images.
+  void CheckRows(const SequencePaths& paths, RowFile which, bool required, const std::map<int, fs::path>& images) {
     std::error_code ec;
-    const bool odometry = file == paths.OdometryPath();
-    const bool wheels = file == WheelAnglesPath(paths);
-    const std::string kind = odometry ? "odometry" : wheels ? "wheel-angle" : "timestamp";
+    const fs::path file = which == RowFile::kOdometry     ? paths.OdometryPath()
+                          : which == RowFile::kTimestamps ? paths.TimestampPath()
+                                                          : WheelAnglesPath(paths);
+    const std::string kind = which == RowFile::kOdometry     ? "odometry"
+                             : which == RowFile::kTimestamps ? "timestamp"
+                                                             : "wheel-angle";
     if (!fs::exists(file, ec)) {
       if (required) Problem(file, "missing " + kind + " file (one row per image)");
-      return {};
+      return;
     }
     ++report_->text_files;
     std::vector<std::string> row_problems;
     std::vector<int> lines;
     std::vector<std::string> names;
     try {
-      if (odometry) {
+      if (which == RowFile::kOdometry) {
         for (const auto& r : ReadOdometryFile(file, &row_problems, &lines)) names.push_back(r.frame_name);
-      } else if (wheels) {
-        for (const auto& r : ReadWheelAnglesFile(file, &lines)) names.push_back(r.frame_name);
-      } else {
+      } else if (which == RowFile::kTimestamps) {
         for (const auto& r : ReadTimestampFile(file, &row_problems, &lines)) names.push_back(r.frame_name);
+      } else {
+        for (const auto& r : ReadWheelAnglesFile(file, &lines)) names.push_back(r.frame_name);
       }
     } catch (const std::exception& e) {
       Problem(file, std::string("cannot read: ") + e.what());
-      return {};
+      return;
     }
     report_->problems.insert(report_->problems.end(), row_problems.begin(), row_problems.end());
 
-    std::vector<int> frames;
     std::set<int> seen;
     int previous = 0;
     for (size_t i = 0; i < names.size(); ++i) {
@@ -219,7 +222,6 @@ class Checker {
         ProblemAt(file, lines[i], "row for frame '" + names[i] + "' but its image " +
                                       paths.ImagePath(*n).filename().string() + " is missing");
       }
-      frames.push_back(*n);
     }
     // Images without a row (only when every row parsed: a bad row already
     // explains a missing one).
@@ -230,7 +232,6 @@ class Checker {
         }
       }
     }
-    return frames;
   }
 
   std::optional<cv::Size> CheckImage(const fs::path& path, const std::optional<cv::Size>& expected) {

@@ -11,13 +11,7 @@
 namespace org {
 
 std::filesystem::path WheelAnglesPath(const SequencePaths& paths) {
-  const std::filesystem::path odom = paths.OdometryPath();
-  std::string name = odom.filename().string();
-  const std::string suffix = "_odom.txt";
-  if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
-    name = name.substr(0, name.size() - suffix.size());
-  }
-  return odom.parent_path() / (name + "_wheels.txt");
+  return paths.OdometryPath().parent_path() / (paths.id.scene + "_" + paths.id.seq + "_wheels.txt");
 }
 
 std::vector<WheelAngleRecord> ReadWheelAnglesFile(const std::filesystem::path& path, std::vector<int>* lines) {
@@ -64,8 +58,10 @@ std::string WheelAnglesLine(const WheelAngleRecord& r) {
   return r.frame_name + " " + FormatDouble(r.time) + " " + FormatDouble(r.left_rad) + " " + FormatDouble(r.right_rad);
 }
 
-void WriteWheelAnglesFile(const std::filesystem::path& path, const std::vector<WheelAngleRecord>& records) {
-  std::string out = std::string(kWheelAnglesHeader) + "\n";
+void WriteWheelAnglesFile(const std::filesystem::path& path, const std::vector<WheelAngleRecord>& records,
+                          const std::string& comment) {
+  std::string out = comment.empty() ? std::string() : "# " + comment + "\n";
+  out += std::string(kWheelAnglesHeader) + "\n";
   for (const WheelAngleRecord& r : records) out += WheelAnglesLine(r) + "\n";
   WriteFileAtomic(path, out);
 }

@@ -28,15 +28,17 @@ struct WheelAngleRecord {
 // The header comment line the writers put first.
 inline constexpr const char* kWheelAnglesHeader = "# frame time left_wheel_angle_rad right_wheel_angle_rad";
 
-// Path of a sequence's wheel-angle file (may not exist): the odometry
-// file's path with _odom.txt replaced by _wheels.txt.
+// Path of a sequence's wheel-angle file (may not exist): beside the
+// odometry file, <scene>_<seq>_wheels.txt.
 std::filesystem::path WheelAnglesPath(const SequencePaths& paths);
 // Reads the file; errors name the file and line (column count, numbers,
 // time going backwards). `lines`, if given, gets each record's line number.
 std::vector<WheelAngleRecord> ReadWheelAnglesFile(const std::filesystem::path& path, std::vector<int>* lines = nullptr);
 // One line of the file (no newline).
 std::string WheelAnglesLine(const WheelAngleRecord& record);
-// Writes the whole file atomically.
-void WriteWheelAnglesFile(const std::filesystem::path& path, const std::vector<WheelAngleRecord>& records);
+// Writes the whole file atomically: `comment` (if any) as a first '#' line,
+// the header, the records.
+void WriteWheelAnglesFile(const std::filesystem::path& path, const std::vector<WheelAngleRecord>& records,
+                          const std::string& comment = "");
 
 }  // namespace org
