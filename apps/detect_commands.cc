@@ -13,16 +13,71 @@
 #include "core/error.h"
 #include "core/logging.h"
 #include "detect/detect_runner.h"
+#include "detect/edge_model_training.h"
 #include "detect/trainer.h"
 #include "sim/sim_sequence.h"
 
 namespace org::apps {
 namespace {
 
+void AddTrainEdgesCommand(CLI::App& train) {
+  struct Args {
+    std::vector<std::string> roots;
+    std::string split = "train", output;
+    detect::EdgeTrainingDataOptions data;
+    detect::StructuredEdgeTrainOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  detect::StructuredEdgeTrainOptions& o = args->options;
+  CLI::App* cmd = train.add_subcommand(
+      "edges",
+      "Train a structured edge forest (Dollar and Zitnick, ICCV 2013) for the detector's first\n"
+      "stage, in OpenCV's model format (cv::ximgproc::StructuredEdgeDetection reads it too).\n"
+      "Boundary truth per labelled frame: the renderer's object-id image where present (every wall,\n"
+      "piece of furniture and obstacle its own region), else the label image. Floor texture,\n"
+      "grout, shadows and reflections on the floor are one region, so the forest learns not to\n"
+      "see them. Per frame and tree: patches centred on boundaries (positives) and away from them\n"
+      "(negatives, half on the strongest image gradients); per node the structured labels become\n"
+      "two classes by pixel-pair comparisons and PCA; Gini splits on 8-bit features. Then\n"
+      "`org train ROOT --edges structured-forest --edge-model EDGES -o MODEL` trains the\n"
+      "obstacle model on these edges, and detect/eval/bench use them through the model.\n"
+      "Example: org train edges data/sim-train -o edges.yml.gz");
+  AddDatasetInputs(cmd, "roots", &args->roots, &args->data.split, "Split to train on")->check(CLI::ExistingPath);
+  cmd->add_option("-o,--output", args->output, "Edge model to write (.yml or .yml.gz)")->required();
+  cmd->add_option("--working-width", args->data.working_width,
+                  "Frames are resized to this width (px; the detector's working width)")
+      ->capture_default_str();
+  cmd->add_option("--every", args->data.every, "Use every k-th labelled frame of a sequence")->capture_default_str();
+  cmd->add_option("--max-frames", args->data.max_frames, "At most this many frames (0 = all)")->capture_default_str();
+  cmd->add_flag("!--no-object-ids", args->data.use_object_ids,
+                "Boundary truth from the labels even where object-id images exist");
+  cmd->add_option("--trees", o.forest.trees, "Trees in the forest")->capture_default_str();
+  cmd->add_option("--trees-to-evaluate", o.forest.trees_to_evaluate, "Trees evaluated per patch at inference")
+      ->capture_default_str();
+  cmd->add_option("--positives", o.positives_per_frame, "Boundary patches per frame and tree")->capture_default_str();
+  cmd->add_option("--negatives", o.negatives_per_frame, "Non-boundary patches per frame and tree")
+      ->capture_default_str();
+  cmd->add_option("--textured-negatives", o.textured_negative_share,
+                  "Share of the negatives drawn on the strongest image gradients")
+      ->capture_default_str();
+  cmd->add_option("--feature-fraction", o.feature_fraction, "Share of the 7228 feature ids each tree sees")
+      ->capture_default_str();
+  cmd->add_option("--max-depth", o.max_depth, "Deepest node")->capture_default_str();
+  cmd->add_option("--min-child", o.min_child, "Fewest samples in a child of a split")->capture_default_str();
+  cmd->add_option("--stride", o.forest.stride, "Stride between evaluated patches at inference (px)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed of the samples, feature subsets and splits")->capture_default_str();
+  cmd->callback([args] {
+    args->data.progress.quiet = GetVerbosity() == Verbosity::kQuiet;
+    const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());
+    detect::RunTrainEdgesImpl(roots, args->output, args->data, args->options, std::cout);
+  });
+}
+
 void AddTrainCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> roots;
-    std::string output;
+    std::string output, edges = "gradient", edge_model;
     detect::TrainOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -34,12 +89,20 @@ void AddTrainCommand(CLI::App& root) {
       "proposals, their 19 features (appearance + parallax against the odometry ground\n"
       "homography), training samples and IoU targets as the authors select them; then AR (17\n"
       "features, all samples) and AGR (19 features, samples with tracked edge points), 50 trees\n"
-      "each. Prints samples, out-of-bag errors and a feature importance table.\n"
+      "each. Prints samples, out-of-bag errors and a feature importance table. The model records\n"
+      "the edges it was trained on (--edges, --edge-model); detection runs the same.\n"
+      "`org train edges` trains the learned edge model (see its --help).\n"
       "Example: org train data/sim-train -o model.orgmodel --variants");
-  AddDatasetInputs(cmd, "roots", &args->roots, &o.split, "Split to train on")->check(CLI::ExistingPath);
-  cmd->add_option("-o,--output", args->output, "Model file to write (*.orgmodel)")->required();
+  // Not required here: `org train edges ...` has its own.
+  AddDatasetInputs(cmd, "roots", &args->roots, &o.split, "Split to train on")->check(CLI::ExistingPath)->required(false);
+  cmd->add_option("-o,--output", args->output, "Model file to write (*.orgmodel; required)");
   cmd->add_flag("--variants", o.variants,
                 "Also train the ablation forests AGR-no-homography-error and AGR-no-deviation-angle");
+  cmd->add_option("--edges", args->edges, "Edge stage: gradient or structured-forest (needs --edge-model)")
+      ->check(CLI::IsMember({"gradient", "structured-forest"}))
+      ->capture_default_str();
+  cmd->add_option("--edge-model", args->edge_model, "Structured edge model (from `org train edges`)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--working-width", o.detector.working_width, "Working width in px (images are resized to it)")
       ->capture_default_str();
   cmd->add_option("--min-travel", o.detector.pairing.min_travel_m,
@@ -53,7 +116,18 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--max-frames", o.max_frames, "Stop after this many training frames (0 = all)")
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the sample selection and the forests")->capture_default_str();
-  cmd->callback([args] {
+  AddTrainEdgesCommand(*cmd);
+  cmd->callback([args, cmd] {
+    if (cmd->got_subcommand("edges")) return;
+    if (args->roots.empty()) throw UsageError("train: give at least one dataset root (or `org train edges ...`)");
+    if (args->output.empty()) throw UsageError("train: --output is required");
+    if (args->edges == "structured-forest") {
+      if (args->edge_model.empty()) throw UsageError("train: --edges structured-forest needs --edge-model");
+      args->options.detector.edges.method = detect::EdgeMethod::kStructuredForest;
+      args->options.detector.edges.model_path = args->edge_model;
+    } else if (!args->edge_model.empty()) {
+      throw UsageError("train: --edge-model is only used with --edges structured-forest");
+    }
     args->options.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());
     detect::RunTrainImpl(roots, args->output, args->options, std::cout);

@@ -80,6 +80,10 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   DetectorOptions options;
   options.working_width = model.info.working_width;
   options.pairing.min_travel_m = model.info.min_travel_m;
+  if (model.info.edge_method == "structured-forest") {
+    options.edges.method = EdgeMethod::kStructuredForest;
+    options.edges.model_path = model.info.edge_model;
+  }
   return options;
 }
 

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "detect/gradient_edges.h"
 #include "detect/structured_edges.h"
+#include "detect/triangle_filter.h"
 
 namespace org::detect {
 
@@ -58,21 +59,6 @@ std::unique_ptr<EdgeDetector> CreateEdgeDetector(const EdgeOptions& options) {
 
 namespace {
 
-// Triangle filter of radius r (Dollar's convTri): separable [1 2 .. r+1 .. 2 1] / (r+1)^2.
-cv::Mat TriangleSmooth(const cv::Mat& image, int r) {
-  std::vector<float> k(2 * r + 1);
-  float sum = 0.f;
-  for (int i = 0; i <= 2 * r; ++i) {
-    k[i] = static_cast<float>(r + 1 - std::abs(i - r));
-    sum += k[i];
-  }
-  for (float& v : k) v /= sum;
-  cv::Mat kernel(1, 2 * r + 1, CV_32F, k.data());
-  cv::Mat out;
-  cv::sepFilter2D(image, out, CV_32F, kernel, kernel.t(), cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
-  return out;
-}
-
 // Central differences (Matlab's gradient: one-sided at the borders).
 void CentralGradient(const cv::Mat& f, cv::Mat* gx, cv::Mat* gy) {
   const int rows = f.rows, cols = f.cols;
@@ -111,7 +97,7 @@ cv::Mat ComputeEdgeOrientation(const cv::Mat& strength, const cv::Mat& where) {
   ORG_CHECK(strength.type() == CV_32FC1) << "edge strength must be CV_32F";
   ORG_CHECK(where.empty() || (where.type() == CV_32FC1 && where.size() == strength.size()))
       << "orientation mask must be CV_32F of the strength's size";
-  cv::Mat smooth = TriangleSmooth(strength, 4);
+  cv::Mat smooth = TriangleSmooth(strength, 4, cv::BORDER_REFLECT);
   cv::Mat ox, oy, oxx, unused, oxy, oyy;
   CentralGradient(smooth, &ox, &oy);
   CentralGradient(ox, &oxx, &unused);

@@ -51,6 +51,8 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "created" << YAML::Value << info.created;
   e << YAML::Key << "roots" << YAML::Value << info.roots;
   e << YAML::Key << "notes" << YAML::Value << info.notes;
+  e << YAML::Key << "edge_method" << YAML::Value << info.edge_method;
+  e << YAML::Key << "edge_model" << YAML::Value << info.edge_model;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -68,10 +70,18 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.created = n["created"].as<std::string>("");
     info.roots = n["roots"].as<std::string>("");
     info.notes = n["notes"].as<std::string>("");
+    info.edge_method = n["edge_method"].as<std::string>("gradient");
+    info.edge_model = n["edge_model"].as<std::string>("");
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
   if (info.working_width < 0) throw FormatError(source, "info.working_width", "expected >= 0");
+  if (info.edge_method != "gradient" && info.edge_method != "structured-forest") {
+    throw FormatError(source, "info.edge_method", "expected 'gradient' or 'structured-forest', got '" + info.edge_method + "'");
+  }
+  if (info.edge_method == "structured-forest" && info.edge_model.empty()) {
+    throw FormatError(source, "info.edge_model", "a model trained on structured-forest edges must name its edge model");
+  }
   return info;
 }
 
@@ -185,7 +195,10 @@ ObstacleModel ObstacleModel::Load(const std::filesystem::path& path) {
     if (!in) throw Error("cannot open model file " + path.string());
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  return Deserialize(bytes, path.string());
+  ObstacleModel model = Deserialize(bytes, path.string());
+  std::filesystem::path edges = model.info.edge_model;
+  if (!edges.empty() && edges.is_relative()) model.info.edge_model = (path.parent_path() / edges).lexically_normal().string();
+  return model;
 }
 
 }  // namespace org::detect

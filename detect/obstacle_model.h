@@ -50,6 +50,12 @@ struct ObstacleModelInfo {
   std::string created;              // ISO 8601 UTC
   std::string roots;                // training dataset roots, ';'-separated
   std::string notes;                // free text
+  // The edges the forests were trained on (the detector must run the same):
+  // "gradient" or "structured-forest"; for the latter the edge model file,
+  // relative to the .orgmodel's folder unless absolute. Load() resolves it
+  // to a path usable as it is.
+  std::string edge_method = "gradient";
+  std::string edge_model;
 };
 
 struct NamedForest {

@@ -150,6 +150,10 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.seed = options.seed;
   model.info.num_frames = set.frames_used;
   model.info.created = IsoTimestampUtc();
+  model.info.edge_method = EdgeMethodName(options.detector.edges.method);
+  model.info.edge_model = options.detector.edges.method == EdgeMethod::kStructuredForest
+                              ? options.detector.edges.model_path
+                              : std::string();
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {
@@ -240,7 +244,14 @@ void PrintTrainSummary(const TrainSummary& s, std::ostream& out) {
 int RunTrainImpl(const std::vector<std::filesystem::path>& roots, const std::filesystem::path& output,
                  const TrainOptions& options, std::ostream& out) {
   TrainSummary summary;
-  const ObstacleModel model = TrainObstacleModel(roots, options, &summary);
+  ObstacleModel model = TrainObstacleModel(roots, options, &summary);
+  if (!model.info.edge_model.empty()) {
+    // Stored relative to the model's folder, so that the two files move together.
+    const std::filesystem::path folder = std::filesystem::absolute(output).parent_path();
+    const std::filesystem::path edges = std::filesystem::absolute(model.info.edge_model);
+    const std::filesystem::path relative = edges.lexically_relative(folder);
+    model.info.edge_model = relative.empty() ? edges.string() : relative.string();
+  }
   model.Save(output);
   PrintTrainSummary(summary, out);
   out << "\nwrote " << output.string() << " (" << std::filesystem::file_size(output) / 1024 << " KiB)\n";
