@@ -47,7 +47,8 @@ void AddDatasetCommand(CLI::App& sim) {
       "glossy floors whose mirror reflections of walls, doors, posters, pillars and people look like\n"
       "objects, and 1-4 small obstacles (2-30 cm) per sequence. Writes calibration.yaml (exactly the\n"
       "rendered camera and mount), an image and a label PNG per frame (0 unlabelled, 1 floor with its\n"
-      "reflections, 2.. obstacle instances; same rays as the image), odometry (exact base poses, or with\n"
+      "reflections, 2.. obstacle instances; same rays as the image), an object-id PNG per labelled\n"
+      "frame (--no-object-ids: none), odometry (exact base poses, or with\n"
       "--odom-noise-*) and timestamp files (10 Hz), and ROOT/sim_<split>.json listing scenes and\n"
       "obstacles. Same options and seed: the same bytes. A root keeps one rig: a second split written\n"
       "into the same root reuses its calibration.yaml. For a held-out test split, give it other\n"
@@ -93,6 +94,11 @@ void AddDatasetCommand(CLI::App& sim) {
   cmd->add_option("--min-step", o->trajectory.min_step, "Slowest forward motion (m per frame)")->capture_default_str();
   cmd->add_option("--max-step", o->trajectory.max_step, "Fastest forward motion (m per frame)")->capture_default_str();
   cmd->add_option("--noise", o->render.noise_sigma, "Sensor noise (grey levels, std)")->capture_default_str();
+  cmd->add_flag("--object-ids,!--no-object-ids", o->write_object_ids,
+               "Write a 16-bit object-id PNG beside every label (ROOT/objects/<split>/<scene>/\n"
+               "<scene>_<seq>_<frame>_objectIds.png: 0 nothing, 1 floor, 2.. one id per wall, piece of\n"
+               "furniture, part of a person or obstacle, the same in every frame of a sequence)")
+      ->capture_default_str();
   cmd->add_option("--contact-sheet", *sheet, "Also write a contact sheet PNG of the split to this path");
   cmd->callback([o, out, kinds, families, types, sheet] {
     o->out = *out;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "capture/dataset/object_ids.h"
 #include "capture/dataset/sequence.h"
 #include "core/atomic_file.h"
 #include "core/calibration_bundle.h"
@@ -174,6 +175,9 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
         const bool labelled = i % static_cast<size_t>(options.label_every) == 0;
         writer.AddFrame(view.bgr, records[i], TimestampRecord{records[i].frame_name, times[i], times[i]},
                         labelled ? view.label : cv::Mat());
+        if (labelled && options.write_object_ids) {
+          WriteObjectIds(writer.paths(), static_cast<int>(i) + 1, view.object_ids);
+        }
         summary.frames += 1;
         summary.labels += labelled ? 1 : 0;
         progress.Add(1, id.ToString());
@@ -189,7 +193,7 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
   }
   progress.Finish();
   WriteFileAtomic(options.out / ("sim_" + options.split + ".json"), manifest.dump(2) + "\n");
-  for (const char* folder : {"image", "gtCoarse_Segmentation", "odometry", "timestamp"}) {
+  for (const char* folder : {"image", "gtCoarse_Segmentation", "objects", "odometry", "timestamp"}) {
     summary.bytes += FolderBytes(options.out / folder / options.split);
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

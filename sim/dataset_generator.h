@@ -5,6 +5,8 @@
 //
 //   ROOT/calibration.yaml                     one rig for the root
 //   ROOT/image|gtCoarse_Segmentation|odometry|timestamp/<split>/<scene>/...
+//   ROOT/objects/<split>/<scene>/...          16-bit object ids of every labelled
+//                                             frame (capture/dataset/object_ids.h)
 //   ROOT/sim_<split>.json                     what was generated (scenes,
 //                                             floor families, reflection
 //                                             strengths, obstacles per sequence)
@@ -47,6 +49,7 @@ struct SimDatasetOptions {
   double odom_noise_translation = 0.0;  // relative noise of each frame-pair translation (0.05 = 5 %)
   double odom_noise_rotation = 0.0;     // rad of noise on each frame-pair rotation (e.g. 0.011)
   int motion_blur = 0;                  // k of a k x k line blur, random direction per frame (0 = off)
+  bool write_object_ids = true;         // an object-id PNG beside every label written
   RigOptions rig;                       // image size (default 640x360), distortion, mount ranges
   SceneGeneratorOptions scene;          // kinds, floor families, reflection range 0.1-0.7
   ObstacleOptions obstacles;            // types, 1-4 per sequence

@@ -123,6 +123,7 @@ TraceResult TraceRay(const Scene& scene, const Ray& ray, const TraceOptions& opt
   }
   result.depth = hit.t;
   result.label = hit.shape == -1 ? kLabelFloor : static_cast<uint8_t>(scene.shapes[hit.shape].label);
+  result.object_id = hit.shape == -1 ? uint16_t{1} : scene.ObjectIdOf(hit.shape);
   const Decal* decal = DecalAt(scene, hit);
   Color surface = ShadeSurface(scene, hit, options.shadows, decal);
   // Decals are flat matte paint: their colour as is, no mirror term.

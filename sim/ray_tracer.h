@@ -19,7 +19,8 @@
 // shapes that reach below the light), others the full BVH.
 //
 // The label is decided by the primary ray alone: 1 on the floor (whatever is
-// reflected in it), the shape's label on a shape, 0 when nothing is hit.
+// reflected in it), the shape's label on a shape, 0 when nothing is hit; so
+// is the object id (Scene::ObjectIdOf; 1 the floor, 0 nothing).
 
 #include <cstdint>
 
@@ -48,6 +49,7 @@ struct MirrorTerm {
 struct TraceResult {
   Color color{0, 0, 0};  // linear RGB
   uint8_t label = 0;
+  uint16_t object_id = 0;  // Scene's object id of the primary hit (0 nothing, 1 floor)
   double depth = 0;      // t of the primary hit (inf when nothing)
   MirrorTerm mirror;
 };

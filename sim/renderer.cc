@@ -139,6 +139,7 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
   const int w = camera.width, h = camera.height;
   view.bgr.create(h, w, CV_8UC3);
   view.label.create(h, w, CV_8UC1);
+  view.object_ids.create(h, w, CV_16UC1);
   view.depth.create(h, w, CV_32FC1);
   const Eigen::Matrix3d r = world_from_camera.RotationMatrix();
   const Eigen::Vector3d origin = world_from_camera.translation;
@@ -153,11 +154,13 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {
       auto* label = view.label.ptr<uint8_t>(y);
+      auto* object = view.object_ids.ptr<uint16_t>(y);
       auto* depth = view.depth.ptr<float>(y);
       for (int x = 0; x < w; ++x) {
         const uint64_t key = key_of(x, y);
         const TraceResult res = TraceRay(scene, Ray{origin, r * rays->At(x, y)}, options.trace, key);
         label[x] = res.label;
+        object[x] = res.object_id;
         depth[x] = static_cast<float>(res.depth);
         Color colour = res.color;
         if (filter_gloss) mirror[static_cast<size_t>(y) * w + x] = res.mirror;

@@ -1,7 +1,8 @@
 #pragma once
 
-// Renders one camera view of a Scene: an 8-bit BGR image and an 8-bit label
-// image made from the same primary rays.
+// Renders one camera view of a Scene: an 8-bit BGR image, an 8-bit label
+// image and a 16-bit object-id image (Scene's header) made from the same
+// primary rays.
 //
 // Camera: org::CameraModel (pinhole, radtan or equidistant). The ray of
 // pixel (u, v) is CameraModel::Unproject((u, v)) in the camera frame (x
@@ -85,6 +86,9 @@ class CameraRays {
 struct RenderedView {
   cv::Mat bgr;    // CV_8UC3
   cv::Mat label;  // CV_8UC1: 0 background, 1 floor, >= 2 obstacle id
+  // CV_16UC1: 0 nothing hit, 1 floor, >= 2 one id per object (Scene::ObjectIdOf),
+  // the same in every frame of a scene (capture/dataset/object_ids.h).
+  cv::Mat object_ids;
   cv::Mat depth;  // CV_32FC1: distance along the primary ray (m), inf where nothing
 };
 

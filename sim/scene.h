@@ -8,6 +8,11 @@
 // World frame = odometry frame of formats.md s.1: z up, the floor at z = 0.
 // Labels: the floor is label 1 (kLabelFloor); shapes carry 0 (background:
 // walls, furniture) or their obstacle instance id (>= 2).
+// Object ids (capture/dataset/object_ids.h): 0 nothing, 1 the floor, and
+// per shape 2 + its index, except that all shapes of one obstacle instance
+// (same label >= 2: a bottle and its cap, a cable's links, a stool's legs)
+// share the id of its first shape. Shapes keep their indices while a
+// sequence is rendered, so the ids are the same in every frame.
 //
 // Floor appearance: colour = (1 - w) * albedo * lighting + w * reflection,
 // with the Schlick-like weight
@@ -16,12 +21,14 @@
 // gloss_roughness > 0 the reflected ray is jittered (a glossy, blurred mirror).
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "core/error.h"
 #include "sim/bvh.h"
 #include "sim/shapes.h"
 #include "sim/textures.h"
@@ -88,6 +95,14 @@ struct Scene {
   // added since falls back to `bvh`).
   std::vector<Bvh> shadow_bvh;
   std::vector<double> shadow_bvh_z;
+  // Object id of each shape (see above); empty until Build().
+  std::vector<uint16_t> object_ids;
+
+  // Object id of shape `index` (2 + index before Build()).
+  uint16_t ObjectIdOf(int index) const {
+    return static_cast<size_t>(index) < object_ids.size() ? object_ids[static_cast<size_t>(index)]
+                                                          : static_cast<uint16_t>(2 + index);
+  }
 
   int AddMaterial(const Material& m) {
     materials.push_back(m);
@@ -99,6 +114,7 @@ struct Scene {
   }
   // Builds the BVHs; call after the last AddShape / light and before rendering.
   void Build() {
+    BuildObjectIds();
     bvh.Build(shapes);
     shadow_bvh.assign(lights.size(), Bvh());
     shadow_bvh_z.assign(lights.size(), 0.0);
@@ -109,6 +125,18 @@ struct Scene {
         if (shapes[i].Bounds().min.z() <= lights[l].position.z()) below.push_back(static_cast<int>(i));
       }
       shadow_bvh[l].Build(shapes, below);
+    }
+  }
+
+ private:
+  void BuildObjectIds() {
+    // 16-bit ids: 2 + index must fit.
+    ORG_CHECK(shapes.size() <= 65533) << "too many shapes for 16-bit object ids: " << shapes.size();
+    object_ids.assign(shapes.size(), 0);
+    std::map<int, uint16_t> first_of_label;
+    for (size_t i = 0; i < shapes.size(); ++i) {
+      const uint16_t own = static_cast<uint16_t>(2 + i);
+      object_ids[i] = shapes[i].label >= 2 ? first_of_label.try_emplace(shapes[i].label, own).first->second : own;
     }
   }
 };

@@ -130,6 +130,7 @@ SimSequence RenderSimSequence(const SimSequenceSpec& spec) {
     if (spec.motion_blur > 1) view.bgr = MotionBlur(view.bgr, spec.motion_blur, theta);
     out.images.push_back(view.bgr);
     out.labels.push_back(view.label);
+    out.object_ids.push_back(view.object_ids);
   }
   return out;
 }

@@ -9,6 +9,7 @@
 //   spec.obstacles = {ObstacleType::kBox};   // tiles, reflection 0.6, one box
 //   org::sim::SimSequence seq = org::sim::RenderSimSequence(spec);
 //   seq.images[i]   8-bit BGR, seq.labels[i] 8-bit (0/1/2..),
+//   seq.object_ids[i] 16-bit per-object ids (sim/scene.h),
 //   seq.odom_from_base[i] exact base poses, seq.odometry[i] as written
 //   (noisy if asked), seq.calibration the bundle (camera, T_base_camera,
 //   ground plane), seq.scene the scene (for projecting known points).
@@ -80,6 +81,7 @@ struct SimSequence {
   std::vector<double> times;           // s
   std::vector<cv::Mat> images;         // 8-bit BGR
   std::vector<cv::Mat> labels;         // 8-bit: 0 background, 1 floor, >= 2 obstacle
+  std::vector<cv::Mat> object_ids;     // 16-bit: 0 nothing, 1 floor, >= 2 per object (not written)
   std::vector<ObstacleInfo> obstacles;
   Scene scene;                         // with BVH built
 

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "capture/dataset/object_ids.h"
 #include "capture/dataset/sequence.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
@@ -106,6 +107,34 @@ TEST(SimDataset, SecondSplitReusesTheRootsRig) {
   SimDatasetOptions other_size = test;
   other_size.rig.width = 320;
   EXPECT_THROW(GenerateDataset(other_size), UsageError);
+}
+
+TEST(SimDataset, ObjectIdsBesideEveryLabel) {
+  testing::TestDir dir;
+  SimDatasetOptions o = Tiny(dir.path(), 2);
+  o.scenes = 1;
+  o.label_every = 2;
+  GenerateDataset(o);
+  const auto ids = Dataset::Open(dir.path()).Sequences("test");
+  ASSERT_EQ(ids.size(), 1u);
+  const Sequence seq = Sequence::Open(dir.path(), ids[0]);
+  const cv::Size size(160, 90);
+  for (size_t i = 0; i < seq.size(); ++i) {
+    const std::optional<cv::Mat> objects = ReadObjectIds(seq.paths(), seq.frames()[i].number, size);
+    ASSERT_EQ(objects.has_value(), seq.frames()[i].label_path.has_value()) << "frame " << i;
+    if (!objects) continue;
+    const cv::Mat label = *seq.ReadLabel(i);
+    EXPECT_EQ(cv::countNonZero((label == 1) != (*objects == 1)), 0);  // the floor is 1, and only it
+    EXPECT_EQ(cv::countNonZero(*objects == 0), cv::countNonZero((*objects == 0) & (label == 0)));
+    double max_id = 0;
+    cv::minMaxLoc(*objects, nullptr, &max_id);
+    EXPECT_GT(max_id, 2);  // walls, furniture, obstacles
+  }
+  testing::TestDir none;
+  o.out = none.path();
+  o.write_object_ids = false;
+  GenerateDataset(o);
+  EXPECT_FALSE(fs::exists(none / "objects"));
 }
 
 TEST(SimDatasetOptions, CheckNamesTheBadOption) {
