@@ -1,6 +1,7 @@
 // org sim dataset | contact-sheet | calib-intrinsics | calib-odom | ground-pairs:
 // rendered data with exact ground truth (sim/).
 
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -32,6 +33,87 @@ std::vector<T> ParseList(const std::string& text, T (*parse)(const std::string&)
   for (const std::string& name : SplitList(text)) out.push_back(parse(name));
   if (out.empty()) throw UsageError(flag + ": expected a comma-separated list, got '" + text + "'");
   return out;
+}
+
+// Options that --randomize-look sets and that, given as well, override it:
+// each copies its field from the parsed options into the randomised ones.
+struct KeptOption {
+  CLI::Option* option;
+  std::function<void(sim::SimDatasetOptions& to, sim::SimDatasetOptions& from)> copy;
+};
+
+template <typename T>
+void AddLookOption(CLI::App* cmd, const std::shared_ptr<sim::SimDatasetOptions>& o, std::vector<KeptOption>* kept,
+                   const std::string& flag, T& (*field)(sim::SimDatasetOptions&), const std::string& help) {
+  CLI::Option* option = cmd->add_option(flag, field(*o), help)->capture_default_str();
+  kept->push_back({option, [field](sim::SimDatasetOptions& to, sim::SimDatasetOptions& from) {
+                     field(to) = field(from);
+                   }});
+}
+
+// The look knobs (sim/look_randomization.h) and the floor's reflection knobs.
+std::vector<KeptOption> AddLookOptions(CLI::App* cmd, const std::shared_ptr<sim::SimDatasetOptions>& o) {
+  using O = sim::SimDatasetOptions;
+  std::vector<KeptOption> kept;
+  auto add = [&](const std::string& flag, double& (*field)(O&), const std::string& help) {
+    AddLookOption(cmd, o, &kept, flag, field, help);
+  };
+  add("--look-reflection-min", [](O& d) -> double& { return d.look.reflection_min; },
+      "Per scene: draw the floor reflection strength again (the room unchanged), uniform from here... "
+      "(< 0: the room's, --reflection-min/max) (--randomize-look: 0.05)");
+  add("--look-reflection-max", [](O& d) -> double& { return d.look.reflection_max; },
+      "...to here (--randomize-look: 0.85)");
+  add("--look-glossy-probability", [](O& d) -> double& { return d.look.glossy_probability; },
+      "Per scene: draw whether the floor is glossy again, with this probability (< 0: the room's) "
+      "(--randomize-look: 0.5)");
+  add("--look-max-gloss-roughness", [](O& d) -> double& { return d.look.max_gloss_roughness; },
+      "Gloss roughness (rad) of a floor drawn glossy by --look-glossy-probability: U(0.3, 1) x this "
+      "(--randomize-look: 0.05)");
+  add("--floor-color-jitter", [](O& d) -> double& { return d.look.floor_color_jitter; },
+      "Per scene: floor colours times exp(U(-j, j)) per channel (--randomize-look: 0.25)");
+  add("--floor-scale-jitter", [](O& d) -> double& { return d.look.floor_scale_jitter; },
+      "Per scene: floor texture size (tiles, planks, veins) times exp(U(-j, j)) (--randomize-look: 0.35)");
+  add("--light-scale-min", [](O& d) -> double& { return d.look.light_scale_min; },
+      "Per sequence: lights' intensity times a log-uniform factor from here... (--randomize-look: 0.5)");
+  add("--light-scale-max", [](O& d) -> double& { return d.look.light_scale_max; }, "...to here (--randomize-look: 1.6)");
+  add("--ambient-scale-min", [](O& d) -> double& { return d.look.ambient_scale_min; },
+      "Per sequence: ambient light times a log-uniform factor from here... (--randomize-look: 0.5)");
+  add("--ambient-scale-max", [](O& d) -> double& { return d.look.ambient_scale_max; },
+      "...to here (--randomize-look: 1.8)");
+  add("--light-tint", [](O& d) -> double& { return d.look.light_tint; },
+      "Per sequence: lights' colour temperature, red x (1 + t), blue x (1 - t), t ~ U(-x, x) "
+      "(--randomize-look: 0.15)");
+  add("--exposure-min", [](O& d) -> double& { return d.look.exposure_min; },
+      "Per sequence: exposure, log-uniform from here... (--randomize-look: 0.6)");
+  add("--exposure-max", [](O& d) -> double& { return d.look.exposure_max; }, "...to here (--randomize-look: 1.5)");
+  add("--exposure-jitter", [](O& d) -> double& { return d.look.exposure_jitter; },
+      "Per frame: exposure times exp(N(0, x)), auto exposure (--randomize-look: 0.03)");
+  add("--white-balance", [](O& d) -> double& { return d.look.white_balance; },
+      "Per sequence: red and blue gains exp(U(-x, x)) (--randomize-look: 0.12)");
+  add("--vignetting-min", [](O& d) -> double& { return d.look.vignetting_min; },
+      "Per sequence: corner darkening (0..1), uniform from here... (--randomize-look: 0)");
+  add("--vignetting-max", [](O& d) -> double& { return d.look.vignetting_max; },
+      "...to here (--randomize-look: 0.45)");
+  add("--defocus-min", [](O& d) -> double& { return d.look.defocus_min; },
+      "Per sequence: defocus disc radius (px), uniform from here... (--randomize-look: 0)");
+  add("--defocus-max", [](O& d) -> double& { return d.look.defocus_max; },
+      "...to here (--randomize-look: 1.2 px per 640 px of width)");
+  add("--read-noise-min", [](O& d) -> double& { return d.look.read_noise_min; },
+      "Per sequence: read noise (grey levels, std), uniform from here... (< 0: --noise) (--randomize-look: 0.5)");
+  add("--read-noise-max", [](O& d) -> double& { return d.look.read_noise_max; }, "...to here (--randomize-look: 3)");
+  add("--shot-noise-min", [](O& d) -> double& { return d.look.shot_noise_min; },
+      "Per sequence: shot noise, variance per unit linear signal (1/full-well photons), log-uniform from here... "
+      "(--randomize-look: 0.00025)");
+  add("--shot-noise-max", [](O& d) -> double& { return d.look.shot_noise_max; },
+      "...to here (--randomize-look: 0.0025)");
+  AddLookOption<int>(cmd, o, &kept, "--jpeg-quality-min", [](O& d) -> int& { return d.look.jpeg_quality_min; },
+                     "Per frame: JPEG round trip at a quality (1..100) uniform from here... (0: none) "
+                     "(--randomize-look: 55)");
+  AddLookOption<int>(cmd, o, &kept, "--jpeg-quality-max", [](O& d) -> int& { return d.look.jpeg_quality_max; },
+                     "...to here (--randomize-look: 95)");
+  add("--jpeg-probability", [](O& d) -> double& { return d.look.jpeg_probability; },
+      "Share of the sequences JPEG-compressed when a quality is set (--randomize-look: 0.7)");
+  return kept;
 }
 
 void AddDatasetCommand(CLI::App& sim) {
@@ -76,6 +158,9 @@ void AddDatasetCommand(CLI::App& sim) {
   cmd->add_option("--glossy-probability", o->scene.glossy_probability,
                   "Share of scenes whose floor mirror is blurred (glossy)")
       ->capture_default_str();
+  cmd->add_option("--max-gloss-roughness", o->scene.max_gloss_roughness,
+                  "Largest gloss roughness (rad, std of the reflected ray's jitter; a glossy scene draws 0.3-1 x this)")
+      ->capture_default_str();
   cmd->add_option("--scene-kinds", *kinds, "Scene kinds to draw from: hall,corridor,office")->capture_default_str();
   cmd->add_option("--floor-families", *families, "Floor families to draw from: tiles,marble,wood,plain")
       ->capture_default_str();
@@ -99,9 +184,25 @@ void AddDatasetCommand(CLI::App& sim) {
                "<scene>_<seq>_<frame>_objectIds.png: 0 nothing, 1 floor, 2.. one id per wall, piece of\n"
                "furniture, part of a person or obstacle, the same in every frame of a sequence)")
       ->capture_default_str();
+  auto randomize = std::make_shared<bool>(false);
+  cmd->add_flag("--randomize-look", *randomize,
+                "Randomise the look for data that transfers to other renderers and cameras: floor colour,\n"
+                "texture size, reflection strength (0.05-0.85) and gloss (half the scenes, up to 0.05 rad);\n"
+                "light level and colour, exposure (per sequence and per frame); white balance, vignetting,\n"
+                "defocus, read and shot noise, JPEG (the ranges each knob's help gives). Knobs given too\n"
+                "override it. Rooms, paths and obstacles stay those of the same seed without it.");
+  auto kept = std::make_shared<std::vector<KeptOption>>(AddLookOptions(cmd, o));
   cmd->add_option("--contact-sheet", *sheet, "Also write a contact sheet PNG of the split to this path");
-  cmd->callback([o, out, kinds, families, types, sheet] {
+  cmd->callback([o, out, kinds, families, types, sheet, randomize, kept] {
     o->out = *out;
+    if (*randomize) {
+      sim::SimDatasetOptions randomized = *o;
+      randomized.RandomizeLook();
+      for (const KeptOption& k : *kept) {
+        if (k.option->count() > 0) k.copy(randomized, *o);
+      }
+      *o = randomized;
+    }
     o->scene.kinds = ParseList(*kinds, sim::SceneKindFromString, "--scene-kinds");
     o->scene.floor_families = ParseList(*families, sim::FloorFamilyFromString, "--floor-families");
     o->obstacles.types = ParseList(*types, sim::ObstacleTypeFromString, "--obstacle-types");

@@ -58,11 +58,19 @@ BenchScene MakeBenchScene(SceneKind kind, int width, int height) {
   return b;
 }
 
-void RenderBench(benchmark::State& state, SceneKind kind, int width, int height, bool glossy) {
+// `look`: every camera effect of --randomize-look on (defocus, vignetting,
+// shot noise, white balance; JPEG is the generator's, not timed here).
+void RenderBench(benchmark::State& state, SceneKind kind, int width, int height, bool glossy, bool look = false) {
   BenchScene b = MakeBenchScene(kind, width, height);
   if (glossy) b.scene.gloss_roughness = 0.02;
   const CameraRays rays(b.rig.camera);
   RenderOptions options;
+  if (look) {
+    options.defocus_radius_px = 1.0;
+    options.vignetting = 0.3;
+    options.shot_noise = 0.001;
+    options.white_balance = Eigen::Vector3f(1.1f, 1.0f, 0.9f);
+  }
   RenderedView view;
   const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
@@ -83,12 +91,14 @@ void BM_Render640x360Hall(benchmark::State& s) { RenderBench(s, SceneKind::kHall
 void BM_Render640x360Office(benchmark::State& s) { RenderBench(s, SceneKind::kOffice, 640, 360, false); }
 void BM_Render640x360HallGlossy(benchmark::State& s) { RenderBench(s, SceneKind::kHall, 640, 360, true); }
 void BM_Render1920x1080Hall(benchmark::State& s) { RenderBench(s, SceneKind::kHall, 1920, 1080, false); }
+void BM_Render640x360HallLook(benchmark::State& s) { RenderBench(s, SceneKind::kHall, 640, 360, false, true); }
 
 BENCHMARK(BM_Render640x360Corridor)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render640x360Hall)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render640x360Office)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render640x360HallGlossy)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Render1920x1080Hall)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_Render640x360HallLook)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -13,6 +13,7 @@
 #include "core/calibration_bundle.h"
 #include "core/error.h"
 #include "core/logging.h"
+#include "sim/camera_effects.h"
 #include "sim/image_effects.h"
 #include "sim/sim_sequence.h"
 
@@ -22,6 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// Mixed into the look generators' seeds (apart from the scene and path ones).
+constexpr uint64_t kLookKey = 0x100cULL;
 
 uint64_t SplitKey(const std::string& split) {
   uint64_t h = 1469598103934665603ULL;  // FNV-1a
@@ -98,6 +101,7 @@ bool SimDatasetOptions::Check(std::string* why) const {
   t.frames = frames;
   if (!t.Check(&sub)) return fail("trajectory: " + sub);
   if (!render.Check(&sub)) return fail("render: " + sub);
+  if (!look.Check(&sub)) return fail("look: " + sub);
   return true;
 }
 
@@ -113,13 +117,20 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
   SimDatasetSummary summary;
   nlohmann::json manifest = {{"generator", "org sim dataset"}, {"seed", options.seed}, {"split", options.split},
                              {"scenes", nlohmann::json::array()}};
+  if (options.look.Any()) manifest["look"] = ToJson(options.look);
   Progress progress("sim dataset " + options.split, static_cast<size_t>(options.scenes) * options.sequences * options.frames,
                     options.progress);
   const uint64_t split_key = SplitKey(options.split);
   for (int s = 0; s < options.scenes; ++s) {
     const int number = options.first_scene_number + s;
     SimRng scene_rng(HashMix(options.seed, split_key, static_cast<uint64_t>(number)));
-    const Room room = GenerateRoom(options.scene, number, scene_rng);
+    Room room = GenerateRoom(options.scene, number, scene_rng);
+    const bool look = options.look.Any();
+    nlohmann::json floor_look;
+    if (look) {
+      SimRng look_rng(HashMix(options.seed, split_key, static_cast<uint64_t>(number), kLookKey));
+      floor_look = RandomizeFloor(options.look, look_rng, &room.scene);
+    }
     summary.scene_names.push_back(room.scene.name);
     nlohmann::json scene_json = {{"name", room.scene.name},
                                  {"kind", SceneKindToString(room.kind)},
@@ -127,6 +138,7 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
                                  {"reflection_strength", room.scene.reflection_strength},
                                  {"gloss_roughness", room.scene.gloss_roughness},
                                  {"sequences", nlohmann::json::array()}};
+    if (look) scene_json["floor_look"] = floor_look;
     for (int q = 1; q <= options.sequences; ++q) {
       SimRng rng(HashMix(options.seed, split_key, static_cast<uint64_t>(number), static_cast<uint64_t>(q)));
       SequenceId id;
@@ -161,17 +173,25 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
       // Obstacles of this sequence.
       Scene scene = room.scene;
       const std::vector<ObstacleInfo> obstacles = AddObstacles(options.obstacles, cams, hfov, area, &scene, rng);
+      SimRng look_rng(HashMix(options.seed, split_key, static_cast<uint64_t>(number) * 10000 + q, kLookKey));
+      const SequenceLook seq_look = look ? DrawSequenceLook(options.look, look_rng) : SequenceLook();
+      if (look) ApplyLook(seq_look, &scene);
       scene.Build();
       summary.obstacles += static_cast<int>(obstacles.size());
       // Render and write.
       SequenceWriter writer(options.out, id);
       const std::vector<OdometryRecord> records = MakeOdometryRecords(id, written, times);
+      nlohmann::json jpeg_qualities = nlohmann::json::array();
       for (size_t i = 0; i < path.size(); ++i) {
         RenderOptions render = options.render;
         render.seed = HashMix(options.seed, split_key, static_cast<uint64_t>(number) * 10000 + q, i);
+        const FrameLook frame_look = look ? DrawFrameLook(options.look, seq_look, look_rng) : FrameLook();
+        if (look) ApplyLook(seq_look, frame_look, &render);
         RenderedView view = RenderView(scene, rig.camera, cams[i], render, &rays);
         const double theta = rng.Uniform(0, kPi);
         if (options.motion_blur > 1) view.bgr = MotionBlur(view.bgr, options.motion_blur, theta);
+        if (frame_look.jpeg_quality > 0) view.bgr = JpegRoundTrip(view.bgr, frame_look.jpeg_quality);
+        if (seq_look.jpeg) jpeg_qualities.push_back(frame_look.jpeg_quality);
         const bool labelled = i % static_cast<size_t>(options.label_every) == 0;
         writer.AddFrame(view.bgr, records[i], TimestampRecord{records[i].frame_name, times[i], times[i]},
                         labelled ? view.label : cv::Mat());
@@ -186,6 +206,10 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
       summary.sequences += 1;
       nlohmann::json seq_json = {{"seq", id.seq}, {"frames", options.frames}, {"obstacles", nlohmann::json::array()}};
       for (const ObstacleInfo& o : obstacles) seq_json["obstacles"].push_back(ObstacleJson(o));
+      if (look) {
+        seq_json["look"] = ToJson(seq_look);
+        if (seq_look.jpeg) seq_json["look"]["jpeg_quality"] = jpeg_qualities;
+      }
       scene_json["sequences"].push_back(seq_json);
     }
     manifest["scenes"].push_back(scene_json);

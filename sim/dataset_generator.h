@@ -9,14 +9,19 @@
 //                                             frame (capture/dataset/object_ids.h)
 //   ROOT/sim_<split>.json                     what was generated (scenes,
 //                                             floor families, reflection
-//                                             strengths, obstacles per sequence)
+//                                             strengths, obstacles per sequence;
+//                                             with a randomised look what
+//                                             was drawn per scene, sequence
+//                                             and frame)
 //
 // Seeds: the rig comes from (seed), scene s of a split from (seed, split, s),
 // sequence q from (seed, split, s, q): the same options give the same bytes,
 // and a train and a test split made with the same seed share the rig but
 // not the scenes. If ROOT/calibration.yaml already exists (another split was
 // generated there before), its rig is reused so the root keeps one rig; an
-// image size that disagrees with it is an error.
+// image size that disagrees with it is an error. The look (LookOptions) is
+// drawn from generators of its own, from (seed, split, scene) and (seed,
+// split, scene, sequence): turning it on changes no room, path or obstacle.
 //
 // Held-out test splits: choose scene kinds, floor families and obstacle
 // types per split (e.g. train: tiles,wood + box,bottle,phone; test: marble,
@@ -29,6 +34,7 @@
 #include <vector>
 
 #include "core/progress.h"
+#include "sim/look_randomization.h"
 #include "sim/renderer.h"
 #include "sim/rig.h"
 #include "sim/scene_generator.h"
@@ -55,9 +61,12 @@ struct SimDatasetOptions {
   ObstacleOptions obstacles;            // types, 1-4 per sequence
   TrajectoryOptions trajectory;         // speed 2-10 cm/frame, turns, stops (frames set from above)
   RenderOptions render;                 // one ray per pixel, sensor noise 1 grey level
+  LookOptions look;                     // randomised look (floor, lights, camera); neutral by default
   ProgressOptions progress;
 
   bool Check(std::string* why) const;
+  // The `--randomize-look` set: look = RandomizedLook(rig.width).
+  void RandomizeLook() { look = RandomizedLook(rig.width); }
 };
 
 struct SimDatasetSummary {

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
+#include "sim/camera_effects.h"
 #include "sim/sampling.h"
 
 namespace org::sim {
@@ -26,6 +27,11 @@ bool RenderOptions::Check(std::string* why) const {
   if (!(exposure > 0)) return fail("exposure must be > 0");
   if (!(blur_sigma_px >= 0)) return fail("blur_sigma_px must be >= 0");
   if (!(noise_sigma >= 0)) return fail("noise_sigma must be >= 0");
+  if (!(defocus_radius_px >= 0 && defocus_radius_px <= 64)) return fail("defocus_radius_px must be in [0, 64]");
+  if (!(vignetting >= 0 && vignetting < 1)) return fail("vignetting must be in [0, 1)");
+  if (!(shot_noise >= 0 && shot_noise <= 1)) return fail("shot_noise must be in [0, 1]");
+  if (!((white_balance.array() > 0).all() && (white_balance.array() < 10).all()))
+    return fail("white_balance gains must be in (0, 10)");
   if (trace.glossy_samples < 1) return fail("glossy_samples must be >= 1");
   if (glossy_filter_radius < 0 || glossy_filter_radius > 8) return fail("glossy_filter_radius must be in 0..8");
   if (!(glossy_filter_depth_tolerance >= 0)) return fail("glossy_filter_depth_tolerance must be >= 0");
@@ -123,6 +129,20 @@ void FilterGlossyReflections(const std::vector<MirrorTerm>& mirror, int w, int h
   });
 }
 
+// Defocus, vignetting, shot noise and white balance (each only when on).
+void ApplyCameraEffects(const RenderOptions& options, const CameraModel& camera, std::vector<Color>* linear) {
+  const bool any = options.defocus_radius_px > 0 || options.vignetting > 0 || options.shot_noise > 0 ||
+                   options.white_balance != Eigen::Vector3f::Ones();
+  if (!any) return;
+  cv::Mat image(camera.height, camera.width, CV_32FC3, linear->data());
+  ApplyDefocus(options.defocus_radius_px, &image);
+  ApplyVignetting(options.vignetting, Eigen::Vector2d(camera.cx, camera.cy), &image);
+  // Photon noise of the exposed signal e x: e x + sqrt(k e x) N, i.e.
+  // x + sqrt(k x / e) N before the exposure.
+  AddShotNoise(options.shot_noise / options.exposure, HashMix(options.seed, 0x5407ULL), &image);
+  ApplyWhiteBalance(options.white_balance, &image);
+}
+
 }  // namespace
 
 RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rigid3& world_from_camera,
@@ -208,6 +228,7 @@ RenderedView RenderView(const Scene& scene, const CameraModel& camera, const Rig
     cv::GaussianBlur(image.clone(), image, cv::Size(0, 0), options.blur_sigma_px, options.blur_sigma_px,
                      cv::BORDER_REPLICATE);
   }
+  ApplyCameraEffects(options, camera, &linear);
   // Exposure, gamma, sensor noise.
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y < rows.end(); ++y) {

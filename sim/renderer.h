@@ -10,7 +10,8 @@
 // is exactly the one rendered; pixel centres are integer coordinates
 // (formats.md s.1). world_from_camera = odom_from_base * base_from_camera.
 //
-// Colour: linear RGB from TraceRay, times `exposure`, gamma 1/2.2, plus
+// Colour: linear RGB from TraceRay, [lens blur, defocus, vignetting, shot
+// noise, white balance when asked], times `exposure`, gamma 1/2.2, plus
 // sensor noise N(0, noise_sigma) in 8-bit units hashed from (seed, pixel),
 // so the image does not depend on thread scheduling. With
 // samples_per_axis = n > 1 the colour averages an n x n grid of sub-pixel
@@ -63,6 +64,18 @@ struct RenderOptions {
   double exposure = 1.0;
   // Gaussian sensor noise in 8-bit grey levels (0 = none).
   double noise_sigma = 1.0;
+  // Camera effects on the linear colour (sim/camera_effects.h), in this
+  // order after the blur; all off by default (then the image is exactly as
+  // without them). Lens defocus: disc radius (px, 0 = none).
+  double defocus_radius_px = 0.0;
+  // Vignetting: the corner farthest from the principal point is this much
+  // darker (0 = none, < 1).
+  double vignetting = 0.0;
+  // Shot noise: variance per unit of exposed linear signal (0 = none; e.g.
+  // 1/1000 for a 1000-photon full well), keyed on the frame's seed.
+  double shot_noise = 0.0;
+  // White balance gains on linear R, G, B (1, 1, 1 = none).
+  Eigen::Vector3f white_balance = Eigen::Vector3f::Ones();
   // Seed of the per-frame noise and glossy jitter.
   uint64_t seed = 0;
 

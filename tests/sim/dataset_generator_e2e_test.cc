@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "capture/dataset/object_ids.h"
 #include "capture/dataset/sequence.h"
@@ -135,6 +136,46 @@ TEST(SimDataset, ObjectIdsBesideEveryLabel) {
   o.write_object_ids = false;
   GenerateDataset(o);
   EXPECT_FALSE(fs::exists(none / "objects"));
+}
+
+TEST(SimDataset, RandomizedLookChangesImagesOnly) {
+  // Same seed with and without the look: same rooms, paths and obstacles
+  // (labels, object ids, odometry), other pixels; and the look is recorded.
+  testing::TestDir plain, look, again;
+  SimDatasetOptions o = Tiny(plain.path(), 4);
+  GenerateDataset(o);
+  o.RandomizeLook();
+  o.look.jpeg_probability = 1.0;
+  o.out = look.path();
+  GenerateDataset(o);
+  o.out = again.path();
+  GenerateDataset(o);
+  const auto fp = ReadTree(plain.path()), fl = ReadTree(look.path()), fa = ReadTree(again.path());
+  ASSERT_EQ(fp.size(), fl.size());
+  int images = 0;
+  for (const auto& [name, bytes] : fl) {
+    if (name == "calibration.yaml") continue;
+    ASSERT_TRUE(fa.count(name)) << name;
+    EXPECT_TRUE(bytes == fa.at(name)) << name << " differs between two runs with the same seed";
+    ASSERT_TRUE(fp.count(name)) << name;
+    if (name.rfind("image/", 0) == 0) {
+      images += 1;
+      EXPECT_FALSE(bytes == fp.at(name)) << name << " has the plain look";
+    } else if (name.find("sim_test.json") == std::string::npos) {
+      EXPECT_TRUE(bytes == fp.at(name)) << name << " changed with the look";
+    }
+  }
+  EXPECT_EQ(images, 6);
+  const nlohmann::json manifest = nlohmann::json::parse(fl.at("sim_test.json"));
+  EXPECT_TRUE(manifest.contains("look"));
+  const nlohmann::json& scene = manifest["scenes"][0];
+  EXPECT_TRUE(scene.contains("floor_look"));
+  const nlohmann::json& seq_look = scene["sequences"][0]["look"];
+  for (const char* key : {"exposure", "white_balance", "vignetting", "defocus_radius_px", "read_noise", "shot_noise"})
+    EXPECT_TRUE(seq_look.contains(key)) << key;
+  ASSERT_EQ(seq_look["jpeg_quality"].size(), 3u);
+  EXPECT_GE(seq_look["jpeg_quality"][0].get<int>(), 55);
+  EXPECT_FALSE(nlohmann::json::parse(fp.at("sim_test.json")).contains("look"));
 }
 
 TEST(SimDatasetOptions, CheckNamesTheBadOption) {

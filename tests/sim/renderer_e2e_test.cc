@@ -147,6 +147,35 @@ TEST(Renderer, PerLightShadowTreesGiveTheSameImage) {
   EXPECT_GT(cv::norm(a.bgr, c.bgr, cv::NORM_L1), 0.0);  // there are shadows to get right
 }
 
+TEST(Renderer, CameraEffectsChangeOnlyTheColour) {
+  const Fixture f = MakeFixture(8, false);
+  RenderOptions plain, dark_corners, all;
+  plain.noise_sigma = dark_corners.noise_sigma = 0;
+  dark_corners.vignetting = 0.5;
+  all.vignetting = 0.3;
+  all.defocus_radius_px = 1.0;
+  all.shot_noise = 0.002;
+  all.white_balance = Eigen::Vector3f(1.1f, 1.0f, 0.9f);
+  const RenderedView a = RenderView(f.scene, f.rig.camera, f.odom_from_camera, plain);
+  const RenderedView b = RenderView(f.scene, f.rig.camera, f.odom_from_camera, dark_corners);
+  const RenderedView c = RenderView(f.scene, f.rig.camera, f.odom_from_camera, all);
+  for (const RenderedView* v : {&b, &c}) {
+    EXPECT_EQ(cv::norm(a.label, v->label, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(a.object_ids, v->object_ids, cv::NORM_INF), 0.0);
+    EXPECT_GT(cv::norm(a.bgr, v->bgr, cv::NORM_L1), 0.0);
+  }
+  // Vignetting: the (floor's) bottom corners darker, the principal point as it was.
+  const cv::Rect corner(0, a.bgr.rows - 12, 20, 12);
+  EXPECT_LT(cv::mean(b.bgr(corner))[1], 0.9 * cv::mean(a.bgr(corner))[1]);
+  const cv::Point pp(static_cast<int>(f.rig.camera.cx), static_cast<int>(f.rig.camera.cy));
+  EXPECT_NEAR(b.bgr.at<cv::Vec3b>(pp)[1], a.bgr.at<cv::Vec3b>(pp)[1], 1);
+  // Still independent of the threads.
+  RenderedView one;
+  tbb::task_arena single(1);
+  single.execute([&] { one = RenderView(f.scene, f.rig.camera, f.odom_from_camera, all); });
+  EXPECT_EQ(cv::norm(one.bgr, c.bgr, cv::NORM_INF), 0.0);
+}
+
 TEST(RenderOptions, CheckRejectsBadValues) {
   RenderOptions o;
   std::string why;
@@ -158,6 +187,14 @@ TEST(RenderOptions, CheckRejectsBadValues) {
   o.glossy_filter_radius = -1;
   EXPECT_FALSE(o.Check(&why));
   EXPECT_THAT(why, ::testing::HasSubstr("glossy_filter_radius"));
+  o = RenderOptions();
+  o.vignetting = 1.0;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("vignetting"));
+  o = RenderOptions();
+  o.white_balance = Eigen::Vector3f(1, 0, 1);
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("white_balance"));
 }
 
 }  // namespace
