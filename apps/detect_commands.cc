@@ -60,6 +60,9 @@ void AddTrainEdgesCommand(CLI::App& train) {
   cmd->add_option("--textured-negatives", o.textured_negative_share,
                   "Share of the negatives drawn on the strongest image gradients")
       ->capture_default_str();
+  cmd->add_option("--obstacle-positives", o.obstacle_positive_share,
+                  "Share of the positives drawn on obstacle outlines (label >= 2)")
+      ->capture_default_str();
   cmd->add_option("--feature-fraction", o.feature_fraction, "Share of the 7228 feature ids each tree sees")
       ->capture_default_str();
   cmd->add_option("--max-depth", o.max_depth, "Deepest node")->capture_default_str();

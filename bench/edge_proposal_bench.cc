@@ -17,6 +17,8 @@
 //    (from ROOT/sim_<split>.json when the root was rendered);
 //  - milliseconds per frame of the edges and of the proposals.
 // --opencv: run the models through cv::ximgproc::StructuredEdgeDetection.
+// --gain G (default 2, EdgeOptions::forest_gain), --fragments W (the
+// fragment-mean grouping of edge_fragments.h, 0 = off).
 
 #include <chrono>
 #include <cstdio>
@@ -210,6 +212,7 @@ int main(int argc, char** argv) {
   std::string split = "train";
   int width = 640, max_frames = 0;
   bool opencv = false, gradient = true;
+  float gain = 2.f, fragments = 0.f;
   std::vector<std::string> models;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -218,6 +221,8 @@ int main(int argc, char** argv) {
     else if (a == "--max-frames" && i + 1 < argc) max_frames = std::stoi(argv[++i]);
     else if (a == "--edge-model" && i + 1 < argc) models.push_back(argv[++i]);
     else if (a == "--opencv") opencv = true;
+    else if (a == "--gain" && i + 1 < argc) gain = std::stof(argv[++i]);
+    else if (a == "--fragments" && i + 1 < argc) fragments = std::stof(argv[++i]);
     else if (a == "--no-gradient") gradient = false;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
@@ -232,7 +237,7 @@ int main(int argc, char** argv) {
                 argv[1], split.c_str(), frames.size(), instances, width);
     if (gradient) RunVariant("gradient", *detect::CreateEdgeDetector({}), frames);
     for (const std::string& m : models) {
-      RunVariant("structured forest " + m + (opencv ? " (OpenCV)" : ""), detect::StructuredEdgeDetector(m, opencv), frames);
+      RunVariant("structured forest " + m + (opencv ? " (OpenCV)" : ""), detect::StructuredEdgeDetector(m, opencv, gain, fragments), frames);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "edge_proposal_bench: %s\n", e.what());

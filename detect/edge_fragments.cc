@@ -109,4 +109,16 @@ EdgeFragments SplitEdgeFragments(const cv::Mat& strength, float min_strength) {
   return out;
 }
 
+void BlendWithFragmentMeans(cv::Mat* strength, float min_strength, float weight) {
+  if (weight <= 0.f) return;
+  const EdgeFragments fragments = SplitEdgeFragments(*strength, min_strength);
+  for (int y = 0; y < strength->rows; ++y) {
+    float* row = strength->ptr<float>(y);
+    const int* l = fragments.labels.ptr<int>(y);
+    for (int x = 0; x < strength->cols; ++x) {
+      if (l[x] > 0) row[x] = (1.f - weight) * row[x] + weight * fragments.mean_strength[l[x]];
+    }
+  }
+}
+
 }  // namespace org::detect

@@ -27,4 +27,10 @@ struct EdgeFragments {
 // `strength`: CV_32F.
 EdgeFragments SplitEdgeFragments(const cv::Mat& strength, float min_strength);
 
+// A simple closed-contour grouping (the role of the authors' ucm step): each
+// pixel of a fragment becomes (1 - weight) * its strength + weight * the
+// fragment's mean strength, in place, so that a weak stretch of a strong
+// outline is lifted and an isolated strong pixel of texture is lowered.
+void BlendWithFragmentMeans(cv::Mat* strength, float min_strength, float weight);
+
 }  // namespace org::detect

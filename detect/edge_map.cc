@@ -30,7 +30,10 @@ bool GradientEdgeOptions::Check(std::string* why) const {
 bool EdgeOptions::Check(std::string* why) const {
   std::string reason;
   bool ok = true;
-  if (method == EdgeMethod::kStructuredForest && model_path.empty()) {
+  if (!(forest_gain > 0.f && forest_gain < 100.f)) {
+    reason = "forest_gain must be in (0, 100)";
+    ok = false;
+  } else if (method == EdgeMethod::kStructuredForest && model_path.empty()) {
     reason = "edge method structured-forest needs a model file (model_path / --edge-model)";
     ok = false;
   } else if (method == EdgeMethod::kGradient) {
@@ -52,7 +55,7 @@ std::unique_ptr<EdgeDetector> CreateEdgeDetector(const EdgeOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw UsageError("edge options: " + why);
   if (options.method == EdgeMethod::kStructuredForest) {
-    return std::make_unique<StructuredEdgeDetector>(options.model_path);
+    return std::make_unique<StructuredEdgeDetector>(options.model_path, /*use_opencv=*/false, options.forest_gain);
   }
   return std::make_unique<GradientEdgeDetector>(options.gradient);
 }

@@ -74,6 +74,13 @@ struct EdgeOptions {
   // Path of an OpenCV-format structured edge model (model.yml.gz); required
   // for kStructuredForest.
   std::string model_path;
+  // kStructuredForest: the dense probabilities times this before thinning
+  // (StructuredEdgeDetector). A forest of few trees votes weakly (outlines
+  // at 0.2-0.5); at 2 the proposals' absolute thresholds see the range they
+  // were set for: on a validation render (issue 14 note) 2 raised the
+  // obstacles with a proposal of box IoU >= 0.7 in the top 1000 from 64.7%
+  // to 69.3%; 3 gave 68.6%.
+  float forest_gain = 2.f;
   bool Check(std::string* why) const;
 };
 

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "capture/dataset/object_ids.h"
 #include "capture/dataset/sequence.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
@@ -69,7 +70,10 @@ EdgeTrainingData LoadEdgeTrainingData(const std::vector<std::filesystem::path>& 
       if (options.max_frames > 0 && data.frames.size() >= static_cast<size_t>(options.max_frames)) break;
       const cv::Mat bgr = sequence.ReadImage(i);
       const cv::Mat label = *sequence.ReadLabel(i);
-      const cv::Mat ids;  // object ids: see LoadObjectIdsIfAny below
+      cv::Mat ids;
+      if (options.use_object_ids) {
+        if (auto read = ReadObjectIds(sequence.paths(), sequence.frames()[i].number, bgr.size())) ids = *read;
+      }
       const cv::Size size = WorkingSize(bgr.size(), options.working_width);
       cv::Mat small_bgr, segments;
       if (size != bgr.size()) {
@@ -80,7 +84,9 @@ EdgeTrainingData LoadEdgeTrainingData(const std::vector<std::filesystem::path>& 
         segments = BoundaryTruthSegments(label, ids);
       }
       data.with_object_ids += ids.empty() ? 0 : 1;
-      data.frames.push_back({ToForestInput(small_bgr), segments});
+      cv::Mat small_label;
+      cv::resize(label, small_label, size, 0, 0, cv::INTER_NEAREST);
+      data.frames.push_back({ToForestInput(small_bgr), segments, small_label >= kLabelFirstObstacle});
     }
     progress.Add(1, std::to_string(data.frames.size()) + " frames");
   }

@@ -164,17 +164,9 @@ EdgeMap GradientEdgeDetector::Detect(const cv::Mat& bgr) const {
     edges.strength = SuppressNonMaxima(dense, edges.orientation, options_.nms_radius, margin, min_strength);
     ZeroBorderAndWeak(&edges.strength, min_strength);
   }
-  cv::Mat& s = edges.strength;
   if (options_.aggregation == EdgeAggregation::kFragments) {
-    const EdgeFragments fragments = SplitEdgeFragments(s, static_cast<float>(options_.min_strength));
-    const float w = static_cast<float>(options_.fragment_weight);
-    for (int y = 0; y < s.rows; ++y) {
-      float* row = s.ptr<float>(y);
-      const int* l = fragments.labels.ptr<int>(y);
-      for (int x = 0; x < s.cols; ++x) {
-        if (l[x] > 0) row[x] = (1.f - w) * row[x] + w * fragments.mean_strength[l[x]];
-      }
-    }
+    BlendWithFragmentMeans(&edges.strength, static_cast<float>(options_.min_strength),
+                           static_cast<float>(options_.fragment_weight));
   }
   return edges;
 }

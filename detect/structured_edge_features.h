@@ -47,8 +47,8 @@ struct StructuredEdgeOptions {
   int gradient_normalization_radius = 4;      // of the magnitude normalisation
   int grid_size = 5;                          // self-similarity cells per side
   int stride = 2;                             // between evaluated patches (px)
-  int trees = 4;                              // trees in the model
-  int trees_to_evaluate = 2;                  // trees evaluated per patch (inference)
+  int trees = 8;                              // trees in the model
+  int trees_to_evaluate = 4;                  // trees evaluated per patch (inference)
 
   int Channels() const { return 3 + 2 * (orientations + 1); }
   int FeatureSide() const { return patch_size / shrink; }

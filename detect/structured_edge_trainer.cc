@@ -41,18 +41,20 @@ struct TreeSamples {
 // Patch locations (top-left of the inner patch, on the stride grid) of one
 // frame for one tree: positives first.
 std::vector<cv::Point> SampleLocations(const cv::Mat& boundary, const cv::Mat& near_boundary, const cv::Mat& textured,
-                                       const StructuredEdgeTrainOptions& o, std::mt19937_64* rng) {
+                                       const cv::Mat& near_obstacle, const StructuredEdgeTrainOptions& o,
+                                       std::mt19937_64* rng) {
   const int inner = o.forest.inner_size, half = inner / 2, stride = o.forest.stride;
   const int max_y = boundary.rows - inner, max_x = boundary.cols - inner;
-  std::vector<cv::Point> positives, far, far_textured;
+  std::vector<cv::Point> positives, obstacle_positives, far, far_textured;
   for (int cy = half; cy <= max_y + half; cy += 1) {
     const uint8_t* b = boundary.ptr<uint8_t>(cy);
     const uint8_t* nb = near_boundary.ptr<uint8_t>(cy);
     const uint8_t* tx = textured.ptr<uint8_t>(cy);
+    const uint8_t* ob = near_obstacle.empty() ? nullptr : near_obstacle.ptr<uint8_t>(cy);
     for (int cx = half; cx <= max_x + half; cx += 1) {
       if ((cy - half) % stride != 0 || (cx - half) % stride != 0) continue;
       if (b[cx]) {
-        positives.emplace_back(cx - half, cy - half);
+        (ob && ob[cx] ? obstacle_positives : positives).emplace_back(cx - half, cy - half);
       } else if (!nb[cx]) {
         far.emplace_back(cx - half, cy - half);
         if (tx[cx]) far_textured.emplace_back(cx - half, cy - half);
@@ -70,11 +72,14 @@ std::vector<cv::Point> SampleLocations(const cv::Mat& boundary, const cv::Mat& n
   };
   std::vector<cv::Point> out;
   const int total = o.positives_per_frame + o.negatives_per_frame;
-  draw(positives, o.positives_per_frame, &out);
+  draw(obstacle_positives, static_cast<int>(std::lround(o.positives_per_frame * o.obstacle_positive_share)), &out);
+  draw(positives, o.positives_per_frame - static_cast<int>(out.size()), &out);
+  draw(obstacle_positives, o.positives_per_frame - static_cast<int>(out.size()), &out);
   const int textured_count = static_cast<int>(std::lround(o.negatives_per_frame * o.textured_negative_share));
   draw(far_textured, textured_count, &out);
   draw(far, total - static_cast<int>(out.size()), &out);
   draw(positives, total - static_cast<int>(out.size()), &out);  // frames with little background
+  draw(obstacle_positives, total - static_cast<int>(out.size()), &out);
   return out;
 }
 
@@ -305,6 +310,7 @@ bool StructuredEdgeTrainOptions::Check(std::string* why) const {
     out << "positives and negatives per frame must be >= 0 with a positive sum; ";
   }
   if (!(textured_negative_share >= 0 && textured_negative_share <= 1)) out << "textured_negative_share must be in [0, 1]; ";
+  if (!(obstacle_positive_share >= 0 && obstacle_positive_share <= 1)) out << "obstacle_positive_share must be in [0, 1]; ";
   if (!(feature_fraction > 0 && feature_fraction <= 1)) out << "feature_fraction must be in (0, 1]; ";
   if (split_features < 0) out << "split_features must be >= 0; ";
   if (max_depth < 1) out << "max_depth must be >= 1; ";
@@ -343,6 +349,8 @@ StructuredEdgeForest TrainStructuredEdgeForest(const std::vector<EdgeTrainingFra
     const EdgeTrainingFrame& f = frames[i];
     ORG_CHECK(f.rgb.type() == CV_32FC3 && f.segments.type() == CV_32S && f.rgb.size() == f.segments.size())
         << "training frame " << i << ": needs CV_32FC3 RGB and CV_32S segments of one size";
+    ORG_CHECK(f.obstacles.empty() || (f.obstacles.type() == CV_8U && f.obstacles.size() == f.rgb.size()))
+        << "training frame " << i << ": obstacles must be CV_8U of the image's size";
     if (f.rgb.rows < fo.patch_size || f.rgb.cols < fo.patch_size) {
       throw UsageError("edge training: frame " + std::to_string(i) + " is smaller than one patch");
     }
@@ -379,9 +387,11 @@ StructuredEdgeForest TrainStructuredEdgeForest(const std::vector<EdgeTrainingFra
     cv::Mat near;
     cv::dilate(boundary, near, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
     const cv::Mat textured = TexturedPixels(frame.rgb);
+    cv::Mat near_obstacle;
+    if (!frame.obstacles.empty()) cv::dilate(frame.obstacles, near_obstacle, cv::Mat());
     for (int t = 0; t < trees; ++t) {
       std::mt19937_64 rng(MixSeed(MixSeed(options.seed + 1000003ULL * t) + fi));
-      const std::vector<cv::Point> where = SampleLocations(boundary, near, textured, options, &rng);
+      const std::vector<cv::Point> where = SampleLocations(boundary, near, textured, near_obstacle, options, &rng);
       TreeSamples& s = samples[t];
       for (size_t k = 0; k < per_frame; ++k) {
         const size_t row = fi * per_frame + k;

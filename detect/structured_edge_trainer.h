@@ -5,7 +5,8 @@
 // segmentation says which boundaries are object boundaries.
 //
 // Samples. Per frame and tree, patch locations on the stride grid: positives
-// centred on a boundary pixel of the segmentation, negatives centred at
+// centred on a boundary pixel of the segmentation (obstacle_positive_share
+// of them on obstacle outlines), negatives centred at
 // least 2 px from any boundary, half of them (textured_negative_share) where
 // the image gradient is strongest: grout, veins, grain and reflections on
 // the floor, which a rendered segmentation calls one region. Each sample is
@@ -41,9 +42,13 @@ namespace org::detect {
 
 struct StructuredEdgeTrainOptions {
   StructuredEdgeOptions forest;      // features and the number of trees
-  int positives_per_frame = 100;     // per tree
-  int negatives_per_frame = 100;     // per tree
+  int positives_per_frame = 150;     // per tree
+  int negatives_per_frame = 150;     // per tree
   double textured_negative_share = 0.5;
+  // Share of the positives drawn on obstacle outlines (boundary pixels next
+  // to EdgeTrainingFrame::obstacles): small obstacles hold few of a frame's
+  // boundary pixels, walls and furniture most.
+  double obstacle_positive_share = 0.5;
   double feature_fraction = 0.25;    // of all feature ids, per tree
   int split_features = 0;            // candidates per node; 0 = sqrt(features per tree)
   int max_depth = 64;
@@ -59,6 +64,7 @@ struct StructuredEdgeTrainOptions {
 struct EdgeTrainingFrame {
   cv::Mat rgb;
   cv::Mat segments;
+  cv::Mat obstacles;  // optional CV_8U, non-zero on obstacle pixels (label >= 2)
 };
 
 // Pixels whose right or lower neighbour lies in another segment, and both

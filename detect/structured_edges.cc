@@ -1,11 +1,14 @@
 #include "detect/structured_edges.h"
 
 #include "core/error.h"
+#include "detect/edge_fragments.h"
 
 namespace org::detect {
 
-StructuredEdgeDetector::StructuredEdgeDetector(const std::string& model_path, bool use_opencv)
-    : model_path_(model_path), forest_(StructuredEdgeForest::Load(model_path)) {
+StructuredEdgeDetector::StructuredEdgeDetector(const std::string& model_path, bool use_opencv, float gain,
+                                               float fragment_weight)
+    : model_path_(model_path), gain_(gain), fragment_weight_(fragment_weight),
+      forest_(StructuredEdgeForest::Load(model_path)) {
   if (!use_opencv) return;
   try {
     opencv_ = cv::ximgproc::createStructuredEdgeDetection(model_path);
@@ -24,10 +27,12 @@ EdgeMap StructuredEdgeDetector::Detect(const cv::Mat& bgr) const {
   } else {
     dense = forest_.PredictDense(rgb);
   }
+  if (gain_ != 1.f) dense *= gain_;
   EdgeMap edges;
   edges.orientation = ComputeEdgeOrientation(dense);
   edges.strength = SuppressNonMaxima(dense, edges.orientation, 2, 1.f);
   cv::min(cv::max(edges.strength, 0.0), 1.0, edges.strength);
+  BlendWithFragmentMeans(&edges.strength, 0.02f, fragment_weight_);
   return edges;
 }
 
