@@ -68,8 +68,12 @@ struct EdgeChannels {
   cv::Mat self_similarity;
 };
 
-// `rgb`: CV_32FC3, RGB in [0, 1] (OpenCV's detectEdges input).
-EdgeChannels ComputeEdgeChannels(const cv::Mat& rgb, const StructuredEdgeOptions& options);
+// `rgb`: CV_32FC3, RGB in [0, 1] (OpenCV's detectEdges input). The
+// project's implementation by default (the same formulas, parallel, a few
+// times faster); `opencv_reference`: OpenCV's RFFeatureGetter itself (what
+// OpenCV's detectEdges uses; the tests compare the two).
+EdgeChannels ComputeEdgeChannels(const cv::Mat& rgb, const StructuredEdgeOptions& options,
+                                 bool opencv_reference = false);
 
 // 8-bit BGR (the project's images) to the forest's input.
 cv::Mat ToForestInput(const cv::Mat& bgr);

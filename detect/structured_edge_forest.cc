@@ -261,10 +261,10 @@ StructuredEdgeForest StructuredEdgeForest::Load(const std::filesystem::path& pat
   return forest;
 }
 
-cv::Mat StructuredEdgeForest::PredictDense(const cv::Mat& rgb) const {
+cv::Mat StructuredEdgeForest::PredictDense(const cv::Mat& rgb, bool opencv_channels) const {
   ORG_CHECK(rgb.type() == CV_32FC3) << "structured edges need CV_32FC3 RGB in [0, 1]";
   const StructuredEdgeOptions& o = options;
-  const EdgeChannels channels = ComputeEdgeChannels(rgb, o);
+  const EdgeChannels channels = ComputeEdgeChannels(rgb, o, opencv_channels);
   const int pad = o.Padding();
   (void)pad;
   const int padded_rows = channels.regular.rows * o.shrink, padded_cols = channels.regular.cols * o.shrink;

@@ -87,8 +87,10 @@ class StructuredEdgeForest {
   static StructuredEdgeForest Load(const std::filesystem::path& path);
 
   // Dense edge probabilities (CV_32F, the image's size) of `rgb` (CV_32FC3
-  // RGB in [0, 1], ToForestInput), as OpenCV's detectEdges computes them.
-  cv::Mat PredictDense(const cv::Mat& rgb) const;
+  // RGB in [0, 1], ToForestInput), as OpenCV's detectEdges computes them
+  // (with `opencv_channels`, from OpenCV's own channel features: equal to
+  // detectEdges' output to float rounding).
+  cv::Mat PredictDense(const cv::Mat& rgb, bool opencv_channels = false) const;
 
   size_t TotalNodes() const;
   size_t TotalLeaves() const;

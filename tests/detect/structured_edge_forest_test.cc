@@ -96,6 +96,20 @@ TEST(StructuredEdgeFeatures, ChannelsOfAStepEdge) {
   EXPECT_EQ(best_bin, 0);
 }
 
+TEST(StructuredEdgeFeatures, OwnChannelsEqualOpenCvs) {
+  // Natural-ish content: a textured frame with an object, at even and odd sizes.
+  for (const cv::Size size : {cv::Size(96, 64), cv::Size(131, 77)}) {
+    const EdgeTrainingFrame frame = TexturedFrameWithObject(size, cv::Rect(20, 15, 40, 30), 3);
+    StructuredEdgeOptions o;
+    const EdgeChannels ours = ComputeEdgeChannels(frame.rgb, o);
+    const EdgeChannels reference = ComputeEdgeChannels(frame.rgb, o, /*opencv_reference=*/true);
+    ASSERT_EQ(ours.regular.size(), reference.regular.size()) << size;
+    ASSERT_EQ(ours.regular.type(), reference.regular.type());
+    EXPECT_LT(cv::norm(ours.regular, reference.regular, cv::NORM_INF), 1e-4) << size;
+    EXPECT_LT(cv::norm(ours.self_similarity, reference.self_similarity, cv::NORM_INF), 1e-4) << size;
+  }
+}
+
 TEST(StructuredEdgeFeatures, FeatureIdsFollowTheColumnMajorLayout) {
   StructuredEdgeOptions o;
   const int s = o.FeatureSide(), c = o.Channels();
@@ -214,10 +228,13 @@ TEST(StructuredEdgeForestFile, OpenCvReadsOurModelAndAgrees) {
     const EdgeTrainingFrame test = TexturedFrameWithObject(size, cv::Rect(30, 20, 30, 30), 31);
     cv::Mat theirs;
     opencv->detectEdges(test.rgb, theirs);
-    const cv::Mat ours = forest.PredictDense(test.rgb);
+    const cv::Mat ours = forest.PredictDense(test.rgb, /*opencv_channels=*/true);
     ASSERT_EQ(theirs.size(), ours.size());
     EXPECT_GT(cv::norm(ours, cv::NORM_INF), 0.1);
     EXPECT_LT(cv::norm(ours, theirs, cv::NORM_INF), 1e-5) << size;
+    // With the project's own channels: the same up to rare splits that float rounding flips.
+    const cv::Mat fast = forest.PredictDense(test.rgb);
+    EXPECT_LT(cv::norm(fast, theirs, cv::NORM_L1) / cv::norm(theirs, cv::NORM_L1), 1e-3) << size;
   }
 }
 
