@@ -148,6 +148,9 @@ void AddDatasetCommand(CLI::App& sim) {
   cmd->add_option("--distortion", o->rig.distortion,
                   "Lens: none (pinhole-radtan, zero distortion), radtan or equidistant (random mild distortion)")
       ->capture_default_str();
+  cmd->add_option("--label-first", o->label_first,
+                  "First labelled frame (1-based); later frames have a partner frame for the geometry")
+      ->capture_default_str();
   cmd->add_option("--label-every", o->label_every, "Write a label for every k-th frame (1 = every frame)")
       ->capture_default_str();
   cmd->add_option("--reflection-min", o->scene.reflection_min, "Lowest floor reflection strength of a scene")
@@ -178,6 +181,12 @@ void AddDatasetCommand(CLI::App& sim) {
       ->capture_default_str();
   cmd->add_option("--min-step", o->trajectory.min_step, "Slowest forward motion (m per frame)")->capture_default_str();
   cmd->add_option("--max-step", o->trajectory.max_step, "Fastest forward motion (m per frame)")->capture_default_str();
+  cmd->add_option("--stop-probability", o->trajectory.stop_probability,
+                  "Chance that a new path segment is a stop (stopped frames have no partner frame)")
+      ->capture_default_str();
+  cmd->add_option("--turn-probability", o->trajectory.turn_probability,
+                  "Chance that a new path segment is a turn in place (no partner frame either)")
+      ->capture_default_str();
   cmd->add_option("--noise", o->render.noise_sigma, "Sensor noise (grey levels, std)")->capture_default_str();
   cmd->add_flag("--object-ids,!--no-object-ids", o->write_object_ids,
                "Write a 16-bit object-id PNG beside every label (ROOT/objects/<split>/<scene>/\n"

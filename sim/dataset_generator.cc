@@ -89,6 +89,7 @@ bool SimDatasetOptions::Check(std::string* why) const {
   if (frames < 1 || frames > 9999999) return fail("frames must be >= 1");
   if (first_scene_number < 0 || first_scene_number + scenes - 1 > 99) return fail("scene numbers must stay within 0..99");
   if (label_every < 1) return fail("label_every must be >= 1");
+  if (label_first < 1 || label_first > frames) return fail("label_first must be 1..frames");
   if (!(frame_rate > 0)) return fail("frame_rate must be > 0");
   if (!(odom_noise_translation >= 0 && odom_noise_translation < 1)) return fail("odom_noise_translation must be in [0, 1)");
   if (!(odom_noise_rotation >= 0 && odom_noise_rotation < 1)) return fail("odom_noise_rotation must be in [0, 1) rad");
@@ -192,7 +193,8 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
         if (options.motion_blur > 1) view.bgr = MotionBlur(view.bgr, options.motion_blur, theta);
         if (frame_look.jpeg_quality > 0) view.bgr = JpegRoundTrip(view.bgr, frame_look.jpeg_quality);
         if (seq_look.jpeg) jpeg_qualities.push_back(frame_look.jpeg_quality);
-        const bool labelled = i % static_cast<size_t>(options.label_every) == 0;
+        const size_t first = static_cast<size_t>(options.label_first - 1);
+        const bool labelled = i >= first && (i - first) % static_cast<size_t>(options.label_every) == 0;
         writer.AddFrame(view.bgr, records[i], TimestampRecord{records[i].frame_name, times[i], times[i]},
                         labelled ? view.label : cv::Mat());
         if (labelled && options.write_object_ids) {

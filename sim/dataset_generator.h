@@ -50,7 +50,8 @@ struct SimDatasetOptions {
   int frames = 30;                     // frames per sequence
   uint64_t seed = 1;
   int first_scene_number = 1;          // scene names count from here ("01_Hall_Tiles")
-  int label_every = 1;                 // label frames 1, 1+k, ... (1 = every frame)
+  int label_every = 1;                 // label frames f, f+k, ... (1 = every frame)
+  int label_first = 1;                 // f: the first labelled frame (a later one has a partner frame)
   double frame_rate = 10.0;            // Hz: frame and odometry times
   double odom_noise_translation = 0.0;  // relative noise of each frame-pair translation (0.05 = 5 %)
   double odom_noise_rotation = 0.0;     // rad of noise on each frame-pair rotation (e.g. 0.011)
