@@ -8,6 +8,7 @@
 #include <deque>
 #include <fstream>
 #include <mutex>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -15,8 +16,12 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "annotate/label_png.h"
 #include "annotate/pair_homography.h"
+#include "annotate/request_body.h"
+#include "annotate/request_gate.h"
 #include "annotate/root_paths.h"
+#include "annotate/save_history.h"
 #include "annotate/web_assets.h"
 #include "capture/dataset/ground_pairs.h"
 #include "capture/dataset/png_info.h"
@@ -44,6 +49,16 @@ bool AnnotateServerOptions::Check(std::string* why) const {
   if (threads < 1 || threads > 64) {
     *why = "threads: expected 1..64";
     return false;
+  }
+  if (history_versions < 1 || history_versions > 100000) {
+    *why = "history_versions: expected 1..100000, got " + std::to_string(history_versions);
+    return false;
+  }
+  for (const std::string& h : allow_hosts) {
+    if (!ParseHostHeader(h)) {
+      *why = "allow_hosts: '" + h + "' is not a host name or address";
+      return false;
+    }
   }
   return true;
 }
@@ -89,14 +104,6 @@ void SetError(httplib::Response& res, int status, const std::string& message) {
   res.set_content(json{{"error", message}}.dump(), "application/json");
 }
 
-// "12" -> 12; nullopt for anything else (sign, spaces, overflow).
-std::optional<size_t> ParseIndex(const std::string& text) {
-  size_t value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
-  return value;
-}
-
 bool ReadWholeFile(const fs::path& path, std::string* out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
@@ -106,70 +113,7 @@ bool ReadWholeFile(const fs::path& path, std::string* out) {
   return static_cast<bool>(in) || in.eof();
 }
 
-// A request path that names a parent or current folder, raw or
-// percent-encoded, is refused before routing.
-bool HasDotSegment(const std::string& path) {
-  std::string lowered;
-  for (char c : path) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (const char* encoded : {"%2e", "%2f", "%5c", "\\", "%00"}) {
-    if (lowered.find(encoded) != std::string::npos) return true;
-  }
-  size_t start = 0;
-  while (start <= path.size()) {
-    size_t end = path.find('/', start);
-    if (end == std::string::npos) end = path.size();
-    const std::string part = path.substr(start, end - start);
-    if (part == ".." || part == ".") return true;
-    start = end + 1;
-  }
-  return false;
-}
-
-std::vector<GroundPointPair> ParsePairs(const json& body, const ServedFrame& a, const ServedFrame& b,
-                                        std::string* why) {
-  std::vector<GroundPointPair> pairs;
-  if (!body.is_object() || !body.contains("pairs") || !body["pairs"].is_array()) {
-    *why = "expected {\"pairs\": [[ua, va, ub, vb], ...]}";
-    return {};
-  }
-  const json& list = body["pairs"];
-  if (list.size() > 10000) {
-    *why = "too many pairs (" + std::to_string(list.size()) + ", at most 10000)";
-    return {};
-  }
-  for (size_t i = 0; i < list.size(); ++i) {
-    const json& p = list[i];
-    const std::string at = "pairs[" + std::to_string(i) + "]";
-    if (!p.is_array() || p.size() != 4) {
-      *why = at + ": expected [ua, va, ub, vb]";
-      return {};
-    }
-    double v[4];
-    for (int k = 0; k < 4; ++k) {
-      if (!p[k].is_number()) {
-        *why = at + ": expected 4 numbers";
-        return {};
-      }
-      v[k] = p[k].get<double>();
-      if (!std::isfinite(v[k])) {
-        *why = at + ": expected finite numbers";
-        return {};
-      }
-    }
-    auto inside = [](double u, double w) { return u >= -0.5 && u <= w - 0.5; };
-    if (!inside(v[0], a.width) || !inside(v[1], a.height) || !inside(v[2], b.width) || !inside(v[3], b.height)) {
-      *why = at + ": a point lies outside its image (" + std::to_string(a.width) + "x" + std::to_string(a.height) +
-             " and " + std::to_string(b.width) + "x" + std::to_string(b.height) + ")";
-      return {};
-    }
-    GroundPointPair pair;
-    pair.pixel_a = Eigen::Vector2d(v[0], v[1]);
-    pair.pixel_b = Eigen::Vector2d(v[2], v[3]);
-    pairs.push_back(pair);
-  }
-  why->clear();
-  return pairs;
-}
+bool IsWriteMethod(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
 
 json PairsJson(const std::vector<GroundPointPair>& pairs) {
   json list = json::array();
@@ -201,15 +145,19 @@ struct AnnotateServer::Impl {
   fs::path root;
   AnnotateServerOptions options;
   std::vector<ServedFrame> frames;
-  std::deque<std::mutex> frame_mutexes;  // one per frame: saves of a frame are serialised
+  std::deque<std::mutex> frame_mutexes;  // one per frame: saves and restores of a frame are serialised
   fs::path pairs_output;
   std::mutex pairs_mutex;
+  std::unique_ptr<SaveHistory> history;
+  std::string token;                   // the per-run secret
+  std::unique_ptr<RequestGate> gate;   // made by Start(), once the port is known
 
   httplib::Server server;
   std::thread thread;
   int bound_port = 0;
   std::atomic<int> labels_saved{0};
   std::atomic<int> pairs_saved{0};
+  std::atomic<int> restored{0};
   std::atomic<int> refused{0};
   std::atomic<bool> listen_returned{false};
   std::mutex wait_mutex;
@@ -229,12 +177,83 @@ struct AnnotateServer::Impl {
     }
     return &frames[*index];
   }
+  size_t IndexOf(const ServedFrame* f) const { return static_cast<size_t>(f - frames.data()); }
 
   bool Inside(const fs::path& path, httplib::Response& res) {
     std::string why;
     if (IsInsideRoot(root, path, &why)) return true;
     SetError(res, 403, why);
     return false;
+  }
+
+  // What the body of a write to `path` must be; nullopt for a route that takes none of ours.
+  std::optional<BodyRule> BodyRuleFor(const std::string& method, const std::string& path) const {
+    static const std::regex label_route(R"(/api/frames/([^/]+)/label)");
+    static const std::regex restore_route(R"(/api/(frames/[^/]+|pairs)/history/[^/]+/restore)");
+    std::smatch m;
+    if (method == "PUT" && mode == Mode::kLabels && std::regex_match(path, m, label_route)) {
+      BodyRule rule{"application/octet-stream", "the label: width*height raw bytes, one per pixel", std::nullopt,
+                    options.max_body_bytes};
+      const std::optional<size_t> index = ParseIndex(m[1]);
+      if (index && *index < frames.size()) {
+        const ServedFrame& f = frames[*index];
+        rule.exact_bytes = static_cast<size_t>(f.width) * static_cast<size_t>(f.height);
+        rule.what = "the label of " + f.name + ": " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                    " raw bytes, one per pixel";
+      }
+      return rule;
+    }
+    if (method == "POST" && std::regex_match(path, restore_route)) {
+      return BodyRule{"", "a restore takes no body", std::nullopt, 0};
+    }
+    if (mode == Mode::kGroundPairs && ((method == "PUT" && path == "/api/pairs") ||
+                                       (method == "POST" && path == "/api/homography"))) {
+      return BodyRule{"application/json", "{\"pairs\": [[ua, va, ub, vb], ...]}", std::nullopt,
+                      options.max_body_bytes};
+    }
+    return std::nullopt;
+  }
+
+  // Host, Origin, secret, then the body's type and size: a refused request
+  // is answered before its body is read, and nothing is read from or
+  // written to ROOT for it.
+  httplib::Server::HandlerResponse Gate(const httplib::Request& req, httplib::Response& res) {
+    auto refuse = [&](int status, const std::string& why) {  // counted as refused by ErrorMessage
+      SetError(res, status, why);
+      res.set_header("Connection", "close");  // its body, if any, is never read
+      Log().debug("refused {} {}: {}", req.method, req.path, why);
+      return httplib::Server::HandlerResponse::Handled;
+    };
+    if (req.path.empty() || req.path[0] != '/' || HasDotSegment(req.path) || HasDotSegment(req.target)) {
+      return refuse(400, "request path '" + req.target + "' is refused: no '..', '.', encoded dots or slashes");
+    }
+    GateRequest g;
+    g.method = req.method;
+    g.host = req.get_header_value("Host");
+    g.origin = req.get_header_value("Origin");
+    g.referer = req.get_header_value("Referer");
+    g.cookie = req.get_header_value("Cookie");
+    g.token_param = req.get_param_value("token");
+    if (const std::string why = gate->Check(g); !why.empty()) return refuse(403, why);
+    if (IsWriteMethod(req.method)) {
+      const std::optional<BodyRule> rule = BodyRuleFor(req.method, req.path);
+      if (rule) {
+        const bool chunked = req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
+        const std::string length_text = req.get_header_value("Content-Length");
+        const std::optional<size_t> length = chunked ? std::nullopt : ParseContentLength(length_text);
+        if (!chunked && !length_text.empty() && !length) {
+          return refuse(400, "Content-Length '" + length_text.substr(0, 40) + "' is not a number of bytes");
+        }
+        const BodyVerdict verdict = CheckBodyHeaders(*rule, req.get_header_value("Content-Type"), length);
+        if (verdict.status != 0) return refuse(verdict.status, verdict.message);
+        if (rule->exact_bytes && *rule->exact_bytes > options.max_body_bytes) {
+          return refuse(413, rule->what + " needs " + std::to_string(*rule->exact_bytes) +
+                                 " bytes, more than the limit of " + std::to_string(options.max_body_bytes) +
+                                 " bytes: start the server with a larger --max-body-bytes");
+        }
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
   }
 
   json SessionJson() {
@@ -257,7 +276,8 @@ struct AnnotateServer::Impl {
            {"root", root.string()},
            {"frames", list},
            {"labelled", labelled},
-           {"total", frames.size()}};
+           {"total", frames.size()},
+           {"history_versions", history->max_versions()}};
     if (mode == Mode::kGroundPairs) j["output"] = pairs_output.string();
     return j;
   }
@@ -278,16 +298,12 @@ struct AnnotateServer::Impl {
     if (!Inside(f->label_path, res)) return;
     std::string bytes;
     if (!ReadWholeFile(f->label_path, &bytes)) return SetError(res, 404, "cannot read " + f->label_path.string());
-    const cv::Mat label = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, bytes.data()),
-                                       cv::IMREAD_UNCHANGED);
-    if (label.empty() || label.type() != CV_8UC1 || label.cols != f->width || label.rows != f->height) {
-      return SetError(res, 409, f->label_path.string() + ": expected an 8-bit single-channel PNG of " +
-                                    std::to_string(f->width) + "x" + std::to_string(f->height));
-    }
-    const cv::Mat packed = label.isContinuous() ? label : label.clone();
+    std::string why;
+    const std::optional<cv::Mat> label = DecodeLabelPng(bytes, f->width, f->height, &why);
+    if (!label) return SetError(res, 409, f->label_path.string() + ": " + why);
     res.set_header("X-Label-Width", std::to_string(f->width));
     res.set_header("X-Label-Height", std::to_string(f->height));
-    res.set_content(std::string(reinterpret_cast<const char*>(packed.data), packed.total()),
+    res.set_content(std::string(reinterpret_cast<const char*>(label->data), label->total()),
                     "application/octet-stream");
   }
 
@@ -302,13 +318,60 @@ struct AnnotateServer::Impl {
     }
     if (!Inside(f->label_path, res)) return;
     const cv::Mat label(f->height, f->width, CV_8UC1, const_cast<char*>(req.body.data()));
+    std::optional<SavedVersion> kept;
     {
-      std::lock_guard<std::mutex> lock(frame_mutexes[static_cast<size_t>(f - frames.data())]);
+      std::lock_guard<std::mutex> lock(frame_mutexes[IndexOf(f)]);
+      kept = history->Keep(SaveHistory::FrameKey(f->id, f->name), f->label_path);
       WriteImageAtomic(f->label_path, label);
     }
     labels_saved++;
     Log().debug("saved {}", f->label_path.string());
-    res.set_content(json{{"saved", f->label_path.string()}, {"frame", f->name}}.dump(), "application/json");
+    json j{{"saved", f->label_path.string()}, {"frame", f->name}};
+    if (kept) j["kept"] = kept->id;
+    res.set_content(j.dump(), "application/json");
+  }
+
+  static json VersionsJson(const std::vector<SavedVersion>& versions) {
+    json list = json::array();
+    for (const SavedVersion& v : versions) list.push_back({{"id", v.id}, {"bytes", v.bytes}});
+    return list;
+  }
+
+  void ServeLabelHistory(const httplib::Request& req, httplib::Response& res) {
+    const ServedFrame* f = FrameFor(req.matches[1], res);
+    if (f == nullptr) return;
+    const std::string key = SaveHistory::FrameKey(f->id, f->name);
+    res.set_content(json{{"frame", f->name}, {"versions", VersionsJson(history->List(key))}}.dump(),
+                    "application/json");
+  }
+
+  // Puts version `id` back as the frame's label, byte for byte, after
+  // keeping the current label like any save does.
+  void RestoreLabel(const httplib::Request& req, httplib::Response& res) {
+    const ServedFrame* f = FrameFor(req.matches[1], res);
+    if (f == nullptr) return;
+    const std::string key = SaveHistory::FrameKey(f->id, f->name);
+    const std::string id = req.matches[2];
+    const std::optional<SavedVersion> version = history->Find(key, id);
+    if (!version) return SetError(res, 404, "no saved version '" + id + "' of " + f->name);
+    if (!Inside(version->path, res) || !Inside(f->label_path, res)) return;
+    std::optional<SavedVersion> kept;
+    {
+      std::lock_guard<std::mutex> lock(frame_mutexes[IndexOf(f)]);
+      std::string bytes;
+      if (!ReadWholeFile(version->path, &bytes)) return SetError(res, 404, "cannot read " + version->path.string());
+      std::string why;
+      if (!DecodeLabelPng(bytes, f->width, f->height, &why)) {
+        return SetError(res, 409, version->path.string() + ": " + why);
+      }
+      kept = history->Keep(key, f->label_path);
+      WriteFileAtomic(f->label_path, bytes);
+    }
+    restored++;
+    Log().info("restored {} from {}", f->label_path.string(), version->path.string());
+    json j{{"restored", id}, {"saved", f->label_path.string()}, {"frame", f->name}};
+    if (kept) j["kept"] = kept->id;
+    res.set_content(j.dump(), "application/json");
   }
 
   void ServeFile(const httplib::Request& req, httplib::Response& res) {
@@ -323,13 +386,18 @@ struct AnnotateServer::Impl {
   }
 
   bool ParseJsonBody(const httplib::Request& req, httplib::Response& res, json* body) {
-    try {
-      *body = json::parse(req.body);
-      return true;
-    } catch (const json::parse_error& e) {
-      SetError(res, 400, std::string("malformed JSON body: ") + e.what());
+    std::string why;
+    std::optional<json> parsed = ParseJsonText(req.body, &why);
+    if (!parsed) {
+      SetError(res, 400, why);
       return false;
     }
+    *body = std::move(*parsed);
+    return true;
+  }
+
+  std::vector<GroundPointPair> PairsOf(const json& body, std::string* why) const {
+    return ParsePairsBody(body, frames[0].width, frames[0].height, frames[1].width, frames[1].height, why);
   }
 
   void ServePairs(httplib::Response& res) {
@@ -342,7 +410,8 @@ struct AnnotateServer::Impl {
             gp.image_b.filename() == frames[1].image_path.filename()) {
           j["pairs"] = PairsJson(gp.pairs);
         } else {
-          j["note"] = pairs_output.string() + " is for other frames; saving replaces it";
+          j["note"] = pairs_output.string() + " is for other frames; saving replaces it (the old file is kept in " +
+                      history->Folder(SaveHistory::PairsKey(pairs_output)).string() + ")";
         }
       } catch (const Error& e) {
         j["note"] = std::string("existing file not read: ") + e.what();
@@ -355,7 +424,7 @@ struct AnnotateServer::Impl {
     json body;
     if (!ParseJsonBody(req, res, &body)) return;
     std::string why;
-    const std::vector<GroundPointPair> pairs = ParsePairs(body, frames[0], frames[1], &why);
+    const std::vector<GroundPointPair> pairs = PairsOf(body, &why);
     if (!why.empty()) return SetError(res, 400, why);
     GroundPairs gp;
     gp.sequence = root;
@@ -364,20 +433,50 @@ struct AnnotateServer::Impl {
     gp.pose_a = frames[0].odometry.odom_from_base;
     gp.pose_b = frames[1].odometry.odom_from_base;
     gp.pairs = pairs;
+    std::optional<SavedVersion> kept;
     {
       std::lock_guard<std::mutex> lock(pairs_mutex);
+      kept = history->Keep(SaveHistory::PairsKey(pairs_output), pairs_output);
       gp.Write(pairs_output);
     }
     pairs_saved++;
     Log().info("saved {} pairs to {}", pairs.size(), pairs_output.string());
-    res.set_content(json{{"saved", pairs_output.string()}, {"count", pairs.size()}}.dump(), "application/json");
+    json j{{"saved", pairs_output.string()}, {"count", pairs.size()}};
+    if (kept) j["kept"] = kept->id;
+    res.set_content(j.dump(), "application/json");
+  }
+
+  void ServePairsHistory(httplib::Response& res) {
+    const std::string key = SaveHistory::PairsKey(pairs_output);
+    res.set_content(json{{"output", pairs_output.string()}, {"versions", VersionsJson(history->List(key))}}.dump(),
+                    "application/json");
+  }
+
+  void RestorePairs(const httplib::Request& req, httplib::Response& res) {
+    const std::string key = SaveHistory::PairsKey(pairs_output);
+    const std::string id = req.matches[1];
+    const std::optional<SavedVersion> version = history->Find(key, id);
+    if (!version) return SetError(res, 404, "no saved version '" + id + "' of " + pairs_output.string());
+    if (!Inside(version->path, res)) return;
+    std::optional<SavedVersion> kept;
+    {
+      std::lock_guard<std::mutex> lock(pairs_mutex);
+      std::string bytes;
+      if (!ReadWholeFile(version->path, &bytes)) return SetError(res, 404, "cannot read " + version->path.string());
+      kept = history->Keep(key, pairs_output);
+      WriteFileAtomic(pairs_output, bytes);
+    }
+    restored++;
+    json j{{"restored", id}, {"saved", pairs_output.string()}};
+    if (kept) j["kept"] = kept->id;
+    res.set_content(j.dump(), "application/json");
   }
 
   void FitHomography(const httplib::Request& req, httplib::Response& res) {
     json body;
     if (!ParseJsonBody(req, res, &body)) return;
     std::string why;
-    const std::vector<GroundPointPair> pairs = ParsePairs(body, frames[0], frames[1], &why);
+    const std::vector<GroundPointPair> pairs = PairsOf(body, &why);
     if (!why.empty()) return SetError(res, 400, why);
     const std::optional<PairHomographyFit> fit = FitPairHomography(pairs, &why);
     if (!fit) return SetError(res, 422, why);
@@ -388,29 +487,42 @@ struct AnnotateServer::Impl {
     res.set_content(json{{"H", h}, {"errors", fit->transfer_errors}, {"rms", fit->rms}}.dump(), "application/json");
   }
 
+  void ErrorMessage(const httplib::Request& req, httplib::Response& res) {
+    refused++;
+    if (!res.body.empty()) return;
+    std::string message = "request refused with status " + std::to_string(res.status);
+    const std::string length = req.get_header_value("Content-Length");
+    const std::string type = req.get_header_value("Content-Type");
+    if (res.status == 413 && MediaType(type) == "application/x-www-form-urlencoded") {
+      message = "expected another Content-Type than application/x-www-form-urlencoded (the server library reads "
+                "at most 8192 bytes of a form); got " +
+                (length.empty() ? std::string("a chunked body") : length + " bytes");
+    } else if (res.status == 413) {
+      message = "request body larger than the limit of " + std::to_string(options.max_body_bytes) +
+                " bytes (--max-body-bytes): got " +
+                (length.empty() ? std::string("a chunked body above it") : "Content-Length " + length);
+    } else if (res.status == 404) {
+      message = "no such resource: " + req.method + " " + req.path;
+    } else if (res.status == 400) {
+      message = "malformed request";
+    }
+    res.set_content(json{{"error", message}}.dump(), "application/json");
+  }
+
+  void ServePage(const std::string& page, const httplib::Request& req, httplib::Response& res) {
+    const std::optional<WebAsset> asset = FindWebAsset(page);
+    // The first load carries ?token=: from then on the cookie does (the page drops the token from the address).
+    if (ConstantTimeEquals(req.get_param_value("token"), token)) res.set_header("Set-Cookie", gate->SetCookieValue());
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(std::string(asset->data), std::string(asset->mime_type));
+  }
+
   void Routes() {
     server.new_task_queue = [n = options.threads] { return new httplib::ThreadPool(static_cast<size_t>(n)); };
     server.set_payload_max_length(options.max_body_bytes);
-    server.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
-      if (req.path.empty() || req.path[0] != '/' || HasDotSegment(req.path) || HasDotSegment(req.target)) {
-        SetError(res, 400, "request path '" + req.target + "' is refused: no '..', '.', encoded dots or slashes");
-        return httplib::Server::HandlerResponse::Handled;
-      }
-      return httplib::Server::HandlerResponse::Unhandled;
-    });
-    server.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
-      refused++;
-      if (!res.body.empty()) return;
-      std::string message = "request refused with status " + std::to_string(res.status);
-      if (res.status == 413) {
-        message = "request body larger than the limit of " + std::to_string(options.max_body_bytes) + " bytes";
-      } else if (res.status == 404) {
-        message = "no such resource: " + req.method + " " + req.path;
-      } else if (res.status == 400) {
-        message = "malformed request";
-      }
-      res.set_content(json{{"error", message}}.dump(), "application/json");
-    });
+    server.set_pre_routing_handler(
+        [this](const httplib::Request& req, httplib::Response& res) { return Gate(req, res); });
+    server.set_error_handler([this](const httplib::Request& req, httplib::Response& res) { ErrorMessage(req, res); });
     server.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
       std::string what = "unknown error";
       try {
@@ -424,10 +536,7 @@ struct AnnotateServer::Impl {
     });
 
     const std::string page = mode == Mode::kLabels ? "labels.html" : "pairs.html";
-    server.Get("/", [page](const httplib::Request&, httplib::Response& res) {
-      const std::optional<WebAsset> asset = FindWebAsset(page);
-      res.set_content(std::string(asset->data), std::string(asset->mime_type));
-    });
+    server.Get("/", [this, page](const httplib::Request& req, httplib::Response& res) { ServePage(page, req, res); });
     server.Get(R"(/web/([^/]+))", [](const httplib::Request& req, httplib::Response& res) {
       const std::optional<WebAsset> asset = FindWebAsset(std::string(req.matches[1]));
       if (!asset) return SetError(res, 404, "no embedded file '" + std::string(req.matches[1]) + "'");
@@ -445,9 +554,17 @@ struct AnnotateServer::Impl {
     if (mode == Mode::kLabels) {
       server.Put(R"(/api/frames/([^/]+)/label)",
                  [this](const httplib::Request& req, httplib::Response& res) { SaveLabel(req, res); });
+      server.Get(R"(/api/frames/([^/]+)/history)",
+                 [this](const httplib::Request& req, httplib::Response& res) { ServeLabelHistory(req, res); });
+      server.Post(R"(/api/frames/([^/]+)/history/([^/]+)/restore)",
+                  [this](const httplib::Request& req, httplib::Response& res) { RestoreLabel(req, res); });
     } else {
       server.Get("/api/pairs", [this](const httplib::Request&, httplib::Response& res) { ServePairs(res); });
       server.Put("/api/pairs", [this](const httplib::Request& req, httplib::Response& res) { SavePairs(req, res); });
+      server.Get("/api/pairs/history",
+                 [this](const httplib::Request&, httplib::Response& res) { ServePairsHistory(res); });
+      server.Post(R"(/api/pairs/history/([^/]+)/restore)",
+                  [this](const httplib::Request& req, httplib::Response& res) { RestorePairs(req, res); });
       server.Post("/api/homography",
                   [this](const httplib::Request& req, httplib::Response& res) { FitHomography(req, res); });
     }
@@ -466,6 +583,8 @@ std::unique_ptr<AnnotateServer> AnnotateServer::ForLabels(const LabelSessionOpti
   impl->mode = Mode::kLabels;
   impl->root = session.root;
   impl->options = options;
+  impl->history = std::make_unique<SaveHistory>(session.root, options.history_versions);
+  impl->token = options.token.empty() ? NewSecretToken() : options.token;
   for (const SequenceId& id : SelectSequences(session.root, session.filter)) {
     const Sequence seq = Sequence::Open(session.root, id);
     for (size_t i = 0; i < seq.size(); ++i) impl->frames.push_back(MakeServedFrame(session.root, seq, i));
@@ -490,6 +609,8 @@ std::unique_ptr<AnnotateServer> AnnotateServer::ForGroundPairs(const GroundPairs
   impl->mode = Mode::kGroundPairs;
   impl->root = session.root;
   impl->options = options;
+  impl->history = std::make_unique<SaveHistory>(session.root, options.history_versions);
+  impl->token = options.token.empty() ? NewSecretToken() : options.token;
   for (int number : {session.frame_a, session.frame_b}) {
     bool found = false;
     for (size_t i = 0; i < seq.size() && !found; ++i) {
@@ -519,6 +640,7 @@ void AnnotateServer::Start() {
     throw Error("cannot listen on " + s.options.host + ":" + std::to_string(s.options.port) +
                 " (port in use? try --port 0 for any free port)");
   }
+  s.gate = std::make_unique<RequestGate>(AllowedHosts(s.options.host, s.options.allow_hosts), s.bound_port, s.token);
   s.listen_returned = false;
   s.thread = std::thread([&s] {
     s.server.listen_after_bind();
@@ -549,15 +671,24 @@ void AnnotateServer::Wait() {
 
 int AnnotateServer::port() const { return impl_->bound_port; }
 
-std::string AnnotateServer::Url() const {
-  const std::string host = impl_->options.host == "0.0.0.0" ? "127.0.0.1" : impl_->options.host;
+std::string AnnotateServer::BaseUrl() const {
+  std::string host = impl_->options.host;
+  if (host == "0.0.0.0" || host == "::" || host == "[::]") host = "127.0.0.1";
+  if (host.find(':') != std::string::npos && host.front() != '[') host = "[" + host + "]";
   return "http://" + host + ":" + std::to_string(impl_->bound_port) + "/";
 }
+
+std::string AnnotateServer::Url() const { return BaseUrl() + "?token=" + impl_->token; }
+
+const std::string& AnnotateServer::token() const { return impl_->token; }
+
+std::string AnnotateServer::CookieName() const { return "org_annotate_" + std::to_string(impl_->bound_port); }
 
 size_t AnnotateServer::num_frames() const { return impl_->frames.size(); }
 
 AnnotateServerSummary AnnotateServer::Summary() const {
-  return AnnotateServerSummary{impl_->labels_saved.load(), impl_->pairs_saved.load(), impl_->refused.load()};
+  return AnnotateServerSummary{impl_->labels_saved.load(), impl_->pairs_saved.load(), impl_->restored.load(),
+                               impl_->refused.load()};
 }
 
 }  // namespace org::annotate

@@ -71,4 +71,22 @@ std::optional<fs::path> ResolveUnderRoot(const fs::path& root, const std::string
   return full;
 }
 
+bool HasDotSegment(const std::string& path) {
+  std::string lowered;
+  for (char c : path) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* encoded : {"%2e", "%2f", "%5c", "\\", "%00"}) {
+    if (lowered.find(encoded) != std::string::npos) return true;
+  }
+  if (path.find('\0') != std::string::npos) return true;
+  size_t start = 0;
+  while (start <= path.size()) {
+    size_t end = path.find('/', start);
+    if (end == std::string::npos) end = path.size();
+    const std::string part = path.substr(start, end - start);
+    if (part == ".." || part == ".") return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 }  // namespace org::annotate

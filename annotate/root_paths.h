@@ -25,4 +25,10 @@ bool IsInsideRoot(const std::filesystem::path& root, const std::filesystem::path
 std::optional<std::filesystem::path> ResolveUnderRoot(const std::filesystem::path& root, const std::string& relative,
                                                       std::string* why = nullptr);
 
+// True if a request path (as sent, before or after percent-decoding) names
+// a parent or current folder ("..", "."), or holds an encoded dot, slash,
+// backslash or NUL ("%2e", "%2f", "%5c", "%00") or a backslash: such paths
+// are refused before routing.
+bool HasDotSegment(const std::string& request_path);
+
 }  // namespace org::annotate

@@ -2,6 +2,17 @@
 // canvas, fetch helpers and the label colours. Plain JS, no build step.
 'use strict';
 
+// The command prints URL/?token=T; the server answered this page with the
+// secret as an HttpOnly cookie, so the token leaves the address bar (and the
+// history, bookmarks and Referer headers) at once.
+(function dropTokenFromAddress() {
+  const params = new URLSearchParams(location.search);
+  if (!params.has('token')) return;
+  params.delete('token');
+  const rest = params.toString();
+  history.replaceState(null, '', location.pathname + (rest ? '?' + rest : '') + location.hash);
+})();
+
 // Maps image pixel coordinates (pixel centres at integers, formats.md s.1)
 // to canvas coordinates: canvas = (u + 0.5) * scale + offset.
 class ImageView {

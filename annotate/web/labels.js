@@ -33,6 +33,8 @@ const S = {
   spaceDown: false,
   saving: false,
   savedCount: 0,
+  versions: [],         // this frame's kept versions [{id, bytes}], newest first
+  restoredCount: 0,
   ready: false,
   error: '',
 };
@@ -319,7 +321,44 @@ async function loadFrame(index) {
   history.replaceState(null, '', '#frame=' + index);
   setStatus(label ? 'loaded saved label' : 'no label yet');
   render();
+  await loadHistory();
   S.ready = true;
+}
+
+// ---- saved versions (the server keeps each label before it is replaced) ----
+
+async function loadHistory() {
+  const body = await fetchJson(`/api/frames/${S.index}/history`);
+  S.versions = body.versions;
+  const select = $('version-list');
+  select.textContent = '';
+  for (const v of S.versions) {
+    const option = document.createElement('option');
+    option.value = v.id;
+    // 20261220T114501.123456Z -> 2026-12-20 11:45:01 UTC
+    const m = /^(\d{4})(\d\d)(\d\d)T(\d\d)(\d\d)(\d\d)/.exec(v.id);
+    option.textContent = (m ? `${m[1]}-${m[2]}-${m[3]} ${m[4]}:${m[5]}:${m[6]} UTC` : v.id) + ` (${v.bytes} B)`;
+    select.appendChild(option);
+  }
+  $('history-count').textContent = S.versions.length;
+  $('history-max').textContent = S.session.history_versions;
+  $('restore').disabled = S.versions.length === 0;
+}
+
+// Restores version `id` (default: the one chosen in the list) on the server,
+// then shows it. Unsaved edits are not lost: they are saved (and so kept) first.
+async function restoreVersion(id) {
+  id = id || $('version-list').value;
+  if (!id) return;
+  try {
+    if (S.dirty) await save();
+    const body = await fetchJson(`/api/frames/${S.index}/history/${encodeURIComponent(id)}/restore`, {method: 'POST'});
+    S.restoredCount++;
+    await loadFrame(S.index);
+    setStatus('restored the version of ' + body.restored);
+  } catch (e) {
+    setStatus('restore failed: ' + e.message, true);
+  }
 }
 
 async function save() {
@@ -334,6 +373,7 @@ async function save() {
     markClean();
     updateProgress();
     setStatus('saved ' + body.saved);
+    await loadHistory();
   } catch (e) {
     setStatus('save failed: ' + e.message, true);
     throw e;
@@ -546,6 +586,7 @@ function bindUi() {
   $('redo').addEventListener('click', redo);
   $('copy-prev').addEventListener('click', copyPrevious);
   $('save').addEventListener('click', () => save().catch(() => {}));
+  $('restore').addEventListener('click', () => restoreVersion());
   $('prev').addEventListener('click', () => go(S.index - 1));
   $('next').addEventListener('click', () => go(S.index + 1));
 }
@@ -558,6 +599,9 @@ window.orgLabels = {
   get saving() { return S.saving; },
   get savedCount() { return S.savedCount; },
   get error() { return S.error; },
+  get versions() { return S.versions.map((v) => v.id); },
+  get restoredCount() { return S.restoredCount; },
+  restore(id) { return restoreVersion(id); },
   get tool() { return S.tool; },
   get undoDepth() { return S.undo.length; },
   get redoDepth() { return S.redo.length; },

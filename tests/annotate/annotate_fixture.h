@@ -11,11 +11,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "annotate/annotate_server.h"
 #include "capture/dataset/sequence.h"
 #include "core/rigid3.h"
 
@@ -100,6 +102,22 @@ inline std::string RawRequest(int port, const std::string& request) {
   }
   ::close(fd);
   return response;
+}
+
+// Headers of a request from the server's own page: its Host, and the
+// cookie with the run's secret (each line ends in CRLF).
+inline std::string SessionHeaders(const AnnotateServer& server) {
+  return "Host: 127.0.0.1:" + std::to_string(server.port()) + "\r\nCookie: " + server.CookieName() + "=" +
+         server.token() + "\r\n";
+}
+
+// A client that sends what the server's page sends: the secret's cookie,
+// and the page's Origin (as a browser does on writes).
+inline std::unique_ptr<httplib::Client> SessionClient(const AnnotateServer& server) {
+  auto client = std::make_unique<httplib::Client>("127.0.0.1", server.port());
+  client->set_default_headers({{"Cookie", server.CookieName() + "=" + server.token()},
+                               {"Origin", "http://127.0.0.1:" + std::to_string(server.port())}});
+  return client;
 }
 
 // The status code of a raw HTTP response ("HTTP/1.1 404 Not Found" -> 404), -1 if none.

@@ -37,11 +37,14 @@ class ServerTest : public ::testing::Test {
     session.root = root();
     server_ = AnnotateServer::ForLabels(session, options);
     server_->Start();
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    client_ = testing::SessionClient(*server_);
   }
   fs::path root() const { return dir_.path() / "root"; }
   SequencePaths paths() const { return SequencePaths{root(), kTestSequence}; }
-  std::string Get(const std::string& path) { return RawRequest(server_->port(), "GET " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"); }
+  std::string Get(const std::string& path) {
+    return RawRequest(server_->port(), "GET " + path + " HTTP/1.1\r\n" + testing::SessionHeaders(*server_) +
+                                           "Connection: close\r\n\r\n");
+  }
 
   ::org::testing::TestDir dir_;
   std::unique_ptr<AnnotateServer> server_;
@@ -59,7 +62,9 @@ std::string ErrorOf(const httplib::Result& r) {
 
 TEST_F(ServerTest, BindsLoopbackByDefault) {
   EXPECT_EQ(AnnotateServerOptions{}.host, "127.0.0.1");
-  EXPECT_EQ(server_->Url(), "http://127.0.0.1:" + std::to_string(server_->port()) + "/");
+  EXPECT_EQ(server_->BaseUrl(), "http://127.0.0.1:" + std::to_string(server_->port()) + "/");
+  EXPECT_EQ(server_->Url(), server_->BaseUrl() + "?token=" + server_->token());
+  EXPECT_EQ(server_->token().size(), 32u);
 }
 
 TEST_F(ServerTest, SessionListsFramesAndProgress) {
@@ -189,18 +194,20 @@ TEST_F(ServerTest, RejectsMalformedRequestsWithMessages) {
   EXPECT_THAT(ErrorOf(r), ::testing::HasSubstr("no frame 4"));
   EXPECT_FALSE(fs::exists(paths().LabelPath(1)));
 
-  // Oversized: larger than max_body_bytes (64 KiB here).
+  // Oversized: larger than the frame's label (and than max_body_bytes, 64 KiB here), refused before it is read.
   r = put("/api/frames/0/label", std::string(200 * 1024, '\1'));
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 413);
-  EXPECT_THAT(ErrorOf(r), ::testing::HasSubstr("larger than the limit"));
+  EXPECT_THAT(ErrorOf(r), ::testing::HasSubstr("expected 1200 bytes"));
+  EXPECT_THAT(ErrorOf(r), ::testing::HasSubstr("got Content-Length 204800"));
 
   // Not HTTP at all, and a bad Content-Length.
   EXPECT_EQ(StatusOf(RawRequest(server_->port(), "HELLO\r\n\r\n")), 400);
-  const std::string bad_length =
-      RawRequest(server_->port(), "PUT /api/frames/0/label HTTP/1.1\r\nHost: x\r\nContent-Length: abc\r\n\r\n");
-  EXPECT_GE(StatusOf(bad_length), 400);
-  EXPECT_LT(StatusOf(bad_length), 500);
+  const std::string bad_length = RawRequest(
+      server_->port(), "PUT /api/frames/0/label HTTP/1.1\r\n" + testing::SessionHeaders(*server_) +
+                           "Content-Type: application/octet-stream\r\nContent-Length: abc\r\n\r\n");
+  EXPECT_EQ(StatusOf(bad_length), 400) << bad_length;
+  EXPECT_THAT(bad_length, ::testing::HasSubstr("not a number of bytes"));
   EXPECT_EQ(client_->Get("/api/nothing")->status, 404);
   EXPECT_GT(server_->Summary().requests_refused, 0);
   EXPECT_FALSE(fs::exists(paths().LabelPath(1)));
@@ -226,9 +233,9 @@ TEST_F(ServerTest, ConcurrentSavesNeverLeaveAHalfWrittenFile) {
   std::vector<std::thread> writers;
   for (int w = 0; w < kWriters; ++w) {
     writers.emplace_back([&, w] {
-      httplib::Client c("127.0.0.1", server_->port());
+      const auto c = testing::SessionClient(*server_);
       for (int i = 0; i < kSavesEach; ++i) {
-        const auto r = c.Put("/api/frames/0/label", std::string(kW * kH, static_cast<char>(w + 1)),
+        const auto r = c->Put("/api/frames/0/label", std::string(kW * kH, static_cast<char>(w + 1)),
                              "application/octet-stream");
         if (!r || r->status != 200) failed_saves++;
       }
@@ -258,7 +265,7 @@ class PairsServerTest : public ::testing::Test {
     options.port = 0;
     server_ = AnnotateServer::ForGroundPairs(session, options);
     server_->Start();
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    client_ = testing::SessionClient(*server_);
   }
   fs::path root() const { return dir_.path() / "root"; }
   httplib::Result Send(const std::string& method, const std::string& path, const json& body) {

@@ -1,7 +1,8 @@
 // The labelling page in a real headless Chromium (Debian's chromium, driven
 // over WebDriver by chromedriver): draw floor and obstacles, save, and check
 // the label PNG's pixel values; undo/redo; vertex editing; fill, eraser and
-// copying the previous frame; a screenshot of the page.
+// copying the previous frame; restoring a kept version; a screenshot of the
+// page. The page is opened at the printed URL (with the run's secret).
 
 #include <set>
 
@@ -9,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "annotate/annotate_server.h"
+#include "core/atomic_file.h"
 #include "tests/annotate/annotate_fixture.h"
 #include "tests/annotate/webdriver.h"
 #include "tests/support/test_dir.h"
@@ -197,6 +199,32 @@ TEST_F(LabelsPageTest, FillEraserCopyPreviousAndNext) {
   EXPECT_NE(before, after);
   EXPECT_EQ(driver_->Execute("return document.getElementById('opacity-value').textContent;"), "30");
   EXPECT_EQ(driver_->Execute("return orgLabels.error;"), "");
+}
+
+TEST_F(LabelsPageTest, RestoreFirstOfThreeSaves) {
+  Open(2);
+  std::vector<std::string> files;
+  for (const char* keys : {"f1", "f2", "f0"}) {
+    driver_->PressKeys(keys);
+    ClickImage(20, 20);
+    SaveAndWait(static_cast<int>(files.size()) + 1);
+    files.push_back(ReadTextFile(LabelPath(3)));
+  }
+  EXPECT_EQ(Count(0), kW * kH);
+  const auto versions = driver_->Execute("return orgLabels.versions;");
+  ASSERT_EQ(versions.size(), 2u) << versions.dump();  // the first save had nothing to keep
+  // Choose the oldest in the list and press Restore.
+  driver_->Execute("document.getElementById('version-list').value = arguments[0];", nlohmann::json::array({versions[1]}));
+  driver_->Click("#restore");
+  ASSERT_TRUE(driver_->WaitFor("orgLabels.restoredCount === 1 && orgLabels.ready")) << driver_->Execute("return orgLabels.error;");
+  EXPECT_EQ(ReadTextFile(LabelPath(3)), files[0]);
+  EXPECT_EQ(Count(1), kW * kH);
+  EXPECT_EQ(driver_->Execute("return orgLabels.versions.length;"), 3);
+  EXPECT_EQ(driver_->Execute("return orgLabels.error;"), "");
+  // The secret left the address bar; reloading works with the cookie alone.
+  EXPECT_EQ(driver_->Execute("return location.search;"), "");
+  driver_->Navigate(server_->BaseUrl() + "?again#frame=0");
+  ASSERT_TRUE(driver_->WaitFor("window.orgLabels && orgLabels.ready && orgLabels.index === 0"));
 }
 
 }  // namespace
