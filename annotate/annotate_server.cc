@@ -113,8 +113,6 @@ bool ReadWholeFile(const fs::path& path, std::string* out) {
   return static_cast<bool>(in) || in.eof();
 }
 
-bool IsWriteMethod(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
-
 json PairsJson(const std::vector<GroundPointPair>& pairs) {
   json list = json::array();
   for (const GroundPointPair& p : pairs) list.push_back({p.pixel_a.x(), p.pixel_a.y(), p.pixel_b.x(), p.pixel_b.y()});

@@ -27,8 +27,6 @@ bool IsPlainHostName(std::string_view s) {
   });
 }
 
-bool IsWriteMethod(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
-
 // Host as it appears in a URL or Host header: IPv6 gets brackets.
 std::string UrlHost(const std::string& host) {
   if (host.find(':') != std::string::npos && host.front() != '[') return "[" + host + "]";
@@ -36,6 +34,8 @@ std::string UrlHost(const std::string& host) {
 }
 
 }  // namespace
+
+bool IsWriteMethod(const std::string& method) { return method != "GET" && method != "HEAD" && method != "OPTIONS"; }
 
 std::optional<HostPort> ParseHostHeader(std::string_view value) {
   value = Trim(value);

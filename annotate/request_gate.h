@@ -41,6 +41,9 @@ std::optional<HostPort> ParseHostHeader(std::string_view value);
 // The origin "scheme://host[:port]" of a Referer URL, or nullopt.
 std::optional<std::string> OriginOfUrl(std::string_view url);
 
+// Anything but GET, HEAD and OPTIONS.
+bool IsWriteMethod(const std::string& method);
+
 // A random token of 32 hex digits (128 bits) from std::random_device.
 std::string NewSecretToken();
 

@@ -87,6 +87,19 @@ async function fetchJson(url, options) {
   return body;
 }
 
+// Fills a <select> with kept versions [{id, bytes}] (newest first):
+// "20261220T114501.123456Z" is shown as "2026-12-20 11:45:01 UTC (1234 B)".
+function fillVersionList(select, versions) {
+  select.textContent = '';
+  for (const v of versions) {
+    const option = document.createElement('option');
+    option.value = v.id;
+    const m = /^(\d{4})(\d\d)(\d\d)T(\d\d)(\d\d)(\d\d)/.exec(v.id);
+    option.textContent = (m ? `${m[1]}-${m[2]}-${m[3]} ${m[4]}:${m[5]}:${m[6]} UTC` : v.id) + ` (${v.bytes} B)`;
+    select.appendChild(option);
+  }
+}
+
 function loadImage(url) {
   return new Promise((resolve, reject) => {
     const img = new Image();

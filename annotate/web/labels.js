@@ -330,16 +330,7 @@ async function loadFrame(index) {
 async function loadHistory() {
   const body = await fetchJson(`/api/frames/${S.index}/history`);
   S.versions = body.versions;
-  const select = $('version-list');
-  select.textContent = '';
-  for (const v of S.versions) {
-    const option = document.createElement('option');
-    option.value = v.id;
-    // 20261220T114501.123456Z -> 2026-12-20 11:45:01 UTC
-    const m = /^(\d{4})(\d\d)(\d\d)T(\d\d)(\d\d)(\d\d)/.exec(v.id);
-    option.textContent = (m ? `${m[1]}-${m[2]}-${m[3]} ${m[4]}:${m[5]}:${m[6]} UTC` : v.id) + ` (${v.bytes} B)`;
-    select.appendChild(option);
-  }
+  fillVersionList($('version-list'), S.versions);
   $('history-count').textContent = S.versions.length;
   $('history-max').textContent = S.session.history_versions;
   $('restore').disabled = S.versions.length === 0;

@@ -21,6 +21,8 @@ const P = {
   dirty: false,
   saving: false,
   savedCount: 0,
+  versions: [],         // the output file's kept versions [{id, bytes}], newest first
+  restoredCount: 0,
   ready: false,
   fitVersion: 0,
   error: '',
@@ -166,10 +168,39 @@ async function save() {
     P.savedCount++;
     $('save').textContent = 'Save';
     setStatus(`saved ${r.count} pairs to ${r.saved}`);
+    await loadVersions();
   } catch (e) {
     setStatus('save failed: ' + e.message, true);
   } finally {
     P.saving = false;
+  }
+}
+
+// The versions of the output file the server kept before each save.
+async function loadVersions() {
+  const body = await fetchJson('/api/pairs/history');
+  P.versions = body.versions;
+  fillVersionList($('version-list'), P.versions);
+  $('restore').disabled = P.versions.length === 0;
+}
+
+// Puts the chosen version back on the server (it keeps the current file first) and shows it.
+async function restoreVersion(id) {
+  id = id || $('version-list').value;
+  if (!id) return;
+  try {
+    const r = await fetchJson(`/api/pairs/history/${encodeURIComponent(id)}/restore`, {method: 'POST'});
+    const existing = await fetchJson('/api/pairs');
+    P.pairs = existing.pairs;
+    P.dirty = false;
+    P.restoredCount++;
+    await refit();
+    renderTable();
+    render();
+    await loadVersions();
+    setStatus(`restored the version of ${r.restored}`);
+  } catch (e) {
+    setStatus('restore failed: ' + e.message, true);
   }
 }
 
@@ -249,6 +280,8 @@ window.orgPairs = {
   get errors() { return P.errors ? P.errors.slice() : null; },
   get rms() { return P.rms; },
   get pending() { return P.pending; },
+  get versions() { return P.versions.map((v) => v.id); },
+  get restoredCount() { return P.restoredCount; },
   get saving() { return P.saving; },
   get savedCount() { return P.savedCount; },
   get error() { return P.error; },
@@ -284,6 +317,8 @@ async function main() {
       render();
     });
     $('save').addEventListener('click', save);
+    $('restore').addEventListener('click', () => restoreVersion());
+    await loadVersions();
     const existing = await fetchJson('/api/pairs');
     P.pairs = existing.pairs;
     await refit();
