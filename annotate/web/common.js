@@ -2,6 +2,17 @@
 // canvas, fetch helpers and the label colours. Plain JS, no build step.
 'use strict';
 
+// The command prints URL/?token=T; the server answered this page with the
+// secret as an HttpOnly cookie, so the token leaves the address bar (and the
+// history, bookmarks and Referer headers) at once.
+(function dropTokenFromAddress() {
+  const params = new URLSearchParams(location.search);
+  if (!params.has('token')) return;
+  params.delete('token');
+  const rest = params.toString();
+  history.replaceState(null, '', location.pathname + (rest ? '?' + rest : '') + location.hash);
+})();
+
 // Maps image pixel coordinates (pixel centres at integers, formats.md s.1)
 // to canvas coordinates: canvas = (u + 0.5) * scale + offset.
 class ImageView {
@@ -74,6 +85,19 @@ async function fetchJson(url, options) {
   try { body = text ? JSON.parse(text) : null; } catch (e) { body = {error: text}; }
   if (!res.ok) throw new Error((body && body.error) || (res.status + ' ' + res.statusText));
   return body;
+}
+
+// Fills a <select> with kept versions [{id, bytes}] (newest first):
+// "20261220T114501.123456Z" is shown as "2026-12-20 11:45:01 UTC (1234 B)".
+function fillVersionList(select, versions) {
+  select.textContent = '';
+  for (const v of versions) {
+    const option = document.createElement('option');
+    option.value = v.id;
+    const m = /^(\d{4})(\d\d)(\d\d)T(\d\d)(\d\d)(\d\d)/.exec(v.id);
+    option.textContent = (m ? `${m[1]}-${m[2]}-${m[3]} ${m[4]}:${m[5]}:${m[6]} UTC` : v.id) + ` (${v.bytes} B)`;
+    select.appendChild(option);
+  }
 }
 
 function loadImage(url) {
