@@ -27,12 +27,14 @@ void AddOdomCameraCommand(CLI::App& calib) {
       "by linear least squares with trimming of outliers); then a joint Ceres refinement over all\n"
       "frames with a robust loss, each residual group's noise re-estimated from its own residuals.\n"
       "The camera height is NOT observable from planar motion: it is --camera-height, else the\n"
-      "bundle's ground.distance (measure it with `org calib ground`). Reports residuals and 1-sigma\n"
+      "bundle's ground.distance (measure it with `org calib ground`); a bundle with neither needs\n"
+      "--camera-height. Needs only the bundle's camera section. Reports residuals and 1-sigma\n"
       "of every parameter, warns when the motion cannot determine the answer (no turns, one turning\n"
       "direction, little rotation; a wheel base known worse than --max-wheel-base-sigma: spin in\n"
       "place a few whole turns while recording). Writes T_base_camera (and odometry) into\n"
-      "calibration.yaml with a provenance entry, other sections kept; a drive top view in\n"
-      "odom_camera_report/. Nothing is written on an error.");
+      "calibration.yaml with a provenance entry, other sections kept (a ground plane measured by\n"
+      "`org calib ground` is kept and cross-checked, otherwise the ground is derived from\n"
+      "T_base_camera); a drive top view in odom_camera_report/. Nothing is written on an error.");
   cmd->add_option("sequence", options->sequence,
                   "The recording: ORG dataset root with one sequence, or ROOT/image/<split>/<scene>/<seq>")
       ->required();
@@ -112,14 +114,17 @@ void AddGroundCommand(CLI::App& calib) {
       "(RANSAC when more than 4 pairs), decomposition (Malis & Vargas), choice by visibility and by\n"
       "agreement with the odometry (pose_a, pose_b and the bundle's T_base_camera), the camera height\n"
       "d from the odometry's translation, and a Ceres refinement of n and d by transfer error.\n"
-      "Refuses collinear points, identical poses and near-pure rotation. Without poses the normal is\n"
+      "Refuses collinear points, identical poses and near-pure rotation. Without poses, or before the\n"
+      "bundle has T_base_camera (the paper's order: intrinsics, then the ground), the normal is\n"
       "chosen by the stated assumption (closest to the camera's -y) and d must be --camera-height.\n"
       "Reports the residual per pair (px), n and d with 1 sigma, and cross-checks against\n"
-      "T_base_camera (warns above 0.5 deg or 1 cm). Writes the ground section of calibration.yaml\n"
-      "with a provenance entry, other sections kept, and ground_report/ground_pairs.png.");
+      "T_base_camera when the bundle has it (warns above 0.5 deg or 1 cm). Writes the ground section\n"
+      "of calibration.yaml with a provenance entry, other sections kept, and\n"
+      "ground_report/ground_pairs.png.");
   cmd->add_option("pairs", options->pairs, "ground_pairs.yaml (formats.md s.6)")->required();
   cmd->add_option("-c,--calib", options->calibration, "calibration.yaml to read and update")->required();
-  cmd->add_option("--camera-height", *height, "Camera height (m), used only when the pairs have no poses");
+  cmd->add_option("--camera-height", *height,
+                  "Camera height (m), used when the pairs have no poses or the bundle has no T_base_camera yet");
   cmd->add_option("--report", options->report_dir,
                   "Folder for the report picture (default: ground_report/ next to calibration.yaml)");
   cmd->add_option("--ransac-threshold", options->solver.ransac_threshold_px, "RANSAC inlier threshold (px)")

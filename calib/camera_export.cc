@@ -33,9 +33,10 @@ void WriteCameraToBundle(const std::filesystem::path& path, const CameraModel& c
   if (std::filesystem::exists(path)) {
     const YamlFields f = YamlFields::Load(path);
     if (!f.root().IsMap()) f.Fail("", "expected a calibration bundle (a YAML map)");
-    if (f.Has("T_base_camera") && f.Has("ground")) {
-      // A full bundle: core reads, validates and rewrites it (unknown keys kept).
-      CalibrationBundle bundle = CalibrationBundle::Read(path);
+    if (f.Has("camera") && (f.Has("T_base_camera") || f.Has("ground") || f.Has("odometry"))) {
+      // A bundle with rig sections: core reads, validates and rewrites it
+      // (the sections it has and unknown keys kept).
+      CalibrationBundle bundle = CalibrationBundle::ReadPartial(path);
       bundle.camera = camera;
       bundle.AddProvenance("intrinsics", entry);
       bundle.Write(path);

@@ -101,6 +101,9 @@ YAML::Node OdomCameraProvenance(const CalibOdomCameraOptions& options, const Cal
   in["motion_pairs_inliers"] = r.initial.num_inliers;
   e["inputs"] = in;
   e["camera_height_source"] = r.height_source;
+  e["camera_height_m"] = DoubleNode(r.refined.base_from_camera.translation.z());
+  e["ground"] = r.cross_check ? "kept (measured by org calib ground), cross-checked against T_base_camera"
+                              : "derived from T_base_camera (the floor is the base's z = 0 plane)";
   const OdomCameraRefinementResult& f = r.refined;
   YAML::Node res(YAML::NodeType::Map);
   res["yaw_deg"] = DoubleNode(f.angles.yaw * kRadToDeg);
@@ -158,6 +161,56 @@ fs::path DefaultReportDir(const fs::path& calibration, const fs::path& given, co
   return (parent.empty() ? fs::path(".") : parent) / name;
 }
 
+// The provenance entry `org calib ground` left, or an undefined node.
+YAML::Node GroundProvenance(const CalibrationBundle& bundle) {
+  if (!GroundWasMeasured(bundle)) return YAML::Node();
+  return bundle.document["provenance"]["ground"];
+}
+
+// True when `org calib ground` measured d from the pairs' odometry (not a
+// given --camera-height).
+bool GroundDistanceWasMeasured(const CalibrationBundle& bundle) {
+  const YAML::Node prov = GroundProvenance(bundle);
+  if (!prov.IsDefined() || !prov.IsMap()) return false;
+  const YAML::Node results = prov["results"];
+  if (!results.IsDefined() || !results.IsMap()) return false;
+  const YAML::Node from_motion = results["distance_from_motion"];
+  try {
+    return from_motion.IsDefined() && from_motion.as<bool>();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+// The camera height for odom-camera and where it comes from (result's
+// height_source and warnings); throws when there is none.
+double CameraHeightFor(const CalibOdomCameraOptions& options, const CalibrationBundle& bundle,
+                       CalibOdomCameraResult* result) {
+  if (options.camera_height) {
+    result->height_source = "from --camera-height (assumed, e.g. a tape measure)";
+    return *options.camera_height;
+  }
+  if (!bundle.has_ground) {
+    throw FormatError(options.calibration.string(), "ground",
+                      "section missing: calib odom-camera needs the camera height, which planar motion cannot "
+                      "observe: pass --camera-height (m, e.g. from a tape measure), or run `org calib ground` "
+                      "first (it writes ground.distance)");
+  }
+  const double height = bundle.ground.distance;
+  if (GroundDistanceWasMeasured(bundle)) {
+    result->height_source = "from the bundle's ground.distance, measured by org calib ground";
+  } else if (GroundWasMeasured(bundle)) {
+    result->height_source = "from the bundle's ground.distance, which org calib ground was given (--camera-height), "
+                            "not measured";
+  } else {
+    result->height_source = "from the bundle's ground.distance, NOT measured by org calib ground";
+    result->warnings.push_back("the camera height " + FormatFixed(height, 3) +
+                               " m is the bundle's ground.distance, which org calib ground did not measure; run it or "
+                               "pass --camera-height");
+  }
+  return height;
+}
+
 }  // namespace
 
 bool CalibOdomCameraOptions::Check(std::string* why) const {
@@ -190,23 +243,13 @@ bool CalibGroundOptions::Check(std::string* why) const {
 CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& options, const TargetViewSource& given_source) {
   std::string why;
   if (!options.Check(&why)) throw UsageError("calib odom-camera: " + why);
-  CalibrationBundle bundle = CalibrationBundle::Read(options.calibration);
-  const Sequence seq = OpenOneSequence(options.sequence);
+  CalibrationBundle bundle = CalibrationBundle::ReadPartial(options.calibration);
   CalibOdomCameraResult result;
+  // Camera height: not observable from planar motion; decided before the
+  // (long) target detection so that a missing one fails at once.
+  const double height = CameraHeightFor(options, bundle, &result);
+  const Sequence seq = OpenOneSequence(options.sequence);
   result.frames = seq.size();
-
-  // Camera height: not observable from planar motion.
-  double height = bundle.ground.distance;
-  if (options.camera_height) {
-    height = *options.camera_height;
-    result.height_source = "from --camera-height";
-  } else if (GroundWasMeasured(bundle)) {
-    result.height_source = "from the bundle's ground.distance, measured by org calib ground";
-  } else {
-    result.height_source = "from the bundle's ground.distance, NOT measured by org calib ground";
-    result.warnings.push_back("the camera height " + FormatFixed(height, 3) +
-                              " m is the bundle's ground.distance, which org calib ground did not measure; run it or pass --camera-height");
-  }
 
   TargetViewSource source = given_source;
   if (!source) source = MakeDetectorSource(CalibrationTarget::Read(options.target), options);
@@ -275,12 +318,14 @@ CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& optio
 
   // The bundle.
   bundle.base_from_camera = result.refined.base_from_camera;
+  bundle.has_extrinsics = true;
   if (result.refined.wheels) bundle.odometry = result.refined.wheels;
-  if (GroundWasMeasured(bundle)) {
+  if (GroundWasMeasured(bundle) && bundle.has_ground) {
     result.cross_check = CrossCheckGround(bundle.ground, bundle.base_from_camera, options.cross_check);
     if (!result.cross_check->ok) result.warnings.push_back(result.cross_check->message);
   } else {
     bundle.ground = GroundPlaneFromExtrinsics(bundle.base_from_camera);
+    bundle.has_ground = true;
   }
   bundle.AddProvenance("odom_camera", OdomCameraProvenance(options, result));
   result.summary = OdomCameraSummary(result);
@@ -304,18 +349,27 @@ CalibOdomCameraResult RunCalibOdomCameraImpl(const CalibOdomCameraOptions& optio
 CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw UsageError("calib ground: " + why);
-  CalibrationBundle bundle = CalibrationBundle::Read(options.calibration);
+  CalibrationBundle bundle = CalibrationBundle::ReadPartial(options.calibration);
   const GroundPairs pairs = GroundPairs::Read(options.pairs);
 
   GroundFromPairsInput input;
   input.camera = bundle.camera;
   input.pairs = pairs.pairs;
-  if (pairs.pose_a && pairs.pose_b) {
+  CalibGroundResult result;
+  const bool poses = pairs.pose_a && pairs.pose_b;
+  if (poses && bundle.has_extrinsics) {
     // RelativeCameraMotion(t, s, X) = cam_s_from_cam_t: here t = a, s = b.
     input.cam_b_from_cam_a = RelativeCameraMotion(*pairs.pose_a, *pairs.pose_b, bundle.base_from_camera);
+  } else if (poses && !options.camera_height) {
+    throw FormatError(options.calibration.string(), "T_base_camera",
+                      "section missing: calib ground needs it to turn the pairs' robot poses into the camera's "
+                      "motion (which measures d); run `org calib odom-camera` first, or pass --camera-height (m) "
+                      "to fit the normal without the poses");
+  } else if (poses) {
+    result.notes.push_back("the pairs' robot poses are not used: the bundle has no T_base_camera yet (run `org calib "
+                           "odom-camera`, then `org calib ground` again to measure d)");
   }
   if (options.camera_height) input.known_distance = options.camera_height;
-  CalibGroundResult result;
   try {
     result.estimate = EstimateGroundFromPairs(input, options.solver);
   } catch (const UsageError&) {
@@ -324,7 +378,7 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
     throw Error(options.pairs.string() + ": " + e.what());
   }
   const GroundFromPairsResult& g = result.estimate;
-  result.cross_check = CrossCheckGround(g.ground, bundle.base_from_camera, options.cross_check);
+  if (bundle.has_extrinsics) result.cross_check = CrossCheckGround(g.ground, bundle.base_from_camera, options.cross_check);
 
   std::ostringstream s;
   s << "ground: " << g.inlier.size() << " pairs (" << g.num_inliers << " inliers), " << g.selection << "\n";
@@ -339,7 +393,10 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
   }
   s << "  transfer error rms " << FormatFixed(g.rms_px, 3) << " px; per pair:";
   for (size_t i = 0; i < g.residual_px.size(); ++i) s << " " << FormatFixed(g.residual_px[i], 2) << (g.inlier[i] ? "" : "(out)");
-  s << "\n  " << result.cross_check.message << "\n";
+  s << "\n";
+  s << "  " << (result.cross_check ? result.cross_check->message : std::string("no T_base_camera yet: not cross-checked"))
+    << "\n";
+  for (const std::string& n : result.notes) s << "  note: " << n << "\n";
   for (const std::string& w : g.warnings) s << "  warning: " << w << "\n";
   result.summary = s.str();
 
@@ -351,7 +408,9 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
   in["image_a"] = pairs.image_a.string();
   in["image_b"] = pairs.image_b.string();
   in["pairs"] = static_cast<int>(pairs.pairs.size());
-  in["poses"] = pairs.pose_a.has_value();
+  in["poses"] = poses;
+  in["poses_used"] = input.cam_b_from_cam_a.has_value();
+  if (options.camera_height) in["camera_height_m"] = DoubleNode(*options.camera_height);
   e["inputs"] = in;
   YAML::Node res(YAML::NodeType::Map);
   std::vector<double> residuals(g.residual_px.begin(), g.residual_px.end());
@@ -364,13 +423,16 @@ CalibGroundResult RunCalibGroundImpl(const CalibGroundOptions& options) {
   res["sigma_dof"] = g.sigma_dof;
   res["distance_from_motion"] = g.distance_from_motion;
   res["selection"] = g.selection;
-  res["cross_check_angle_deg"] = DoubleNode(result.cross_check.angle_deg);
-  res["cross_check_distance_m"] = DoubleNode(result.cross_check.distance_diff_m);
+  if (result.cross_check) {
+    res["cross_check_angle_deg"] = DoubleNode(result.cross_check->angle_deg);
+    res["cross_check_distance_m"] = DoubleNode(result.cross_check->distance_diff_m);
+  }
   e["results"] = res;
   std::vector<std::string> warnings = g.warnings;
-  if (!result.cross_check.ok) warnings.push_back(result.cross_check.message);
+  if (result.cross_check && !result.cross_check->ok) warnings.push_back(result.cross_check->message);
   if (!warnings.empty()) e["warnings"] = StringList(warnings);
   bundle.ground = g.ground;
+  bundle.has_ground = true;
   bundle.AddProvenance("ground", e);
 
   if (!options.dry_run) {

@@ -19,6 +19,14 @@
 // the bundle's T_base_camera -> calib/ground_from_pairs.h -> the ground
 // section, cross-checked against T_base_camera (calib/ground_cross_check.h).
 //
+// Either order works from a bundle that has only the camera (formats.md
+// s.3): ground first from pairs without poses (or before T_base_camera
+// exists) needs --camera-height, and odom-camera then takes its height from
+// ground.distance; odom-camera first needs --camera-height and derives the
+// ground from T_base_camera, which a later `org calib ground` replaces by
+// the measured plane. A tool that lacks a section says which one and which
+// command writes it.
+//
 // Both write nothing when anything fails (degenerate motion or pairs, bad
 // files); the bundle is replaced atomically with the other sections kept and
 // a provenance entry (inputs, residuals, sigmas, date) added.
@@ -107,7 +115,8 @@ struct CalibGroundOptions {
 
 struct CalibGroundResult {
   GroundFromPairsResult estimate;
-  GroundCrossCheck cross_check;
+  std::optional<GroundCrossCheck> cross_check;  // when the bundle has T_base_camera
+  std::vector<std::string> notes;
   std::vector<std::filesystem::path> files_written;
   std::string summary;
 };

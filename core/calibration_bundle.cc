@@ -11,9 +11,28 @@
 #include "core/yaml_fields.h"
 
 namespace org {
-namespace {
 
-}  // namespace
+std::string BundleSectionKey(BundleSection section) {
+  switch (section) {
+    case BundleSection::kExtrinsics: return "T_base_camera";
+    case BundleSection::kGround: return "ground";
+    case BundleSection::kOdometry: return "odometry";
+  }
+  return "?";
+}
+
+std::string BundleSectionHelp(BundleSection section) {
+  switch (section) {
+    case BundleSection::kExtrinsics:
+      return "T_base_camera (the camera's pose on the robot; `org calib odom-camera` writes it)";
+    case BundleSection::kGround:
+      return "ground (the floor plane in the camera frame; `org calib ground` writes it, and `org calib odom-camera` "
+             "derives it from T_base_camera when it is missing)";
+    case BundleSection::kOdometry:
+      return "odometry (the wheel radii and base; `org calib odom-camera` writes it when the recording has wheel angles)";
+  }
+  return "?";
+}
 
 CameraModel CameraFromYaml(const YamlFields& f) {
   CameraModel cam;
@@ -116,24 +135,47 @@ std::optional<WheelOdometryParams> ReadOdometry(const YamlFields& f);
 
 }  // namespace
 
+CalibrationBundle CalibrationBundle::ReadPartial(const std::filesystem::path& path) {
+  return ParsePartial(ReadTextFile(path), path.string());
+}
+
+CalibrationBundle CalibrationBundle::ParsePartial(const std::string& text, const std::string& name) {
+  const YamlFields f = YamlFields::Parse(text, name);
+  CheckFormat(f);
+  CalibrationBundle b;
+  b.camera = CameraFromYaml(f);
+  b.has_extrinsics = f.Has("T_base_camera");
+  if (b.has_extrinsics) b.base_from_camera = ReadExtrinsics(f);
+  b.has_ground = f.Has("ground");
+  if (b.has_ground) b.ground = ReadGround(f);
+  b.odometry = ReadOdometry(f);
+  b.document = YAML::Clone(f.root());
+  return b;
+}
+
 CalibrationBundle CalibrationBundle::ReadCameraOnly(const std::filesystem::path& path, bool* has_rig) {
   return ParseCameraOnly(ReadTextFile(path), path.string(), has_rig);
 }
 
 CalibrationBundle CalibrationBundle::ParseCameraOnly(const std::string& text, const std::string& name, bool* has_rig) {
-  const YamlFields f = YamlFields::Parse(text, name);
-  CheckFormat(f);
-  CalibrationBundle b;
-  b.camera = CameraFromYaml(f);
-  const bool rig = f.Has("T_base_camera") || f.Has("ground");
-  if (rig) {
-    b.base_from_camera = ReadExtrinsics(f);
-    b.ground = ReadGround(f);
-  }
-  b.odometry = ReadOdometry(f);
-  if (has_rig) *has_rig = rig;
-  b.document = YAML::Clone(f.root());
+  CalibrationBundle b = ParsePartial(text, name);
+  if (has_rig) *has_rig = b.has_extrinsics && b.has_ground;
   return b;
+}
+
+bool CalibrationBundle::Has(BundleSection section) const {
+  switch (section) {
+    case BundleSection::kExtrinsics: return has_extrinsics;
+    case BundleSection::kGround: return has_ground;
+    case BundleSection::kOdometry: return odometry.has_value();
+  }
+  return false;
+}
+
+void CalibrationBundle::Require(BundleSection section, const std::string& file, const std::string& needed_by) const {
+  if (Has(section)) return;
+  throw FormatError(file, BundleSectionKey(section),
+                    "section missing: " + needed_by + " needs " + BundleSectionHelp(section));
 }
 
 namespace {
@@ -157,6 +199,11 @@ CalibrationBundle CalibrationBundle::Parse(const std::string& text, const std::s
   CheckFormat(f);
   CalibrationBundle b;
   b.camera = CameraFromYaml(f);
+  for (BundleSection section : {BundleSection::kExtrinsics, BundleSection::kGround}) {
+    if (!f.Has(BundleSectionKey(section))) {
+      f.Fail(BundleSectionKey(section), "section missing: the whole rig is needed here; " + BundleSectionHelp(section));
+    }
+  }
   b.base_from_camera = ReadExtrinsics(f);
   b.ground = ReadGround(f);
   b.odometry = ReadOdometry(f);
@@ -167,8 +214,10 @@ CalibrationBundle CalibrationBundle::Parse(const std::string& text, const std::s
 void CalibrationBundle::Validate(const std::string& context) const {
   const std::string cam = camera.Validate();
   if (!cam.empty()) throw Error(context + ": camera: " + cam);
-  const std::string g = ground.Validate();
-  if (!g.empty()) throw Error(context + ": ground: " + g);
+  if (has_ground) {
+    const std::string g = ground.Validate();
+    if (!g.empty()) throw Error(context + ": ground: " + g);
+  }
 }
 
 std::string CalibrationBundle::ToYaml() const {
@@ -181,21 +230,29 @@ std::string CalibrationBundle::ToYaml() const {
   for (auto it = fresh.begin(); it != fresh.end(); ++it) cam[it->first.Scalar()] = it->second;
   doc["camera"] = cam;
 
-  YAML::Node ext = doc["T_base_camera"].IsMap() ? doc["T_base_camera"] : YAML::Node(YAML::NodeType::Map);
-  const Eigen::Matrix3d r = base_from_camera.RotationMatrix();
-  // Keep the rotation as read when it still is the same rotation: the
-  // quaternion inside Rigid3 would change its last bits on every rewrite.
-  if (!SameRotationAsWritten(ext["rotation"], r)) {
-    ext["rotation"] = DoublesNode({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
+  if (has_extrinsics) {
+    YAML::Node ext = doc["T_base_camera"].IsMap() ? doc["T_base_camera"] : YAML::Node(YAML::NodeType::Map);
+    const Eigen::Matrix3d r = base_from_camera.RotationMatrix();
+    // Keep the rotation as read when it still is the same rotation: the
+    // quaternion inside Rigid3 would change its last bits on every rewrite.
+    if (!SameRotationAsWritten(ext["rotation"], r)) {
+      ext["rotation"] = DoublesNode({r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)});
+    }
+    const Eigen::Vector3d& t = base_from_camera.translation;
+    ext["translation"] = DoublesNode({t.x(), t.y(), t.z()});
+    doc["T_base_camera"] = ext;
+  } else if (doc["T_base_camera"].IsDefined()) {
+    doc.remove("T_base_camera");
   }
-  const Eigen::Vector3d& t = base_from_camera.translation;
-  ext["translation"] = DoublesNode({t.x(), t.y(), t.z()});
-  doc["T_base_camera"] = ext;
 
-  YAML::Node g = doc["ground"].IsMap() ? doc["ground"] : YAML::Node(YAML::NodeType::Map);
-  g["normal"] = DoublesNode({ground.normal.x(), ground.normal.y(), ground.normal.z()});
-  g["distance"] = DoubleNode(ground.distance);
-  doc["ground"] = g;
+  if (has_ground) {
+    YAML::Node g = doc["ground"].IsMap() ? doc["ground"] : YAML::Node(YAML::NodeType::Map);
+    g["normal"] = DoublesNode({ground.normal.x(), ground.normal.y(), ground.normal.z()});
+    g["distance"] = DoubleNode(ground.distance);
+    doc["ground"] = g;
+  } else if (doc["ground"].IsDefined()) {
+    doc.remove("ground");
+  }
 
   if (odometry) {
     YAML::Node o = doc["odometry"].IsMap() ? doc["odometry"] : YAML::Node(YAML::NodeType::Map);

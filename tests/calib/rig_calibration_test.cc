@@ -87,7 +87,8 @@ TEST(RigCalibration, OdomCameraThenGroundRoundTrip) {
   go.calibration = dir / "calibration.yaml";
   go.quiet = true;
   const CalibGroundResult gr = RunCalibGroundImpl(go);
-  EXPECT_TRUE(gr.cross_check.ok) << gr.cross_check.message;
+  ASSERT_TRUE(gr.cross_check.has_value());
+  EXPECT_TRUE(gr.cross_check->ok) << gr.cross_check->message;
   b = CalibrationBundle::Read(dir / "calibration.yaml");
   EXPECT_TRUE(b.document["provenance"]["ground"].IsDefined());
   EXPECT_TRUE(b.document["provenance"]["odom_camera"].IsDefined());

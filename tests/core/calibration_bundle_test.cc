@@ -10,7 +10,9 @@
 namespace org {
 namespace {
 
+using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using org::testing::ErrorOf;
 
@@ -141,6 +143,51 @@ TEST(CalibrationBundle, EachBadInputGivesItsSpecificError) {
     const std::string text = Replace(kBundleText, c.from, c.to);
     EXPECT_THAT(ErrorOf([&] { CalibrationBundle::Parse(text, "c.yaml"); }), HasSubstr(c.expected)) << c.to;
   }
+}
+
+// formats.md s.3: only format and camera are required; a bundle grows one
+// section per calibration step, in either order.
+TEST(CalibrationBundle, PartialBundlesReadAndWriteOnlyTheirSections) {
+  const std::string camera_only = Replace(Replace(kBundleText, "T_base_camera:\n  rotation: [0, 0, 1, -1, 0, 0, 0, -1, 0]\n"
+                                                               "  translation: [0.1, 0, 0.5]\n", ""),
+                                          "ground:\n  normal: [0, -1, 0]\n  distance: 0.5\n", "");
+  CalibrationBundle b = CalibrationBundle::ParsePartial(camera_only, "c.yaml");
+  EXPECT_FALSE(b.has_extrinsics);
+  EXPECT_FALSE(b.has_ground);
+  EXPECT_EQ(b.camera.fx, 500);
+  // The ground alone (as `org calib ground` adds it first) is written alone.
+  b.ground.normal = Eigen::Vector3d(0, -1, 0);
+  b.ground.distance = 0.6;
+  b.has_ground = true;
+  testing::TestDir dir;
+  b.Write(dir / "c.yaml");
+  const std::string written = ReadTextFile(dir / "c.yaml");
+  EXPECT_THAT(written, HasSubstr("ground:"));
+  EXPECT_THAT(written, Not(HasSubstr("T_base_camera")));
+  EXPECT_THAT(written, HasSubstr("site_notes"));
+  const CalibrationBundle back = CalibrationBundle::ReadPartial(dir / "c.yaml");
+  EXPECT_TRUE(back.has_ground);
+  EXPECT_FALSE(back.has_extrinsics);
+  EXPECT_EQ(back.ground.distance, 0.6);
+  // A present section is still validated.
+  EXPECT_THAT(ErrorOf([&] { CalibrationBundle::ParsePartial(Replace(kBundleText, "  distance: 0.5", "  distance: -1"), "c.yaml"); }),
+              HasSubstr("key 'ground.distance'"));
+}
+
+TEST(CalibrationBundle, AMissingSectionIsNamedWithTheCommandThatWritesIt) {
+  const std::string no_rig = Replace(kBundleText, "T_base_camera:\n  rotation: [0, 0, 1, -1, 0, 0, 0, -1, 0]\n"
+                                                  "  translation: [0.1, 0, 0.5]\n", "");
+  // Read() is for the tools that need the whole rig.
+  EXPECT_THAT(ErrorOf([&] { CalibrationBundle::Parse(no_rig, "c.yaml"); }),
+              AllOf(HasSubstr("c.yaml"), HasSubstr("key 'T_base_camera'"), HasSubstr("org calib odom-camera")));
+  const CalibrationBundle b = CalibrationBundle::ParsePartial(no_rig, "c.yaml");
+  EXPECT_TRUE(b.Has(BundleSection::kGround));
+  EXPECT_NO_THROW(b.Require(BundleSection::kGround, "c.yaml", "x"));
+  EXPECT_THAT(ErrorOf([&] { b.Require(BundleSection::kExtrinsics, "c.yaml", "calib check"); }),
+              AllOf(HasSubstr("key 'T_base_camera'"), HasSubstr("calib check needs"), HasSubstr("org calib odom-camera")));
+  const std::string no_ground = Replace(kBundleText, "ground:\n  normal: [0, -1, 0]\n  distance: 0.5\n", "");
+  EXPECT_THAT(ErrorOf([&] { CalibrationBundle::Parse(no_ground, "c.yaml"); }),
+              AllOf(HasSubstr("key 'ground'"), HasSubstr("org calib ground")));
 }
 
 TEST(CalibrationBundle, InvalidBundleDoesNotReplaceAGoodFile) {
