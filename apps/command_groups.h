@@ -14,7 +14,7 @@ void AddDatasetCommands(CLI::App& root);   // org dataset info|check
 void AddSimCommands(CLI::App& root);       // org sim dataset|calib-...
 void AddDetectCommands(CLI::App& root);    // org train, org detect, org bench
 void AddEvalCommands(CLI::App& root);      // org eval
-void AddCalibCommands(CLI::App& root);     // org calib intrinsics|target-pdf|odom-camera|ground
+void AddCalibCommands(CLI::App& root);     // org calib intrinsics|target-pdf|odom-camera|ground|check|show
 void AddCaptureCommands(CLI::App& root);   // org record, org devices
 void AddAnnotateCommands(CLI::App& root);  // org annotate labels|ground-pairs|import|stats
 
