@@ -17,6 +17,7 @@ void AddEvalCommands(CLI::App& root);      // org eval
 void AddCalibCommands(CLI::App& root);     // org calib intrinsics|target-pdf|odom-camera|ground
 void AddCaptureCommands(CLI::App& root);   // org record, org devices
 void AddAnnotateCommands(CLI::App& root);  // org annotate labels|ground-pairs|import|stats
+void AddImportCommands(CLI::App& root);    // org import rosbag
 
 // Calib is built by two groups of concepts; both add to the `calib` subcommand.
 void AddCalibIntrinsicsCommands(CLI::App& calib);  // intrinsics, target-pdf

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   org::apps::AddCalibCommands(app);
   org::apps::AddCaptureCommands(app);
   org::apps::AddAnnotateCommands(app);
+  org::apps::AddImportCommands(app);
   ShortenListedDescriptions(app);
 
   try {
