@@ -115,7 +115,7 @@ BagPlan PlanBag(const fs::path& path, const RosbagImportOptions& o) {
   plan.image_topic = ChooseTopic(s, o.image_topic, {rosbag_io::kImageType, rosbag_io::kCompressedImageType}, "image",
                                  "--image-topic");
   if (o.tf) {
-    plan.odom_topic = ChooseTopic(s, o.odom_topic.empty() ? "/tf" : o.odom_topic, {rosbag_io::kTransformType},
+    plan.odom_topic = ChooseTopic(s, o.odom_topic.empty() ? "/tf" : o.odom_topic, {rosbag_io::kTransformType, rosbag_io::kLegacyTransformType},
                                   "transform", "--odom-topic");
   } else {
     plan.odom_topic = ChooseTopic(s, o.odom_topic, {rosbag_io::kOdometryType}, "odometry", "--odom-topic");

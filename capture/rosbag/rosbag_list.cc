@@ -20,7 +20,7 @@ std::string Megabytes(uint64_t bytes) { return FormatFixed(static_cast<double>(b
 std::string Role(const std::string& type) {
   if (type == rosbag_io::kImageType || type == rosbag_io::kCompressedImageType) return "image";
   if (type == rosbag_io::kOdometryType) return "odometry";
-  if (type == rosbag_io::kTransformType) return "odometry (--tf)";
+  if (type == rosbag_io::kTransformType || type == rosbag_io::kLegacyTransformType) return "odometry (--tf)";
   return "";
 }
 

@@ -376,6 +376,13 @@ TEST_F(RosbagImportTest, NotABagWritesNothing) {
   EXPECT_THAT(ErrorOf([&] { RunRosbagImportImpl(Options({dir_ / "notes.bag"})); }),
               ::testing::AllOf(HasSubstr("notes.bag"), HasSubstr("not a ROS 1 bag")));
   EXPECT_FALSE(fs::exists(root_));
+  // A bag cut short while recording (no index at its end).
+  WriteBag(dir_ / "raw.bag", {});
+  const std::string bytes = ReadTextFile(dir_ / "raw.bag");
+  WriteFileAtomic(dir_ / "cut.bag", bytes.substr(0, bytes.size() / 2));
+  EXPECT_THAT(ErrorOf([&] { RunRosbagImportImpl(Options({dir_ / "cut.bag"})); }),
+              ::testing::AllOf(HasSubstr("cut.bag: cannot read the bag's index"), HasSubstr("rosbag reindex")));
+  EXPECT_FALSE(fs::exists(root_));
 }
 
 // Flips 64 bytes of `path` from `offset` on.

@@ -105,16 +105,17 @@ struct BagFile::Impl {
   rosbag::Bag bag;
 
   // Visits the messages of `topic` as `Msg`; faults to `on_fault`.
+  // `type` and `alias` (when not empty) are the accepted type names.
   template <typename Msg, typename Visit>
   void ForEach(const fs::path& path, const std::string& topic, const std::string& type, const TimeWindow& window,
-               const Visit& visit, const FaultHandler& on_fault) {
+               const Visit& visit, const FaultHandler& on_fault, const std::string& alias = "") {
     rosbag::View view(bag, rosbag::TopicQuery(topic), RosTime(window.begin, ros::TIME_MIN),
                       RosTime(window.end, ros::TIME_MAX));
     uint64_t index = 0;
     for (auto it = view.begin(); it != view.end(); ++it, ++index) {
       const rosbag::MessageInstance& m = *it;
       const MessagePlace place{m.getTopic(), Seconds(m.getTime()), index};
-      if (m.getDataType() != type) {
+      if (m.getDataType() != type && (alias.empty() || m.getDataType() != alias)) {
         throw Error(Where(path, place) + ": is a " + m.getDataType() + ", expected " + type);
       }
       boost::shared_ptr<Msg> msg;
@@ -225,7 +226,7 @@ void BagFile::ForEachTransform(const std::string& topic, const TimeWindow& windo
           visit(o, place);
         }
       },
-      on_fault);
+      on_fault, kLegacyTransformType);
 }
 
 namespace {

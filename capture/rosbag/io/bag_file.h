@@ -40,6 +40,9 @@ inline constexpr const char* kImageType = "sensor_msgs/Image";
 inline constexpr const char* kCompressedImageType = "sensor_msgs/CompressedImage";
 inline constexpr const char* kOdometryType = "nav_msgs/Odometry";
 inline constexpr const char* kTransformType = "tf2_msgs/TFMessage";
+// tf's own name for the same message (same definition and md5), in bags
+// recorded before ROS Hydro.
+inline constexpr const char* kLegacyTransformType = "tf/tfMessage";
 
 struct TopicInfo {
   std::string name;
