@@ -11,19 +11,12 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
+#include "core/seed_mix.h"
 
 namespace org::detect {
 namespace {
 
 constexpr uint8_t kLeaf = 255;
-
-// SplitMix64: decorrelates the per-tree seeds.
-uint64_t MixSeed(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 struct TreeBuilder {
   const RegressionData& data;

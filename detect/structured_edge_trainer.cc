@@ -13,16 +13,10 @@
 #include <tbb/parallel_for.h>
 
 #include "core/error.h"
+#include "core/seed_mix.h"
 
 namespace org::detect {
 namespace {
-
-uint64_t MixSeed(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

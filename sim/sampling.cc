@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/seed_mix.h"
+
 namespace org::sim {
 
 double SimRng::Uniform(double lo, double hi) {
@@ -17,27 +19,18 @@ int SimRng::UniformInt(int lo, int hi) { return std::uniform_int_distribution<in
 
 bool SimRng::Bernoulli(double p) { return Uniform() < p; }
 
-namespace {
-inline uint64_t SplitMix(uint64_t z) {
-  z += 0x9e3779b97f4a7c15ULL;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-}  // namespace
-
 uint64_t HashMix(uint64_t a, uint64_t b, uint64_t c, uint64_t d) {
-  uint64_t h = SplitMix(a);
-  h = SplitMix(h ^ b);
-  h = SplitMix(h ^ c);
-  return SplitMix(h ^ d);
+  uint64_t h = MixSeed(a);
+  h = MixSeed(h ^ b);
+  h = MixSeed(h ^ c);
+  return MixSeed(h ^ d);
 }
 
 double HashUniform(uint64_t a, uint64_t b, uint64_t c, uint64_t d) {
   return static_cast<double>(HashMix(a, b, c, d) >> 11) * (1.0 / 9007199254740992.0);
 }
 
-uint64_t HashNext(uint64_t h) { return SplitMix(h); }
+uint64_t HashNext(uint64_t h) { return MixSeed(h); }
 
 double HashNormal(uint64_t a, uint64_t b, uint64_t c, uint64_t d) { return NormalFromBits(HashMix(a, b, c, d)); }
 
@@ -55,7 +48,7 @@ namespace {
 inline double Lattice(int64_t ix, int64_t iy, uint64_t seed) {
   const uint64_t packed = seed ^ (static_cast<uint64_t>(ix) * 0x9e3779b97f4a7c15ULL) ^
                           (static_cast<uint64_t>(iy) * 0xc2b2ae3d27d4eb4fULL);
-  return static_cast<double>(SplitMix(packed) >> 40) * (1.0 / 16777216.0);
+  return static_cast<double>(MixSeed(packed) >> 40) * (1.0 / 16777216.0);
 }
 inline double Smooth(double t) { return t * t * (3.0 - 2.0 * t); }
 }  // namespace
