@@ -1,5 +1,5 @@
 # The `org` command: one file per subcommand group (apps/<group>_commands.cc).
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(org ${app_sources})
-target_link_libraries(org PRIVATE org_core org_dataset org_capture org_sim org_detect org_calib org_annotate CLI11::CLI11)
+target_link_libraries(org PRIVATE org_core org_dataset org_capture org_sim org_detect org_eval org_calib org_annotate CLI11::CLI11)
 install(TARGETS org RUNTIME DESTINATION bin)

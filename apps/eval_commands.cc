@@ -1,5 +1,5 @@
 // org eval: the paper's evaluation of a trained model on a labelled split
-// (detect/eval_runner.h): ROC curve, operating point at FPR ~ 2%, ablation
+// (eval/eval_runner.h): ROC curve, operating point at FPR ~ 2%, ablation
 // variants, the feature-homography baseline, robustness perturbations.
 
 #include <cstdio>
@@ -12,29 +12,29 @@
 #include "apps/dataset_inputs.h"
 #include "core/error.h"
 #include "core/logging.h"
-#include "detect/eval_runner.h"
+#include "eval/eval_runner.h"
 
 namespace org::apps {
 namespace {
 
 struct EvalCommand {
   std::vector<std::string> roots;
-  detect::EvalOptions options;
+  eval::EvalOptions options;
   std::string mifp_rule = "paper";
   std::string features = "sift";
 };
 
 int RunEval(const EvalCommand& cmd) {
-  detect::EvalOptions options = cmd.options;
-  options.metrics.mifp_rule = detect::MifpRuleFromString(cmd.mifp_rule);
+  eval::EvalOptions options = cmd.options;
+  options.metrics.mifp_rule = eval::MifpRuleFromString(cmd.mifp_rule);
   if (cmd.features == "orb") {
-    options.feature_homography.features = detect::FeatureType::kOrb;
+    options.feature_homography.features = eval::FeatureType::kOrb;
   } else if (cmd.features != "sift") {
     throw UsageError("--features: expected 'sift' or 'orb', got '" + cmd.features + "'");
   }
   options.quiet = options.quiet || GetVerbosity() == Verbosity::kQuiet;
   std::vector<std::filesystem::path> roots(cmd.roots.begin(), cmd.roots.end());
-  const detect::EvalReport report = detect::RunEvalImpl(roots, options);
+  const eval::EvalReport report = eval::RunEvalImpl(roots, options);
   std::fputs(report.Table().c_str(), stdout);
   if (report.diagnosis) std::printf("\n%s", report.diagnosis_table.c_str());
   std::printf("wrote %s, %s and roc_<variant>.csv\n", (options.output_dir / "report.json").string().c_str(),
@@ -46,7 +46,7 @@ int RunEval(const EvalCommand& cmd) {
 
 void AddEvalCommands(CLI::App& root) {
   auto cmd = std::make_shared<EvalCommand>();
-  detect::EvalOptions& o = cmd->options;
+  eval::EvalOptions& o = cmd->options;
   CLI::App* eval = root.add_subcommand(
       "eval",
       "Evaluate a trained model on the labelled frames of a dataset split, as the paper does.\n"

@@ -1,4 +1,4 @@
-// Cost of the paper's metrics for one frame (detect/evaluation.h): pixel
+// Cost of the paper's metrics for one frame (eval/evaluation.h): pixel
 // TPR/FPR histograms plus the instance counts at all 201 thresholds, on a
 // detector-like map (weight-decayed sum of 50 boxes) with a few GT obstacles.
 //   MetricsFrame/1920        the default (union-find over nested predictions)
@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>
 
-#include "detect/evaluation.h"
+#include "eval/evaluation.h"
 
 namespace {
 
@@ -39,7 +39,7 @@ void BM_MetricsFrame(benchmark::State& state) {
   cv::Mat map, label;
   MakeFrame(static_cast<int>(state.range(0)), &map, &label);
   for (auto _ : state) {
-    org::detect::MetricsAccumulator acc;
+    org::eval::MetricsAccumulator acc;
     acc.AddFrame(map, label);
     benchmark::DoNotOptimize(acc.Curve());
   }
@@ -49,16 +49,16 @@ BENCHMARK(BM_MetricsFrame)->Arg(640)->Arg(1920)->Unit(benchmark::kMillisecond);
 void BM_InstancesPerThreshold(benchmark::State& state) {
   cv::Mat map, label;
   MakeFrame(static_cast<int>(state.range(0)), &map, &label);
-  for (auto _ : state) benchmark::DoNotOptimize(org::detect::CountInstancesPerThreshold(map, label, {}));
+  for (auto _ : state) benchmark::DoNotOptimize(org::eval::CountInstancesPerThreshold(map, label, {}));
 }
 BENCHMARK(BM_InstancesPerThreshold)->Arg(640)->Arg(1920)->Unit(benchmark::kMillisecond);
 
 void BM_AuthorsRule(benchmark::State& state) {
   cv::Mat map, label;
   MakeFrame(static_cast<int>(state.range(0)), &map, &label);
-  org::detect::EvaluationOptions options;
-  options.mifp_rule = org::detect::MifpRule::kAuthorsCode;
-  for (auto _ : state) benchmark::DoNotOptimize(org::detect::CountInstances(map, label, options));
+  org::eval::EvaluationOptions options;
+  options.mifp_rule = org::eval::MifpRule::kAuthorsCode;
+  for (auto _ : state) benchmark::DoNotOptimize(org::eval::CountInstances(map, label, options));
 }
 BENCHMARK(BM_AuthorsRule)->Arg(640)->Arg(1920)->Unit(benchmark::kMillisecond);
 

@@ -8,6 +8,7 @@ org_add_tests(core LIBS org_core opencv_calib3d)  # calib3d: camera models check
 org_add_tests(capture LIBS org_dataset org_capture)
 org_add_tests(sim LIBS org_sim)
 org_add_tests(detect LIBS org_detect org_sim)
+org_add_tests(eval LIBS org_eval org_sim)
 org_add_tests(calib LIBS org_calib org_sim)
 org_add_tests(annotate LIBS org_annotate org_sim org_calib)  # calib: the ground round trip
 org_add_tests(apps LIBS org_core org_dataset org_sim)

@@ -1,4 +1,4 @@
-#include "detect/evaluation.h"
+#include "eval/evaluation.h"
 
 #include <fstream>
 #include <random>
@@ -10,7 +10,7 @@
 #include "core/error.h"
 #include "tests/support/test_dir.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 // 20 x 20 frame, floor everywhere except:
@@ -162,4 +162,4 @@ TEST(Evaluation, RejectsMismatchedInputs) {
 }
 
 }  // namespace
-}  // namespace org::detect
+}  // namespace org::eval

@@ -28,13 +28,13 @@
 #include <string>
 #include <vector>
 
-#include "detect/eval_report.h"
-#include "detect/evaluation.h"
-#include "detect/feature_homography.h"
-#include "detect/miss_diagnosis.h"
-#include "detect/perturbation.h"
+#include "eval/eval_report.h"
+#include "eval/evaluation.h"
+#include "eval/feature_homography.h"
+#include "eval/miss_diagnosis.h"
+#include "eval/perturbation.h"
 
-namespace org::detect {
+namespace org::eval {
 
 struct EvalOptions {
   std::string split = "test";            // dataset split to evaluate
@@ -67,4 +67,4 @@ struct EvalOptions {
 // Throws org::Error (FormatError / UsageError) for bad inputs, naming them.
 EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const EvalOptions& options);
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -32,9 +32,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "detect/evaluation.h"
+#include "eval/evaluation.h"
 
-namespace org::detect {
+namespace org::eval {
 
 // How well the feature-matched H agrees with the odometry H (baseline only).
 struct HomographyStats {
@@ -119,4 +119,4 @@ void SetOperatingPoint(VariantResult* variant, double target_fpr);
 std::string SlugOf(const std::string& name);
 nlohmann::json RocPointToJson(const RocPoint& p);
 
-}  // namespace org::detect
+}  // namespace org::eval

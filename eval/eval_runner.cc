@@ -1,4 +1,4 @@
-#include "detect/eval_runner.h"
+#include "eval/eval_runner.h"
 
 #include <algorithm>
 #include <chrono>
@@ -16,7 +16,26 @@
 #include "detect/detector.h"
 #include "detect/obstacle_model.h"
 
-namespace org::detect {
+namespace org::eval {
+
+// The detector's types this file works with.
+using detect::Detector;
+using detect::DetectorOptions;
+using detect::FrameAnalysis;
+using detect::FrameContext;
+using detect::FrameResult;
+using detect::GeometryForestOf;
+using detect::HomographySource;
+using detect::ObstacleModel;
+using detect::PairSequence;
+using detect::PairingOptions;
+using detect::PointParallax;
+using detect::ScoredBox;
+using detect::ScoredBy;
+using detect::ScoringVariant;
+using detect::ScoringVariantFromString;
+using detect::ScoringVariantToString;
+
 namespace {
 
 using Clock = SteadyClock;
@@ -417,4 +436,4 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   return report;
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

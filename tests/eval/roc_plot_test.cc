@@ -1,4 +1,4 @@
-#include "detect/roc_plot.h"
+#include "eval/roc_plot.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -8,7 +8,7 @@
 #include "core/error.h"
 #include "tests/support/test_dir.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 RocCurve SyntheticCurve(double sharpness) {
@@ -63,4 +63,4 @@ TEST(RocPlot, RejectsBadOptions) {
 }
 
 }  // namespace
-}  // namespace org::detect
+}  // namespace org::eval

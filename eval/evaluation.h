@@ -40,7 +40,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace org::detect {
+namespace org::eval {
 
 enum class MifpRule {
   kPaper,       // a blob is false when < 50% of it lies on GT obstacles
@@ -125,4 +125,4 @@ std::string RocCurveToCsv(const RocCurve& curve);
 void WriteRocCsv(const std::filesystem::path& path, const RocCurve& curve);
 RocCurve ReadRocCsv(const std::filesystem::path& path);
 
-}  // namespace org::detect
+}  // namespace org::eval

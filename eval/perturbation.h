@@ -29,7 +29,7 @@
 
 #include "core/rigid3.h"
 
-namespace org::detect {
+namespace org::eval {
 
 struct PerturbationOptions {
   double odom_noise_translation = 0;      // max |e_t|, relative to the step (0.05 = 5%)
@@ -66,4 +66,4 @@ double MotionBlurDirection(const PerturbationOptions& options, uint64_t key);
 // (a copy of the input when no blur is set).
 cv::Mat ApplyMotionBlur(const cv::Mat& image, const PerturbationOptions& options, uint64_t key);
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,12 +1,15 @@
-#include "detect/miss_diagnosis.h"
+#include "eval/miss_diagnosis.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
+
+using detect::FrameResult;
+using detect::ScoredBox;
 
 ScoredBox Box(int x, int y, int w, int h, float score) {
   ScoredBox b;
@@ -122,4 +125,4 @@ TEST(MissDiagnosis, RejectsBadOptionsAndSizes) {
 }
 
 }  // namespace
-}  // namespace org::detect
+}  // namespace org::eval

@@ -12,13 +12,17 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/error.h"
-#include "detect/eval_runner.h"
 #include "detect/trainer.h"
+#include "eval/eval_runner.h"
 #include "sim/sim_sequence.h"
 #include "tests/support/test_dir.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
+
+using detect::ObstacleModel;
+using detect::TrainObstacleModel;
+using detect::TrainOptions;
 
 void RenderSplit(const std::filesystem::path& root, const std::string& split, uint64_t seed,
                  std::vector<sim::ObstacleType> obstacles, sim::FloorFamily floor) {
@@ -177,4 +181,4 @@ TEST_F(EvalE2E, CommonPairTravelSelectsPairedFrames) {
 }
 
 }  // namespace
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,4 +1,4 @@
-#include "detect/feature_homography.h"
+#include "eval/feature_homography.h"
 
 #include <cstdio>
 #include <random>
@@ -10,7 +10,7 @@
 #include "core/ground_homography.h"
 #include "sim/sim_sequence.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 // A textured plane: blobs and lines of random colours on smoothed noise.
@@ -142,4 +142,4 @@ TEST(FeatureHomography, ReflectiveFloorPairFromTheSimulator) {
 }
 
 }  // namespace
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,4 +1,4 @@
-#include "detect/miss_diagnosis.h"
+#include "eval/miss_diagnosis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,16 @@
 #include "detect/box_features.h"
 #include "detect/training_samples.h"
 
-namespace org::detect {
+namespace org::eval {
+
+// The detector's types this file works with.
+using detect::FrameResult;
+using detect::InstanceOverlap;
+using detect::LabelInstances;
+using detect::ObstacleInstancesOfLabel;
+using detect::ScoredBox;
+using detect::ToPixelRect;
+
 namespace {
 
 float MedianOver(const cv::Mat& map, const cv::Mat& mask) {
@@ -300,4 +309,4 @@ std::string DiagnosisSummary::Table() const {
   return out.str();
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

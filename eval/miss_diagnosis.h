@@ -51,7 +51,7 @@
 
 #include "detect/detector.h"
 
-namespace org::detect {
+namespace org::eval {
 
 struct DiagnosisOptions {
   double good_iou = 0.5;   // a proposal "covers" an instance at this pixel IoU
@@ -100,7 +100,7 @@ class MissDiagnosis {
  public:
   explicit MissDiagnosis(DiagnosisOptions options = {}, float map_min_score = 0.25f);
   // One scored frame: `result` from Detector::Score, `label` at the map's size.
-  void AddFrame(const FrameResult& result, const cv::Mat& label);
+  void AddFrame(const detect::FrameResult& result, const cv::Mat& label);
   // Causes and false blobs at the operating threshold.
   DiagnosisSummary Finish(double threshold) const;
   size_t frames() const { return maps_.size(); }
@@ -121,4 +121,4 @@ double BestPossibleBoxIoU(const cv::Mat& mask, const cv::Rect& box);
 int SizeBin(int area_px);
 extern const std::array<const char*, 4> kSizeBinNames;
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,4 +1,4 @@
-#include "detect/perturbation.h"
+#include "eval/perturbation.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 TEST(Perturbation, OdometryNoiseIsDeterministicAndInBand) {
@@ -98,4 +98,4 @@ TEST(Perturbation, CheckRejectsBadOptions) {
 }
 
 }  // namespace
-}  // namespace org::detect
+}  // namespace org::eval

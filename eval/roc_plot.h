@@ -13,9 +13,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "detect/evaluation.h"
+#include "eval/evaluation.h"
 
-namespace org::detect {
+namespace org::eval {
 
 struct RocSeries {
   std::string name;
@@ -43,4 +43,4 @@ cv::Mat DrawRocPlot(const std::vector<RocSeries>& series, const RocPlotOptions& 
 // Tick positions in [lo, hi] at a 1-2-5 step giving about `target` ticks.
 std::vector<double> NiceTicks(double lo, double hi, int target = 6);
 
-}  // namespace org::detect
+}  // namespace org::eval

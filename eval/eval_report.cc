@@ -1,4 +1,4 @@
-#include "detect/eval_report.h"
+#include "eval/eval_report.h"
 
 #include <cctype>
 #include <cstdio>
@@ -6,9 +6,9 @@
 #include "core/atomic_file.h"
 #include "core/calibration_bundle.h"
 #include "core/error.h"
-#include "detect/roc_plot.h"
+#include "eval/roc_plot.h"
 
-namespace org::detect {
+namespace org::eval {
 
 std::string SlugOf(const std::string& name) {
   std::string slug;
@@ -184,4 +184,4 @@ void EvalReport::Write(const std::filesystem::path& output_dir) const {
   }
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

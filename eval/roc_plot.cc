@@ -1,4 +1,4 @@
-#include "detect/roc_plot.h"
+#include "eval/roc_plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "core/error.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 const cv::Scalar kPalette[] = {{200, 90, 20}, {40, 40, 220}, {40, 160, 40}, {160, 40, 160},
@@ -172,4 +172,4 @@ cv::Mat DrawRocPlot(const std::vector<RocSeries>& series, const RocPlotOptions& 
   return img;
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,4 +1,4 @@
-#include "detect/perturbation.h"
+#include "eval/perturbation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 uint64_t SplitMix64(uint64_t x) {
@@ -128,4 +128,4 @@ cv::Mat ApplyMotionBlur(const cv::Mat& image, const PerturbationOptions& options
   return out;
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,4 +1,4 @@
-#include "detect/evaluation.h"
+#include "eval/evaluation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 // k(v): the number of thresholds strictly below v, i.e. P > t_i for i < k.
@@ -395,4 +395,4 @@ RocCurve ReadRocCsv(const std::filesystem::path& path) {
   return curve;
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -1,4 +1,4 @@
-#include "detect/feature_homography.h"
+#include "eval/feature_homography.h"
 
 #include <chrono>
 
@@ -10,7 +10,7 @@
 #include "core/ground_homography.h"
 #include "core/stopwatch.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
 
 cv::Ptr<cv::Feature2D> MakeFeatures(const FeatureHomographyOptions& options) {
@@ -156,4 +156,4 @@ double HomographyDiscrepancy(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b,
   return count > 0 ? sum / count : 0.0;
 }
 
-}  // namespace org::detect
+}  // namespace org::eval

@@ -28,7 +28,7 @@
 #include "core/camera_model.h"
 #include "core/ground_plane.h"
 
-namespace org::detect {
+namespace org::eval {
 
 enum class FeatureType { kSift, kOrb };
 
@@ -72,4 +72,4 @@ FeatureHomographyResult EstimateHomographyFromFeatures(const cv::Mat& bgr_t, con
 double HomographyDiscrepancy(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, cv::Size size,
                              const cv::Mat& region = cv::Mat(), int grid_step = 8);
 
-}  // namespace org::detect
+}  // namespace org::eval
