@@ -1,4 +1,4 @@
-#include "detect/perturbation.h"
+#include "eval/perturbation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,16 +6,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/seed_mix.h"
 
-namespace org::detect {
+namespace org::eval {
 namespace {
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // Magnitude uniform in [lo, hi] with a random sign.
 double SignedBand(double lo, double hi, double u_magnitude, double u_sign) {
@@ -64,7 +58,7 @@ std::string PerturbationOptions::Describe() const {
 }
 
 double HashUniform(uint64_t seed, uint64_t key, uint64_t stream) {
-  const uint64_t h = SplitMix64(SplitMix64(SplitMix64(seed) ^ key) ^ (stream * 0xD6E8FEB86659FD93ull));
+  const uint64_t h = MixSeed(MixSeed(MixSeed(seed) ^ key) ^ (stream * 0xD6E8FEB86659FD93ull));
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);  // 53 bits
 }
 
@@ -128,4 +122,4 @@ cv::Mat ApplyMotionBlur(const cv::Mat& image, const PerturbationOptions& options
   return out;
 }
 
-}  // namespace org::detect
+}  // namespace org::eval
