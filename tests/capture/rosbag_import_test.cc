@@ -306,6 +306,36 @@ TEST_F(RosbagImportTest, BayerDemosaicedToColour) {
   EXPECT_NEAR(centre[2], 200, 2);
 }
 
+TEST_F(RosbagImportTest, OdometryAtTheImageStampsGivesThePosesAsIs) {
+  // As a renderer writes a sequence: one odometry message per image, same stamp, 10 Hz.
+  const fs::path bag = dir_ / "rendered.bag";
+  Written w;
+  {
+    TestBagWriter writer(bag);
+    for (int i = 0; i < 12; ++i) {
+      const double stamp = kT0 + 0.1 * i;
+      const BagPose2 p = TruePose(0.1 * i);
+      writer.WriteOdometry(kOdom, stamp, stamp, p, 0, 0, "odom", "base_link");
+      w.expected_bgr.push_back(WriteImage(&writer, kCamera, "rgb8", i, stamp));
+      w.image_stamps.push_back(stamp);
+      w.odom_stamps.push_back(stamp);
+      w.odom_poses.push_back(p);
+    }
+  }
+  const RosbagImportSummary s = RunRosbagImportImpl(Options({bag}));
+  EXPECT_EQ(s.bags[0].frames_written, 12u);
+  const Sequence seq = Sequence::Open(root_, kFirst);
+  ASSERT_EQ(seq.size(), 12u);
+  for (size_t i = 0; i < seq.size(); ++i) {
+    EXPECT_EQ(cv::norm(seq.ReadImage(i), w.expected_bgr[i], cv::NORM_INF), 0);
+    EXPECT_NEAR(seq.frames()[i].odometry.odom_from_base.translation.x(), w.odom_poses[i].x, 1e-6);
+    EXPECT_NEAR(seq.frames()[i].odometry.odom_from_base.translation.y(), w.odom_poses[i].y, 1e-6);
+    EXPECT_NEAR(WrapAngle(YawOf(seq.frames()[i].odometry.odom_from_base.rotation) - w.odom_poses[i].yaw), 0, 1e-6);
+  }
+  EXPECT_NEAR(ReadManifest(root_ / "capture/train/01_Lab/01_Lab_001_manifest.json")["synchronisation"]["max_gap_s"].get<double>(),
+              0.4, 1e-5);
+}
+
 TEST_F(RosbagImportTest, TfOdomToBaseFootprint) {
   Scenario s;
   s.tf = true;
