@@ -1,5 +1,6 @@
 #include "sim/dataset_generator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -186,7 +187,13 @@ SimDatasetSummary GenerateDataset(const SimDatasetOptions& options) {
         RenderOptions render = options.render;
         render.seed = HashMix(options.seed, split_key, static_cast<uint64_t>(number) * 10000 + q, i);
         const FrameLook frame_look = look ? DrawFrameLook(options.look, seq_look, look_rng) : FrameLook();
-        if (look) ApplyLook(seq_look, frame_look, &render);
+        if (look) {
+          ApplyLook(seq_look, frame_look, &render);
+          if (scene.gloss_roughness > 0 && render.glossy_filter_radius > 0) {
+            render.glossy_filter_radius =
+                std::max(render.glossy_filter_radius, GlossyFilterRadiusFor(scene.gloss_roughness));
+          }
+        }
         RenderedView view = RenderView(scene, rig.camera, cams[i], render, &rays);
         const double theta = rng.Uniform(0, kPi);
         if (options.motion_blur > 1) view.bgr = MotionBlur(view.bgr, options.motion_blur, theta);

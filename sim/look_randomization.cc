@@ -1,5 +1,6 @@
 #include "sim/look_randomization.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -155,6 +156,10 @@ void ApplyLook(const SequenceLook& look, const FrameLook& frame, RenderOptions* 
   render->defocus_radius_px = look.defocus_radius_px > 0 ? look.defocus_radius_px : render->defocus_radius_px;
   if (look.read_noise >= 0) render->noise_sigma = look.read_noise;
   render->shot_noise = look.shot_noise > 0 ? look.shot_noise : render->shot_noise;
+}
+
+int GlossyFilterRadiusFor(double gloss_roughness) {
+  return std::clamp(static_cast<int>(std::ceil(gloss_roughness / 0.012)), 1, 5);
 }
 
 nlohmann::json ToJson(const SequenceLook& look) {

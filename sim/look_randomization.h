@@ -110,6 +110,11 @@ FrameLook DrawFrameLook(const LookOptions& options, const SequenceLook& look, Si
 void ApplyLook(const SequenceLook& look, Scene* scene);
 // Exposure, camera effects and noise of one frame's render options.
 void ApplyLook(const SequenceLook& look, const FrameLook& frame, RenderOptions* render);
+// The glossy filter radius (RenderOptions::glossy_filter_radius) a randomised
+// look uses for a floor of this roughness: one jittered ray per pixel is
+// grainy at large roughness, so the filter grows with it,
+// clamp(ceil(roughness / 0.012), 1, 5) (0.025 rad -> 3, 0.05 rad -> 5).
+int GlossyFilterRadiusFor(double gloss_roughness);
 nlohmann::json ToJson(const SequenceLook& look);
 nlohmann::json ToJson(const LookOptions& options);
 

@@ -124,6 +124,13 @@ TEST(LookOptions, AppliesToLightsAndRenderOptions) {
   EXPECT_TRUE(render.Check(&why)) << why;
 }
 
+TEST(LookOptions, GlossyFilterGrowsWithTheRoughness) {
+  EXPECT_EQ(GlossyFilterRadiusFor(0.005), 1);
+  EXPECT_EQ(GlossyFilterRadiusFor(0.025), 3);
+  EXPECT_EQ(GlossyFilterRadiusFor(0.05), 5);
+  EXPECT_EQ(GlossyFilterRadiusFor(0.3), 5);
+}
+
 TEST(LookOptions, CheckNamesTheBadKnob) {
   std::string why;
   LookOptions o;
