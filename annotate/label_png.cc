@@ -1,5 +1,7 @@
 #include "annotate/label_png.h"
 
+#include <cstdint>
+
 #include <opencv2/imgcodecs.hpp>
 
 namespace org::annotate {
@@ -14,6 +16,22 @@ std::optional<cv::Mat> DecodeLabelPng(std::string_view bytes, int width, int hei
   }
   if (bytes.size() > size_t{1} << 30) {
     *why = expected + ", got " + std::to_string(bytes.size()) + " bytes (more than 1 GiB)";
+    return std::nullopt;
+  }
+  // The size in the IHDR chunk first: a header claiming another (maybe huge)
+  // size is refused before anything is decoded or allocated.
+  if (bytes.size() < 24 || bytes.substr(12, 4) != "IHDR") {
+    *why = expected + ", got a PNG without an IHDR chunk first";
+    return std::nullopt;
+  }
+  auto be32 = [&bytes](size_t at) {
+    uint32_t v = 0;
+    for (size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  const uint32_t header_width = be32(16), header_height = be32(20);
+  if (header_width != static_cast<uint32_t>(width) || header_height != static_cast<uint32_t>(height)) {
+    *why = expected + ", got a PNG of " + std::to_string(header_width) + "x" + std::to_string(header_height);
     return std::nullopt;
   }
   cv::Mat label;
