@@ -1,6 +1,7 @@
 // org train, org detect, org bench: the detector's commands
 // (detect/trainer.h, detect/detect_runner.h).
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -52,7 +53,8 @@ void AddTrainEdgesCommand(CLI::App& train) {
   cmd->add_flag("!--no-object-ids", args->data.use_object_ids,
                 "Boundary truth from the labels even where object-id images exist");
   cmd->add_option("--trees", o.forest.trees, "Trees in the forest")->capture_default_str();
-  cmd->add_option("--trees-to-evaluate", o.forest.trees_to_evaluate, "Trees evaluated per patch at inference")
+  cmd->add_option("--trees-to-evaluate", o.forest.trees_to_evaluate,
+                  "Trees evaluated per patch at inference (at most --trees)")
       ->capture_default_str();
   cmd->add_option("--positives", o.positives_per_frame, "Boundary patches per frame and tree")->capture_default_str();
   cmd->add_option("--negatives", o.negatives_per_frame, "Non-boundary patches per frame and tree")
@@ -70,7 +72,11 @@ void AddTrainEdgesCommand(CLI::App& train) {
   cmd->add_option("--stride", o.forest.stride, "Stride between evaluated patches at inference (px)")
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the samples, feature subsets and splits")->capture_default_str();
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    // Fewer trees than the default evaluation count: evaluate them all unless told otherwise.
+    if (cmd->count("--trees-to-evaluate") == 0) {
+      args->options.forest.trees_to_evaluate = std::min(args->options.forest.trees_to_evaluate, args->options.forest.trees);
+    }
     args->data.progress.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());
     detect::RunTrainEdgesImpl(roots, args->output, args->data, args->options, std::cout);
