@@ -89,6 +89,9 @@ void AddDetectCommand(CLI::App& root) {
   cmd->add_option("--max-frames", o.max_frames, "At most this many frames per sequence (0 = all)")
       ->capture_default_str();
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
+  cmd->add_flag("--proposals", o.write_proposals,
+                "Also write <frame>_proposals.csv: every proposal the detector scored, before forest\n"
+                "scoring, best objectness first (header x,y,w,h,objectness; full-image pixels)");
   cmd->callback([args] {
     detect::DetectRunOptions options = args->options;
     options.model_path = args->model;

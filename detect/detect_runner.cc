@@ -77,6 +77,24 @@ cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat
   return overlay;
 }
 
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size) {
+  std::vector<const ScoredBox*> proposals;
+  for (const ScoredBox& b : result.boxes) {
+    if (b.extra_index < 0) proposals.push_back(&b);
+  }
+  std::stable_sort(proposals.begin(), proposals.end(),
+                   [](const ScoredBox* a, const ScoredBox* b) { return a->objectness > b->objectness; });
+  const cv::Rect2f image(0, 0, static_cast<float>(full_size.width), static_cast<float>(full_size.height));
+  std::ostringstream out;
+  out << "x,y,w,h,objectness\n" << std::fixed;
+  for (const ScoredBox* b : proposals) {
+    const cv::Rect2f r = b->box & image;
+    out << std::setprecision(1) << r.x << "," << r.y << "," << r.width << "," << r.height << ","
+        << std::setprecision(6) << b->objectness << "\n";
+  }
+  return out.str();
+}
+
 std::string FrameResultJson(const FrameResult& r, const std::string& root, const std::string& sequence,
                             const std::string& frame, size_t index) {
   nlohmann::json j;
@@ -177,6 +195,9 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
               WriteImageAtomic(out_dir / (frame.name + "_mask.png"), r.mask);
               WriteImageAtomic(out_dir / (frame.name + "_overlay.png"),
                                MakeOverlay(sequence.ReadImage(i), r, label ? *label : cv::Mat()));
+            }
+            if (options.write_proposals) {
+              WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"), ProposalsCsv(r, r.probability.size()));
             }
             jsonl += FrameResultJson(r, selection.root.string(), id.ToString(), frame.name, i) + "\n";
           },

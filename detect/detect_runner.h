@@ -9,6 +9,9 @@
 //   <frame>_overlay.png  the image with, where a label exists, true positives
 //                        green, false positives red, false negatives blue (as
 //                        the paper's figures); otherwise obstacles outlined
+//   <frame>_proposals.csv  with --proposals: every proposal the detector
+//                        scored, before forest scoring, best objectness first
+//                        (header x,y,w,h,objectness; full-image pixels)
 // and OUT/detections.jsonl: one JSON object per frame
 //   {"root", "sequence", "frame", "index", "has_pair", "timings_ms": {...},
 //    "obstacles": [{"box": [x, y, w, h], "score", "mean_probability", "area_px",
@@ -37,6 +40,7 @@ struct DetectRunOptions {
   float mask_threshold = 0.515f;
   double min_travel_m = 0;            // 0 = the model's
   bool write_images = true;           // prob/mask/overlay PNGs
+  bool write_proposals = false;       // <frame>_proposals.csv
   int max_frames = 0;                 // per sequence, 0 = all
   bool quiet = false;
   bool Check(std::string* why) const;
@@ -54,6 +58,12 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
 
 // Overlay of a result on the image (see the file comment). `label` may be empty.
 cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat& label);
+
+// The proposals of a result as CSV (see the file comment): the boxes that
+// are proposals (not a caller's extra boxes), in decreasing objectness (ties:
+// the detector's order), x,y,w,h in full-image pixels, clipped to the image
+// of `full_size`.
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size);
 
 // JSON line of one frame's result.
 std::string FrameResultJson(const FrameResult& result, const std::string& root, const std::string& sequence,

@@ -1,0 +1,74 @@
+#include "detect/detect_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace org::detect {
+namespace {
+
+// A proposal seen at a working width of 640 in a 1920 x 1080 image (scale 3).
+ScoredBox Proposal(int x, int y, int w, int h, float objectness, float score) {
+  ScoredBox b;
+  b.work_box = cv::Rect(x, y, w, h);
+  b.box = cv::Rect2f(3.0f * x, 3.0f * y, 3.0f * w, 3.0f * h);
+  b.objectness = objectness;
+  b.score = score;
+  return b;
+}
+
+std::vector<std::vector<double>> ParseRows(const std::string& csv, std::string* header) {
+  std::istringstream in(csv);
+  std::getline(in, *header);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<double> row;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(std::stod(f));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(ProposalsCsv, BestObjectnessFirstInFullImagePixels) {
+  FrameResult result;
+  // In decreasing forest score, as the detector leaves them; objectness in another order.
+  result.boxes = {Proposal(10, 20, 30, 40, 0.2f, 0.9f), Proposal(600, 300, 60, 80, 0.7f, 0.5f),
+                  Proposal(100, 100, 20, 20, 0.5f, 0.3f)};
+  ScoredBox extra = Proposal(0, 0, 5, 5, 0.9f, 0.95f);
+  extra.extra_index = 0;  // a caller's box, not a proposal
+  result.boxes.insert(result.boxes.begin(), extra);
+  std::string header;
+  const auto rows = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080)), &header);
+  EXPECT_EQ(header, "x,y,w,h,objectness");
+  ASSERT_EQ(rows.size(), 3u);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 5u);
+    if (i > 0) {
+      EXPECT_GE(rows[i - 1][4], rows[i][4]);
+    }
+    EXPECT_GE(rows[i][0], 0);
+    EXPECT_GE(rows[i][1], 0);
+    EXPECT_LE(rows[i][0] + rows[i][2], 1920 + 1e-6);
+    EXPECT_LE(rows[i][1] + rows[i][3], 1080 + 1e-6);
+  }
+  // Full-image pixels, not working pixels; the box over the right and bottom edge is clipped.
+  EXPECT_DOUBLE_EQ(rows[0][0], 1800);
+  EXPECT_DOUBLE_EQ(rows[0][1], 900);
+  EXPECT_DOUBLE_EQ(rows[0][2], 120);
+  EXPECT_DOUBLE_EQ(rows[0][3], 180);
+  EXPECT_NEAR(rows[0][4], 0.7, 1e-6);
+  EXPECT_DOUBLE_EQ(rows[1][0], 300);
+  EXPECT_DOUBLE_EQ(rows[1][2], 60);
+  EXPECT_DOUBLE_EQ(rows[2][0], 30);
+  EXPECT_DOUBLE_EQ(rows[2][3], 120);
+}
+
+TEST(ProposalsCsv, HeaderOnlyWithoutProposals) {
+  EXPECT_EQ(ProposalsCsv(FrameResult(), cv::Size(640, 480)), "x,y,w,h,objectness\n");
+}
+
+}  // namespace
+}  // namespace org::detect
