@@ -112,6 +112,14 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--confidence-threshold", o.confidence_threshold,
                    "tau_gc: boxes with confidence below it are scored by AR in AGR+AR (< 0 = the default, 0.1)")
       ->capture_default_str();
+  eval->add_option("--map", o.map,
+                   "Probability map: 'paper' (weight-decayed boxes divided by the frame's maximum, so a frame\n"
+                   "without obstacles still peaks at 1), 'unnormalised' (the sum, clamped at 1) or\n"
+                   "'weighted-mean' (the sum over the sum of its weights 1/k: one box gives its score)")
+      ->capture_default_str();
+  eval->add_option("--map-min-score", o.map_min_score,
+                   "Boxes scoring at or below this are left out of the map (< 0 = the paper's 0.25; 0 = no cut)")
+      ->capture_default_str();
   eval->add_option("--features", cmd->features, "Feature type of the feature-homography baseline: sift or orb")
       ->capture_default_str();
   eval->add_option("--feature-ransac-px", o.feature_homography.ransac_threshold_px,

@@ -255,7 +255,7 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
     kept_boxes.push_back(map_boxes[i]);
     r.map_boxes.push_back(r.boxes[i]);
   }
-  const cv::Mat work_map = WeightDecayedMap(kept_boxes, analysis.work_size);
+  const cv::Mat work_map = WeightDecayedMap(kept_boxes, analysis.work_size, options_.map.normalisation);
   if (analysis.work_size != analysis.full_size) {
     cv::resize(work_map, r.probability, analysis.full_size, 0, 0, cv::INTER_LINEAR);
   } else {

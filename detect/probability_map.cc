@@ -7,6 +7,22 @@
 
 namespace org::detect {
 
+std::string MapNormalisationToString(MapNormalisation n) {
+  switch (n) {
+    case MapNormalisation::kFrameMaximum: return "paper";
+    case MapNormalisation::kNone: return "unnormalised";
+    case MapNormalisation::kWeightedMean: return "weighted-mean";
+  }
+  return "?";
+}
+
+MapNormalisation MapNormalisationFromString(const std::string& name) {
+  for (MapNormalisation n : {MapNormalisation::kFrameMaximum, MapNormalisation::kNone, MapNormalisation::kWeightedMean}) {
+    if (name == MapNormalisationToString(n)) return n;
+  }
+  throw UsageError("unknown map variant '" + name + "' (expected paper, unnormalised or weighted-mean)");
+}
+
 bool MapOptions::Check(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -46,7 +62,7 @@ std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOp
   return kept;
 }
 
-cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size) {
+cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNormalisation normalisation) {
   cv::Mat map(size, CV_32F, cv::Scalar(0));
   cv::Mat rank(size, CV_32S, cv::Scalar(0));
   for (size_t i = 0; i < kept.size(); ++i) {
@@ -61,9 +77,30 @@ cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size) {
       }
     }
   }
-  double max_value = 0;
-  cv::minMaxLoc(map, nullptr, &max_value);
-  if (max_value > 0) map *= 1.0 / max_value;
+  switch (normalisation) {
+    case MapNormalisation::kFrameMaximum: {
+      double max_value = 0;
+      cv::minMaxLoc(map, nullptr, &max_value);
+      if (max_value > 0) map *= 1.0 / max_value;
+      break;
+    }
+    case MapNormalisation::kNone:
+      cv::min(map, 1.0, map);
+      break;
+    case MapNormalisation::kWeightedMean: {
+      // sum_{k=1..n} 1/k for the n boxes covering each pixel.
+      std::vector<float> harmonic(kept.size() + 1, 0.0f);
+      for (size_t n = 1; n < harmonic.size(); ++n) harmonic[n] = harmonic[n - 1] + 1.0f / static_cast<float>(n);
+      for (int y = 0; y < size.height; ++y) {
+        float* m = map.ptr<float>(y);
+        const int* k = rank.ptr<int>(y);
+        for (int x = 0; x < size.width; ++x) {
+          if (k[x] > 0) m[x] = std::min(1.0f, m[x] / harmonic[k[x]]);
+        }
+      }
+      break;
+    }
+  }
   return map;
 }
 

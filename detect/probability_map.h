@@ -4,8 +4,15 @@
 // Fig. 6; reference_notes item 9). Boxes scoring above `min_score` are
 // reduced by greedy NMS at IoU `nms_iou` and the `top_boxes` best kept. In
 // decreasing score, each kept box b adds F(b) / k to every pixel p it covers,
-// where k is b's rank among the kept boxes covering p (1 for the best);
-// the map is then divided by its maximum (all zero if no box is kept).
+// where k is b's rank among the kept boxes covering p (1 for the best):
+//   S(p) = sum_k F(b_k) / k.
+// The paper then divides the map by its maximum (all zero if no box is
+// kept), so a frame without obstacles still shows a blob at 1.0. Variants
+// for the ablation (MapNormalisation):
+//   kFrameMaximum  S / max_p S                      (the paper)
+//   kNone          min(S, 1)                        (absolute scores, clamped)
+//   kWeightedMean  S / sum_k 1/k                    (in [0, 1]; one box: its score)
+// and the score cut `min_score` (the paper's 0.25; 0 keeps every box above 0).
 
 #include <string>
 #include <vector>
@@ -14,10 +21,16 @@
 
 namespace org::detect {
 
+enum class MapNormalisation { kFrameMaximum, kNone, kWeightedMean };
+// "paper", "unnormalised", "weighted-mean".
+std::string MapNormalisationToString(MapNormalisation n);
+MapNormalisation MapNormalisationFromString(const std::string& name);  // throws UsageError
+
 struct MapOptions {
-  float min_score = 0.25f;  // boxes at or below are dropped
+  float min_score = 0.25f;  // boxes at or below are dropped (0: none above 0)
   float nms_iou = 0.7f;     // greedy NMS: a box overlapping a better kept one more than this is dropped
   int top_boxes = 50;       // tau_b
+  MapNormalisation normalisation = MapNormalisation::kFrameMaximum;  // the paper's
   bool Check(std::string* why) const;
 };
 
@@ -31,8 +44,9 @@ double BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b);
 // Indices of the boxes kept (score > min_score, NMS, top_boxes), best first.
 std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOptions& options);
 
-// The normalised map (CV_32F, `size`) from the kept boxes (already selected,
-// in decreasing score).
-cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size);
+// The map (CV_32F, `size`, values in [0, 1]) from the kept boxes (already
+// selected, in decreasing score), normalised as `normalisation` says.
+cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size,
+                         MapNormalisation normalisation = MapNormalisation::kFrameMaximum);
 
 }  // namespace org::detect

@@ -46,6 +46,8 @@ nlohmann::json EvalReport::ToJson() const {
   j["frames"] = frames;
   j["frames_with_pair"] = frames_with_pair;
   j["target_fpr"] = target_fpr;
+  if (!detector.is_null()) j["detector"] = detector;
+  if (!deviation_separability.is_null()) j["deviation_separability"] = deviation_separability;
   j["timings_ms"] = {{"analysis_mean", analysis_ms_mean}, {"metrics_mean", metrics_ms_mean}, {"total_s", total_seconds}};
   const ConfidenceStats& c = confidence;
   j["confidence"] = {{"tau_gc", c.tau_gc},
@@ -144,6 +146,16 @@ std::string EvalReport::Table() const {
                   c.tracked, c.points, c.fb_median_px, c.fb_p90_px, c.fb_p99_px, c.boxes_with_geometry,
                   c.confidence_p01, c.confidence_p10, c.confidence_median, c.boxes_below_tau, c.tau_gc,
                   c.lost_share_mean);
+    out += line;
+  }
+  if (!deviation_separability.is_null()) {
+    std::snprintf(line, sizeof(line),
+                  "deviation angle: AUC %.3f, %d obstacle boxes (median %.3f rad) against %d floor boxes (median "
+                  "%.3f rad)\n",
+                  deviation_separability["auc"].get<double>(), deviation_separability["obstacle_boxes"].get<int>(),
+                  deviation_separability["obstacle_median_rad"].get<double>(),
+                  deviation_separability["floor_boxes"].get<int>(),
+                  deviation_separability["floor_median_rad"].get<double>());
     out += line;
   }
   std::snprintf(line, sizeof(line), "operating point: FPR nearest %.1f%%; MIFP rule: %s; perturbation: %s\n",

@@ -23,6 +23,9 @@
 //    confidence{tau_gc, points, tracked, boxes_with_geometry, boxes_below_tau,
 //               fb_median_px, fb_p90_px, fb_p99_px, confidence_p01,
 //               confidence_p10, confidence_median, lost_share_mean},
+//    detector{working_width, min_travel_m, map, map_min_score},
+//    deviation_separability{auc, obstacle_boxes, floor_boxes,
+//                           obstacle_median_rad, floor_median_rad}?,
 //    reference{file, operating_point}?}
 
 #include <filesystem>
@@ -90,12 +93,16 @@ struct EvalReport {
   std::string perturbation;       // PerturbationOptions::Describe()
   nlohmann::json perturbation_json;
   double target_fpr = 0.02;
+  nlohmann::json detector;        // the detector settings evaluated (map variant, widths, ...)
   size_t frames = 0;
   size_t frames_with_pair = 0;
   double analysis_ms_mean = 0;
   double metrics_ms_mean = 0;
   double total_seconds = 0;
   ConfidenceStats confidence;
+  // Per-box deviation angle, obstacle boxes against floor boxes
+  // (deviation_separability.h); null without an odometry variant.
+  nlohmann::json deviation_separability;
   std::vector<VariantResult> variants;
   // The reference curve given with --reference-roc (not a variant).
   std::optional<std::string> reference_file;

@@ -15,6 +15,7 @@
 #include "core/stopwatch.h"
 #include "detect/detector.h"
 #include "detect/obstacle_model.h"
+#include "eval/deviation_separability.h"
 
 namespace org::eval {
 
@@ -195,6 +196,9 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(min_travel_m >= 0)) *why = "min travel must be >= 0 m (0 = the model's)";
   else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
+  else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
+  else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
+    *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
   else if (!perturbation.Check(why)) return false;
   else if (!metrics.Check(why)) return false;
   else if (!feature_homography.Check(why)) return false;
@@ -216,6 +220,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
+  detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
+  if (options.map_min_score >= 0) detector_options.map.min_score = static_cast<float>(options.map_min_score);
   PairingOptions common_pairing = detector_options.pairing;
   common_pairing.min_travel_m = options.common_pair_travel_m;
   detector_options.variant = ScoringVariant::kAR;  // scoring variants are chosen per call
@@ -286,6 +292,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     if (diagnosed == specs.size()) diagnosed = 0;
   }
   MissDiagnosis diagnosis(options.diagnosis, detector_options.map.min_score);
+  DeviationSeparability separability;  // odometry analysis
 
   ProgressOptions progress_options;
   progress_options.quiet = options.quiet;
@@ -327,6 +334,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
       if (any_odometry) {
         analysis = detector.Analyze(current, previous);
         confidence_samples.Add(*analysis, tau_gc);
+        separability.Add(*analysis, label);
       }
       analysis_ms += MillisecondsSince(analysis_start);
 
@@ -389,10 +397,15 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   report.perturbation = options.perturbation.Describe();
   report.perturbation_json = PerturbationJson(options.perturbation);
   report.target_fpr = options.metrics.target_fpr;
+  report.detector = {{"working_width", detector_options.working_width},
+                     {"min_travel_m", detector_options.pairing.min_travel_m},
+                     {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
+                     {"map_min_score", detector_options.map.min_score}};
   report.frames = jobs.size();
   report.frames_with_pair = frames_with_pair;
   report.analysis_ms_mean = analysis_ms / jobs.size();
   report.confidence = confidence_samples.Finish(tau_gc);
+  if (any_odometry) report.deviation_separability = separability.ToJson();
   report.metrics_ms_mean = metrics_ms / (jobs.size() * std::max<size_t>(1, specs.size()));
   for (size_t v = 0; v < specs.size(); ++v) {
     VariantResult result;

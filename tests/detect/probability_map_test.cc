@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+
 namespace org::detect {
 namespace {
 
@@ -42,6 +44,41 @@ TEST(ProbabilityMap, EmptyIsZero) {
   const cv::Mat map = WeightDecayedMap({}, cv::Size(4, 3));
   EXPECT_EQ(cv::countNonZero(map), 0);
   EXPECT_NEAR(BoxIoU(cv::Rect2f(0, 0, 2, 2), cv::Rect2f(1, 0, 2, 2)), 2.0 / 6.0, 1e-9);
+}
+
+// A frame whose best box scores 0.3 (no obstacle): the paper's map still
+// reaches 1.0; the variants keep the absolute score.
+TEST(ProbabilityMap, VariantsKeepAbsoluteScores) {
+  const std::vector<MapBox> one = {{cv::Rect(0, 0, 4, 4), 0.3f}};
+  auto at = [](const cv::Mat& m, int x, int y) { return m.at<float>(y, x); };
+  EXPECT_NEAR(at(WeightDecayedMap(one, cv::Size(8, 8), MapNormalisation::kFrameMaximum), 1, 1), 1.0f, 1e-6);
+  EXPECT_NEAR(at(WeightDecayedMap(one, cv::Size(8, 8), MapNormalisation::kNone), 1, 1), 0.3f, 1e-6);
+  EXPECT_NEAR(at(WeightDecayedMap(one, cv::Size(8, 8), MapNormalisation::kWeightedMean), 1, 1), 0.3f, 1e-6);
+  // Two overlapping boxes: the raw sum 0.8 + 0.6 / 2 is clamped at 1; the
+  // weighted mean is (0.8 + 0.6 / 2) / (1 + 1 / 2).
+  const std::vector<MapBox> two = {{cv::Rect(0, 0, 4, 4), 0.8f}, {cv::Rect(2, 0, 4, 4), 0.6f}};
+  const cv::Mat none = WeightDecayedMap(two, cv::Size(8, 8), MapNormalisation::kNone);
+  EXPECT_NEAR(at(none, 3, 1), 1.0f, 1e-6);
+  EXPECT_NEAR(at(none, 5, 1), 0.6f, 1e-6);
+  const cv::Mat mean = WeightDecayedMap(two, cv::Size(8, 8), MapNormalisation::kWeightedMean);
+  EXPECT_NEAR(at(mean, 3, 1), 1.1f / 1.5f, 1e-6);
+  EXPECT_NEAR(at(mean, 0, 1), 0.8f, 1e-6);
+  EXPECT_EQ(at(mean, 7, 7), 0.0f);
+}
+
+TEST(ProbabilityMap, ScoreCutAblation) {
+  const std::vector<MapBox> boxes = {{cv::Rect(0, 0, 4, 4), 0.2f}, {cv::Rect(10, 0, 4, 4), 0.0f}};
+  MapOptions options;
+  EXPECT_TRUE(SelectMapBoxes(boxes, options).empty());  // the paper's 0.25 cut
+  options.min_score = 0;
+  EXPECT_EQ(SelectMapBoxes(boxes, options), (std::vector<size_t>{0}));
+}
+
+TEST(ProbabilityMap, VariantNames) {
+  for (MapNormalisation n : {MapNormalisation::kFrameMaximum, MapNormalisation::kNone, MapNormalisation::kWeightedMean}) {
+    EXPECT_EQ(MapNormalisationFromString(MapNormalisationToString(n)), n);
+  }
+  EXPECT_THROW(MapNormalisationFromString("max"), UsageError);
 }
 
 }  // namespace
