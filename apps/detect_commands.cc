@@ -53,6 +53,20 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--max-frames", o.max_frames, "Stop after this many training frames (0 = all)")
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the sample selection and the forests")->capture_default_str();
+  cmd->add_option("--negatives-high-objectness", o.samples.negatives_high_objectness,
+                  "Negatives per frame among boxes with high objectness and IoU < 0.01 with every obstacle")
+      ->capture_default_str();
+  cmd->add_option("--negatives-min-objectness", o.samples.negative_min_objectness,
+                  "Those negatives are drawn at random among boxes with objectness above this (the authors')")
+      ->capture_default_str();
+  cmd->add_flag("!--negatives-top-objectness", o.samples.negatives_high_objectness_random,
+                "Take the boxes of highest objectness instead of drawing them at random above the threshold");
+  cmd->add_option("--negatives-random", o.samples.negatives_random,
+                  "Negatives per frame drawn at random from the rest of the pool (boxes > 40% labelled)")
+      ->capture_default_str();
+  cmd->add_option("--negatives-off-floor", o.samples.negatives_off_floor,
+                  "Also this many negatives per frame among boxes mostly (> 50%) on label 0: walls, furniture")
+      ->capture_default_str();
   cmd->callback([args] {
     args->options.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());

@@ -23,10 +23,13 @@ bool TrainingSampleOptions::Check(std::string* why) const {
     return false;
   };
   if (!(min_labelled_fraction >= 0 && min_labelled_fraction < 1)) return fail("samples.min_labelled_fraction in [0, 1)");
-  if (top_per_instance < 0 || negatives_high_objectness < 0 || negatives_random < 0) {
+  if (top_per_instance < 0 || negatives_high_objectness < 0 || negatives_random < 0 || negatives_off_floor < 0) {
     return fail("samples: counts must be >= 0");
   }
   if (!(negative_max_iou >= 0 && min_target >= 0)) return fail("samples: thresholds must be >= 0");
+  if (!(off_floor_min_fraction >= 0 && off_floor_min_fraction < 1)) {
+    return fail("samples.off_floor_min_fraction must be in [0, 1)");
+  }
   return true;
 }
 
@@ -126,26 +129,57 @@ std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& p
     samples.push_back({-1, own, target_of(overlap.Best(own).second), static_cast<int>(k)});
   }
 
-  // Negatives: the highest objectness among boxes overlapping no instance...
+  // `count` entries of `from` drawn at random without replacement (all if fewer).
+  auto draw = [&](std::vector<size_t> from, int count) {
+    std::vector<size_t> drawn;
+    for (int n = 0; n < count && !from.empty(); ++n) {
+      std::uniform_int_distribution<size_t> pick(0, from.size() - 1);
+      const size_t j = pick(rng);
+      drawn.push_back(from[j]);
+      from[j] = from.back();
+      from.pop_back();
+    }
+    return drawn;
+  };
+
+  // Negatives with high objectness among the boxes overlapping no instance...
   std::vector<size_t> clear;
   for (size_t c = 0; c < pool.size(); ++c) {
-    if (!taken[c] && pool[c].iou < options.negative_max_iou) clear.push_back(c);
+    if (taken[c] || pool[c].iou >= options.negative_max_iou) continue;
+    if (options.negatives_high_objectness_random && !(objectness[pool[c].proposal] > options.negative_min_objectness)) {
+      continue;
+    }
+    clear.push_back(c);
   }
-  std::stable_sort(clear.begin(), clear.end(), [&](size_t a, size_t b) {
-    return objectness[pool[a].proposal] > objectness[pool[b].proposal];
-  });
-  for (int n = 0; n < options.negatives_high_objectness && n < static_cast<int>(clear.size()); ++n) take(clear[n]);
-  // ... then random ones from the rest of the pool.
+  if (options.negatives_high_objectness_random) {
+    for (size_t c : draw(clear, options.negatives_high_objectness)) take(c);
+  } else {
+    std::stable_sort(clear.begin(), clear.end(), [&](size_t a, size_t b) {
+      return objectness[pool[a].proposal] > objectness[pool[b].proposal];
+    });
+    for (int n = 0; n < options.negatives_high_objectness && n < static_cast<int>(clear.size()); ++n) take(clear[n]);
+  }
+  // ... then random ones from the rest of the pool...
   std::vector<size_t> rest;
   for (size_t c = 0; c < pool.size(); ++c) {
     if (!taken[c]) rest.push_back(c);
   }
-  for (int n = 0; n < options.negatives_random && !rest.empty(); ++n) {
-    std::uniform_int_distribution<size_t> pick(0, rest.size() - 1);
-    const size_t j = pick(rng);
-    take(rest[j]);
-    rest[j] = rest.back();
-    rest.pop_back();
+  for (size_t c : draw(rest, options.negatives_random)) take(c);
+  // ... and, optionally, boxes mostly off the floor (outside the pool).
+  if (options.negatives_off_floor > 0) {
+    std::vector<size_t> off_floor;
+    for (size_t i = 0; i < proposals.size(); ++i) {
+      const cv::Rect box = proposals[i] & image;
+      const double labelled = box.area() > 0 ? overlap.LabelledFraction(box) : 1.0;
+      // Not in the pool (so never drawn twice), mostly on label 0, on no obstacle.
+      if (labelled <= options.min_labelled_fraction && 1.0 - labelled > options.off_floor_min_fraction &&
+          overlap.Best(box).second < options.negative_max_iou) {
+        off_floor.push_back(i);
+      }
+    }
+    for (size_t i : draw(off_floor, options.negatives_off_floor)) {
+      samples.push_back({static_cast<int>(i), proposals[i] & image, 0.f, -1});
+    }
   }
   return samples;
 }

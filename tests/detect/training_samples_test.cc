@@ -19,6 +19,7 @@ TEST(TrainingSamples, SelectionOnAHandMadeLabel) {
   };
   const std::vector<float> objectness = {0.1f, 0.2f, 0.9f, 1.0f, 0.3f};
   TrainingSampleOptions options;
+  options.negatives_high_objectness_random = false;  // the top ones by objectness, in order
   std::mt19937_64 rng(1);
   const auto samples = SelectTrainingSamples(proposals, objectness, label, options, rng);
   // Positives 0, 1; the instance's own box; negatives 2, 4.
@@ -65,6 +66,78 @@ TEST(TrainingSamples, CountsAndSmallTargetsBecomeZero) {
   const ObstacleInstancesOfLabel instances = LabelInstances(label);
   ASSERT_EQ(instances.boxes.size(), 1u);
   EXPECT_EQ(instances.areas[0], 400);
+}
+
+// A 100 x 100 floor with one obstacle and 30 clear floor boxes: objectness
+// 0.01 * i + 0.005 for box i, so boxes 20..29 are above 0.2.
+struct ClearFloor {
+  cv::Mat label = cv::Mat(100, 100, CV_8U, cv::Scalar(1));
+  std::vector<cv::Rect> proposals;
+  std::vector<float> objectness;
+  ClearFloor() {
+    label(cv::Rect(0, 0, 100, 30)).setTo(0);  // a wall at the top
+    label(cv::Rect(80, 80, 10, 10)).setTo(2);
+    for (int i = 0; i < 30; ++i) {
+      proposals.emplace_back((i * 7) % 60, 35 + (i * 3) % 40, 12, 12);
+      objectness.push_back(0.01f * i + 0.005f);
+    }
+  }
+};
+
+// The authors' draw: the 4 high-objectness negatives are drawn at random
+// among boxes with objectness > 0.2, not the 4 best.
+TEST(TrainingSamples, HighObjectnessNegativesDrawnAboveThreshold) {
+  const ClearFloor scene;
+  TrainingSampleOptions options;
+  options.negatives_random = 0;
+  bool other_than_top = false;
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    std::mt19937_64 rng(seed);
+    const auto samples = SelectTrainingSamples(scene.proposals, scene.objectness, scene.label, options, rng);
+    int negatives = 0;
+    for (const auto& s : samples) {
+      if (s.proposal < 0 || s.target > 0) continue;
+      ++negatives;
+      EXPECT_GT(scene.objectness[s.proposal], 0.2f);
+      other_than_top = other_than_top || s.proposal < 26;
+    }
+    EXPECT_EQ(negatives, 4);
+  }
+  EXPECT_TRUE(other_than_top);
+  // The other rule: always the 4 best (boxes 26..29).
+  options.negatives_high_objectness_random = false;
+  std::mt19937_64 rng(1);
+  for (const auto& s : SelectTrainingSamples(scene.proposals, scene.objectness, scene.label, options, rng)) {
+    if (s.proposal >= 0 && s.target == 0) {
+      EXPECT_GE(s.proposal, 26);
+    }
+  }
+}
+
+// Boxes on the wall (label 0) are never in the pool; negatives_off_floor adds them.
+TEST(TrainingSamples, OffFloorNegatives) {
+  ClearFloor scene;
+  for (int i = 0; i < 5; ++i) {
+    scene.proposals.emplace_back(10 * i, 2, 12, 12);  // on the wall
+    scene.objectness.push_back(0.5f);
+  }
+  TrainingSampleOptions options;
+  auto wall_samples = [&](const TrainingSampleOptions& o) {
+    std::mt19937_64 rng(3);
+    int n = 0;
+    for (const auto& s : SelectTrainingSamples(scene.proposals, scene.objectness, scene.label, o, rng)) {
+      if (s.proposal >= 30) {
+        ++n;
+        EXPECT_EQ(s.target, 0.f);
+      }
+    }
+    return n;
+  };
+  EXPECT_EQ(wall_samples(options), 0);
+  options.negatives_off_floor = 3;
+  EXPECT_EQ(wall_samples(options), 3);
+  options.negatives_off_floor = 10;
+  EXPECT_EQ(wall_samples(options), 5);  // all there are
 }
 
 }  // namespace
