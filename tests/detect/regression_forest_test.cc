@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include "core/error.h"
 
@@ -55,6 +56,30 @@ TEST(RegressionForest, ReproducibleFromSeed) {
     differs = a.Predict(y) != c.Predict(y);
   }
   EXPECT_TRUE(differs);
+}
+
+// Trees are grown in parallel, each from its own seeded stream: one thread
+// and four threads grow the same forest, node for node, with the same OOB error.
+TEST(RegressionForest, IdenticalForAnyNumberOfThreads) {
+  ForestOptions options;
+  options.num_trees = 12;
+  const RegressionData d = StepData(300, 3);
+  RegressionForest one, four;
+  ForestSummary one_summary, four_summary;
+  tbb::task_arena(1).execute([&] { one = RegressionForest::Train(d, options, &one_summary); });
+  tbb::task_arena(4).execute([&] { four = RegressionForest::Train(d, options, &four_summary); });
+  ASSERT_EQ(one.num_trees(), four.num_trees());
+  for (int t = 0; t < one.num_trees(); ++t) {
+    const auto& a = one.trees()[t];
+    const auto& b = four.trees()[t];
+    ASSERT_EQ(a.size(), b.size()) << "tree " << t;
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].feature, b[i].feature);
+      EXPECT_EQ(a[i].value, b[i].value);
+      EXPECT_EQ(a[i].right, b[i].right);
+    }
+  }
+  EXPECT_EQ(one_summary.oob_mse, four_summary.oob_mse);
 }
 
 TEST(RegressionForest, LeavesRespectMinNodeSize) {
