@@ -19,7 +19,8 @@ void AddCheckCommand(CLI::App& calib) {
   CLI::App* cmd = calib.add_subcommand(
       "check",
       "Does this calibration bundle agree with this robot's recordings? For each sequence of ROOT:\n"
-      "frame pairs (t, t-k) over which the base moved --min-translation or turned --min-rotation;\n"
+      "frame pairs (t, t-k) over which the base moved --min-translation (turns in place alone do not\n"
+      "count: they move the floor and its reflections alike);\n"
       "the bundle's floor homography between them (formats.md s.4: odometry, T_base_camera, ground)\n"
       "warps frame t-k into t; textured floor corners of t (the labels' floor where a frame is\n"
       "labelled, else the image below the horizon the ground plane gives) are tracked into the\n"
@@ -38,7 +39,6 @@ void AddCheckCommand(CLI::App& calib) {
   cmd->add_option("--max-residual", options->max_residual_px, "Pass at most this residual (px)")->capture_default_str();
   cmd->add_option("--min-translation", options->min_translation_m, "Frame pairs: the base moved at least this (m)")
       ->capture_default_str();
-  cmd->add_option("--min-rotation", options->min_rotation_deg, "... or turned at least this (deg)")->capture_default_str();
   cmd->add_option("--max-gap", options->max_gap, "Frame pairs: at most this many frames apart")->capture_default_str();
   cmd->add_option("--max-pairs", options->max_pairs, "Frame pairs per sequence")->capture_default_str();
   cmd->add_option("--ransac-threshold", options->ransac_threshold_px, "Floor homography: RANSAC threshold (px)")

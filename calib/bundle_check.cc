@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -27,35 +28,43 @@ struct PairTracks {
   std::vector<Eigen::Vector2d> in_t, in_s;
 };
 
-double SumSquaredError(const Eigen::Matrix3d& h, const PairTracks& p) {
-  double sum = 0;
-  for (size_t i = 0; i < p.in_t.size(); ++i) sum += (ApplyHomography(h, p.in_t[i]) - p.in_s[i]).squaredNorm();
-  return sum;
-}
-
 Eigen::Matrix3d PairHomography(const CalibrationBundle& b, const PairTracks& p) {
   return GroundHomographyFromOdometry(b.camera.K(), p.odom_from_base_t, p.odom_from_base_s, b.base_from_camera, b.ground);
 }
 
-// RMS of the bundle's prediction over every inlier track.
-double ResidualRms(const CalibrationBundle& b, const std::vector<PairTracks>& pairs) {
-  double sum = 0;
-  size_t n = 0;
+// Median over every inlier track of | H x_t - x_s |: the bundle's error on
+// the floor, robust to the few reflection tracks that pass for floor.
+double MedianError(const CalibrationBundle& b, const std::vector<PairTracks>& pairs) {
+  std::vector<double> errors;
   for (const PairTracks& p : pairs) {
-    sum += SumSquaredError(PairHomography(b, p), p);
-    n += p.in_t.size();
+    const Eigen::Matrix3d h = PairHomography(b, p);
+    for (size_t i = 0; i < p.in_t.size(); ++i) errors.push_back((ApplyHomography(h, p.in_t[i]) - p.in_s[i]).norm());
   }
-  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+  if (errors.empty()) return 0.0;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return errors[errors.size() / 2];
 }
 
-// The change of `parameter` that minimises the residual: a scan over its
+// Robust cost of a bundle's prediction over the inlier tracks (Cauchy,
+// scale 1 px), so that a few tracks of reflections near the floor do not
+// pull the fit.
+double RobustCost(const CalibrationBundle& b, const std::vector<PairTracks>& pairs) {
+  double sum = 0;
+  for (const PairTracks& p : pairs) {
+    const Eigen::Matrix3d h = PairHomography(b, p);
+    for (size_t i = 0; i < p.in_t.size(); ++i) sum += std::log1p((ApplyHomography(h, p.in_t[i]) - p.in_s[i]).squaredNorm());
+  }
+  return sum;
+}
+
+// The change of `parameter` that minimises the robust cost: a scan over its
 // range, then golden-section search around the best sample.
 ParameterExplanation FitParameter(const CalibrationBundle& bundle, const std::vector<PairTracks>& pairs,
                                   BundleParameter parameter) {
   const double range = IsAngle(parameter) ? 6.0 * kDeg
                        : parameter == BundleParameter::kHeight ? 0.4 * bundle.ground.distance
                                                                : 0.3;
-  auto cost = [&](double delta) { return ResidualRms(PerturbBundle(bundle, parameter, delta), pairs); };
+  auto cost = [&](double delta) { return RobustCost(PerturbBundle(bundle, parameter, delta), pairs); };
   const int steps = 120;
   int best = steps / 2;
   double best_cost = cost(0.0);
@@ -89,20 +98,20 @@ ParameterExplanation FitParameter(const CalibrationBundle& bundle, const std::ve
   ParameterExplanation e;
   e.parameter = parameter;
   e.change = 0.5 * (lo + hi);
-  e.residual_px = cost(e.change);
+  e.cost = cost(e.change);
+  e.residual_px = MedianError(PerturbBundle(bundle, parameter, e.change), pairs);
   return e;
 }
 
-// Frame pairs (t, s): for each t the latest s the base moved or turned
-// enough from, then at most max_pairs of them spread over the sequence.
+// Frame pairs (t, s): for each t the latest s the base moved far enough
+// from, then at most max_pairs of them spread over the sequence.
 std::vector<std::pair<size_t, size_t>> SelectPairs(const Sequence& seq, const CalibCheckOptions& o) {
   std::vector<std::pair<size_t, size_t>> all;
   for (size_t t = 1; t < seq.size(); ++t) {
     const Rigid3& pose_t = seq.frames()[t].odometry.odom_from_base;
     for (size_t k = 1; k <= static_cast<size_t>(o.max_gap) && k <= t; ++k) {
       const Rigid3 rel = seq.frames()[t - k].odometry.odom_from_base.Inverse() * pose_t;
-      const double turned = Eigen::AngleAxisd(rel.rotation).angle();
-      if (rel.translation.norm() >= o.min_translation_m || turned >= o.min_rotation_deg * kDeg) {
+      if (rel.translation.norm() >= o.min_translation_m) {
         all.emplace_back(t, t - k);
         break;
       }
@@ -183,35 +192,67 @@ CheckedPair CheckOnePair(const Sequence& seq, size_t t, size_t s, const Calibrat
                 std::to_string(c.tracks) + " tracked (need " + std::to_string(o.min_inliers) + ")";
     return out;
   }
-  std::vector<cv::Point2f> a, b;
-  for (size_t i = 0; i < tracks.in_t.size(); ++i) {
-    a.emplace_back(static_cast<float>(tracks.in_t[i].x()), static_cast<float>(tracks.in_t[i].y()));
-    b.emplace_back(static_cast<float>(tracks.in_s[i].x()), static_cast<float>(tracks.in_s[i].y()));
+  // Planes among the tracks, largest first (sequential RANSAC); the floor is
+  // the one that moves most nearly as the bundle predicts. The mirror images
+  // of walls are planes too, but virtual ones below the floor, whose
+  // parallax against the floor is of the order of the floor's own motion.
+  std::vector<size_t> remaining(tracks.in_t.size());
+  for (size_t i = 0; i < remaining.size(); ++i) remaining[i] = i;
+  Eigen::Matrix3d h_obs = Eigen::Matrix3d::Identity();
+  std::vector<size_t> floor_tracks;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int plane = 0; plane < o.max_planes && static_cast<int>(remaining.size()) >= o.min_inliers; ++plane) {
+    std::vector<cv::Point2f> a, b;
+    for (size_t i : remaining) {
+      a.emplace_back(static_cast<float>(tracks.in_t[i].x()), static_cast<float>(tracks.in_t[i].y()));
+      b.emplace_back(static_cast<float>(tracks.in_s[i].x()), static_cast<float>(tracks.in_s[i].y()));
+    }
+    std::vector<uchar> inlier;
+    const cv::Mat hcv = cv::findHomography(a, b, cv::RANSAC, o.ransac_threshold_px, inlier, 2000, 0.999);
+    if (hcv.empty()) break;
+    Eigen::Matrix3d hc;
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < 3; ++k) hc(r, k) = hcv.at<double>(r, k);
+    }
+    std::vector<size_t> members, rest;
+    std::vector<double> distances;
+    for (size_t j = 0; j < remaining.size(); ++j) {
+      if (inlier[j]) {
+        members.push_back(remaining[j]);
+        distances.push_back((ApplyHomography(hc, tracks.in_t[remaining[j]]) -
+                             ApplyHomography(h, tracks.in_t[remaining[j]])).norm());
+      } else {
+        rest.push_back(remaining[j]);
+      }
+    }
+    if (static_cast<int>(members.size()) < o.min_inliers) break;
+    std::nth_element(distances.begin(), distances.begin() + distances.size() / 2, distances.end());
+    const double distance = distances[distances.size() / 2];
+    ++c.planes;
+    if (distance < best_distance) {
+      best_distance = distance;
+      h_obs = hc;
+      floor_tracks = members;
+    }
+    remaining = rest;
   }
-  std::vector<uchar> inlier;
-  const cv::Mat hcv = cv::findHomography(a, b, cv::RANSAC, o.ransac_threshold_px, inlier, 2000, 0.999);
-  if (hcv.empty()) {
-    c.why_not = "no homography fits the floor tracks";
+  if (floor_tracks.empty()) {
+    c.why_not = "only " + std::to_string(c.tracks) + " floor tracks and no plane of " + std::to_string(o.min_inliers) +
+                " among them";
     return out;
   }
-  Eigen::Matrix3d h_obs;
-  for (int r = 0; r < 3; ++r) {
-    for (int k = 0; k < 3; ++k) h_obs(r, k) = hcv.at<double>(r, k);
-  }
   std::vector<cv::Point2f> hull_in;
-  double fit = 0, res = 0;
-  for (size_t i = 0; i < inlier.size(); ++i) {
-    if (!inlier[i]) continue;
+  double fit = 0;
+  for (size_t i : floor_tracks) {
     out.tracks.in_t.push_back(tracks.in_t[i]);
     out.tracks.in_s.push_back(tracks.in_s[i]);
-    hull_in.push_back(a[i]);
+    hull_in.emplace_back(static_cast<float>(tracks.in_t[i].x()), static_cast<float>(tracks.in_t[i].y()));
     fit += (ApplyHomography(h_obs, tracks.in_t[i]) - tracks.in_s[i]).squaredNorm();
-    res += (ApplyHomography(h, tracks.in_t[i]) - tracks.in_s[i]).squaredNorm();
   }
   c.inliers = static_cast<int>(out.tracks.in_t.size());
   if (c.inliers > 0) {
     c.fit_px = std::sqrt(fit / c.inliers);
-    c.residual_px = std::sqrt(res / c.inliers);
+    c.residual_px = MedianError(bundle, {out.tracks});
   }
   std::vector<cv::Point2f> hull;
   if (hull_in.size() >= 3) cv::convexHull(hull_in, hull);
@@ -241,8 +282,8 @@ SequenceCheck CheckSequence(const Sequence& seq, const CalibrationBundle& bundle
   sc.id = seq.id();
   const auto pairs = SelectPairs(seq, o);
   if (pairs.empty()) {
-    sc.reason = "the base never moved " + FormatFixed(o.min_translation_m, 2) + " m or turned " +
-                FormatFixed(o.min_rotation_deg, 1) + " deg within " + std::to_string(o.max_gap) + " frames";
+    sc.reason = "the base never moved " + FormatFixed(o.min_translation_m, 2) + " m within " + std::to_string(o.max_gap) +
+                " frames (turns in place alone cannot tell the floor from its reflections)";
     return sc;
   }
   std::vector<CheckedPair> checked;
@@ -281,12 +322,12 @@ SequenceCheck CheckSequence(const Sequence& seq, const CalibrationBundle& bundle
     fit += cp.check.fit_px * cp.check.fit_px * cp.check.inliers;
   }
   sc.fit_px = std::sqrt(fit / std::max(1, sc.inliers));
-  sc.residual_px = ResidualRms(bundle, usable);
+  sc.residual_px = MedianError(bundle, usable);
   sc.verdict = sc.residual_px <= o.max_residual_px ? CheckVerdict::kPass : CheckVerdict::kFail;
   if (sc.verdict == CheckVerdict::kFail) {
     for (BundleParameter p : AllBundleParameters()) sc.explanations.push_back(FitParameter(bundle, usable, p));
     std::sort(sc.explanations.begin(), sc.explanations.end(),
-              [](const ParameterExplanation& a, const ParameterExplanation& b) { return a.residual_px < b.residual_px; });
+              [](const ParameterExplanation& a, const ParameterExplanation& b) { return a.cost < b.cost; });
   }
   if (o.pictures) {
     std::vector<size_t> order(checked.size());
@@ -348,12 +389,13 @@ bool CalibCheckOptions::Check(std::string* why) const {
   };
   if (root.empty()) return fail("the dataset root (ROOT) is required");
   if (!split.empty() && split != "train" && split != "test") return fail("--split must be train or test");
-  if (!(min_translation_m > 0) || !(min_rotation_deg > 0)) return fail("min_translation_m and min_rotation_deg must be > 0");
+  if (!(min_translation_m > 0)) return fail("min_translation_m must be > 0");
   if (max_gap < 1 || max_pairs < 1) return fail("max_gap and max_pairs must be >= 1");
   if (!(ransac_threshold_px > 0)) return fail("ransac_threshold_px must be > 0");
   if (min_inliers < 8) return fail("min_inliers must be >= 8");
   if (!(min_spread_fraction >= 0 && min_spread_fraction < 1)) return fail("min_spread_fraction must be in [0, 1)");
   if (min_pairs < 1) return fail("min_pairs must be >= 1");
+  if (max_planes < 1) return fail("max_planes must be >= 1");
   if (!(max_residual_px > 0)) return fail("max_residual_px must be > 0");
   return tracking.Check(why);
 }

@@ -36,9 +36,9 @@ namespace org::calib {
 
 struct FloorTrackingOptions {
   // At most this many corners per frame.
-  int max_features = 400;
+  int max_features = 1000;
   // Minimum distance between corners (px).
-  double min_distance_px = 5.0;
+  double min_distance_px = 4.0;
   // Structure tensor window (px).
   int block_size = 5;
   // A corner's smaller eigenvalue must exceed this many times the noise's.
@@ -47,7 +47,7 @@ struct FloorTrackingOptions {
   int window_px = 21;
   int pyramid_levels = 3;
   // Forward-backward round trip limit (px).
-  double max_forward_backward_px = 0.5;
+  double max_forward_backward_px = 1.0;
   // Without labels: floor within this distance of the camera (m).
   double max_range_m = 8.0;
   // Pixels this close to the image border are not used.
