@@ -163,7 +163,8 @@ TEST_P(CalibCheckWrong, FailsAndNamesTheCause) {
     EXPECT_EQ(BundleParameterName(s.explanations[0].parameter), BundleParameterName(w.parameter)) << r.summary;
     // The change that explains it undoes the error (within a third).
     EXPECT_NEAR(s.explanations[0].change, -error, std::abs(error) / 3) << r.summary;
-    EXPECT_LT(s.explanations[0].residual_px, s.residual_px / 2);
+    // ... and the bundle so changed would pass.
+    EXPECT_LE(s.explanations[0].residual_px, CalibCheckOptions().max_residual_px) << r.summary;
   }
 }
 
