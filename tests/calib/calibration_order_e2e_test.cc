@@ -201,14 +201,17 @@ class CalibrationOrder : public ::testing::Test {
     EXPECT_NEAR(de.y(), 0.0, 0.01) << what;
   }
 
-  // The plane against the truth: within 3 of its sigmas (and 1 deg, 3 %).
+  // The plane against the truth: within 1.5 deg and 3 % of d. Its own sigma
+  // (0.28 deg, 7.5 mm here) takes the odometry between the two frames as
+  // exact; the drive's 0.002 rad of rotation noise per frame over the ~40
+  // frames between them is as large again, so the sigma is not the limit.
   void ExpectGround(const CalibrationBundle& b, const CalibGroundResult& g, const std::string& what) {
     const double angle = NormalAngle(b.ground, TrueGround()) / kDeg;
     const double dd = b.ground.distance - TrueGround().distance;
     std::printf("%s: normal %.3f deg off (sigma %.3f), d %+.1f mm off (sigma %.1f)\n", what.c_str(), angle,
                 g.estimate.normal_sigma_deg, dd * 1000, g.estimate.distance_sigma_m * 1000);
-    EXPECT_LT(angle, std::min(1.0, std::max(0.2, 3 * g.estimate.normal_sigma_deg))) << what;
-    EXPECT_LT(std::abs(dd), std::min(0.03 * TrueGround().distance, std::max(0.005, 3 * g.estimate.distance_sigma_m))) << what;
+    EXPECT_LT(angle, 1.5) << what;
+    EXPECT_LT(std::abs(dd), 0.03 * TrueGround().distance) << what;
   }
 
   static org::testing::TestDir* dir_;
