@@ -129,10 +129,11 @@ void AddTrainCommand(CLI::App& root) {
                   "Negatives per frame among boxes with high objectness and IoU < 0.01 with every obstacle")
       ->capture_default_str();
   cmd->add_option("--negatives-min-objectness", o.samples.negative_min_objectness,
-                  "Those negatives are drawn at random among boxes with objectness above this (the authors')")
+                  "With --negatives-authors-draw: those negatives are drawn among boxes with objectness above this")
       ->capture_default_str();
-  cmd->add_flag("!--negatives-top-objectness", o.samples.negatives_high_objectness_random,
-                "Take the boxes of highest objectness instead of drawing them at random above the threshold");
+  cmd->add_flag("--negatives-authors-draw", o.samples.negatives_high_objectness_random,
+                "Draw those negatives at random above --negatives-min-objectness (the authors' train.m) instead "
+                "of taking the ones of highest objectness");
   cmd->add_option("--negatives-random", o.samples.negatives_random,
                   "Negatives per frame drawn at random from the rest of the pool (boxes > 40% labelled)")
       ->capture_default_str();

@@ -10,10 +10,11 @@
 //     |box & instance| / |box | instance|; targets below 0.01 become 0;
 //  3. per instance: its 5 pool boxes of highest IoU, plus the instance's own
 //     bounding box (target: the instance's area / the box's area);
-//  4. 20 negatives: 4 drawn at random among the pool boxes with objectness
-//     > 0.2 and IoU < 0.01 with every instance (the authors' train.m; the
-//     alternative `negatives_high_objectness_random = false` takes the 4 of
-//     highest objectness), then 16 drawn at random from the rest of the pool;
+//  4. 20 negatives: the 4 pool boxes of highest objectness with IoU < 0.01
+//     with every instance (default), or, with
+//     `negatives_high_objectness_random`, 4 drawn at random among those with
+//     objectness > 0.2 (the authors' train.m); then 16 drawn at random from
+//     the rest of the pool;
 //  5. optionally, `negatives_off_floor` boxes drawn at random among the
 //     proposals mostly on label 0 (walls, furniture, people: more than
 //     `off_floor_min_fraction` of their area and not in the pool of step 1),
@@ -33,7 +34,10 @@ struct TrainingSampleOptions {
   double min_labelled_fraction = 0.4;  // pool: share of the box labelled >= 1
   int top_per_instance = 5;
   int negatives_high_objectness = 4;
-  bool negatives_high_objectness_random = true;  // the authors' draw (false: the top ones by objectness)
+  // true: the authors' draw; false (default): the top ones by objectness,
+  // what every model and measurement of sessions 1-5 used (the authors'
+  // draw has not been measured on validation yet).
+  bool negatives_high_objectness_random = false;
   double negative_min_objectness = 0.2;          // the authors' draw: among boxes with objectness above this
   int negatives_random = 16;
   int negatives_off_floor = 0;         // boxes mostly on label 0 (0 = the authors': none)

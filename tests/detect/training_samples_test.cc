@@ -90,6 +90,7 @@ TEST(TrainingSamples, HighObjectnessNegativesDrawnAboveThreshold) {
   const ClearFloor scene;
   TrainingSampleOptions options;
   options.negatives_random = 0;
+  options.negatives_high_objectness_random = true;
   bool other_than_top = false;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     std::mt19937_64 rng(seed);
