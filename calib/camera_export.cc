@@ -52,6 +52,12 @@ void WriteCameraToBundle(const std::filesystem::path& path, const CameraModel& c
     if (!doc["provenance"].IsMap()) doc["provenance"] = YAML::Node(YAML::NodeType::Map);
     if (!entry["date"]) entry["date"] = IsoTimestampUtc();
     doc["provenance"]["intrinsics"] = entry;
+    // Rig sections written by other tools without a camera yet: checked as
+    // the bundle reader checks them, so that a broken one is reported and
+    // the file left as it is.
+    if (f.Has("T_base_camera") || f.Has("ground") || f.Has("odometry")) {
+      CalibrationBundle::ParsePartial(Emit(doc), path.string());
+    }
     WriteFileAtomic(path, Emit(doc));
     return;
   }
