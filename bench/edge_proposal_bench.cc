@@ -18,7 +18,8 @@
 //  - milliseconds per frame of the edges and of the proposals.
 // --opencv: run the models through cv::ximgproc::StructuredEdgeDetection.
 // --gain G (default 2, EdgeOptions::forest_gain), --fragments W (the
-// fragment-mean grouping of edge_fragments.h, 0 = off).
+// fragment-mean grouping of edge_fragments.h, 0 = off), --picture F.png (a
+// sheet: four frames, each beside every variant's thin edges).
 
 #include <chrono>
 #include <cstdio>
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "capture/dataset/sequence.h"
@@ -129,7 +131,16 @@ struct Counts {
   int hit[3][2] = {};  // top 300 / 1000 / 3000 x IoU 0.5 / 0.7
 };
 
-void RunVariant(const std::string& name, const detect::EdgeDetector& detector, const std::vector<BenchFrame>& frames) {
+// Thin edges as an 8-bit picture (white = strength 1).
+cv::Mat EdgePicture(const detect::EdgeMap& edges) {
+  cv::Mat picture;
+  edges.strength.convertTo(picture, CV_8U, 255.0);
+  cv::cvtColor(~picture, picture, cv::COLOR_GRAY2BGR);
+  return picture;
+}
+
+void RunVariant(const std::string& name, const detect::EdgeDetector& detector, const std::vector<BenchFrame>& frames,
+                std::vector<cv::Mat>* pictures) {
   constexpr int kThresholds = 19;
   std::vector<double> matched_pred(kThresholds), pred(kThresholds), matched_gt(kThresholds), matched_obst(kThresholds);
   double gt = 0, obst = 0, edge_ms = 0, prop_ms = 0, boxes = 0;
@@ -139,6 +150,9 @@ void RunVariant(const std::string& name, const detect::EdgeDetector& detector, c
     auto t = Clock::now();
     const detect::EdgeMap edges = detector.Detect(f.bgr);
     edge_ms += Ms(t);
+    if (pictures && pictures->size() < 4 && (&f - frames.data()) % std::max<size_t>(1, frames.size() / 4) == 0) {
+      pictures->push_back(EdgePicture(edges));
+    }
     t = Clock::now();
     detect::ProposalOptions po;
     po.max_boxes = 3000;
@@ -212,6 +226,7 @@ int main(int argc, char** argv) {
   std::string split = "train";
   int width = 640, max_frames = 0;
   bool opencv = false, gradient = true;
+  std::string picture_path;
   float gain = 2.f, fragments = 0.f;
   std::vector<std::string> models;
   for (int i = 2; i < argc; ++i) {
@@ -224,6 +239,7 @@ int main(int argc, char** argv) {
     else if (a == "--gain" && i + 1 < argc) gain = std::stof(argv[++i]);
     else if (a == "--fragments" && i + 1 < argc) fragments = std::stof(argv[++i]);
     else if (a == "--no-gradient") gradient = false;
+    else if (a == "--picture" && i + 1 < argc) picture_path = argv[++i];
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -235,9 +251,36 @@ int main(int argc, char** argv) {
     for (const auto& f : frames) instances += f.instances.size();
     std::printf("# edges and proposals on %s (split %s): %zu labelled frames, %zu obstacle instances, width %d\n",
                 argv[1], split.c_str(), frames.size(), instances, width);
-    if (gradient) RunVariant("gradient", *detect::CreateEdgeDetector({}), frames);
+    // Columns: the frames, then each variant's thin edges (--picture).
+    std::vector<std::vector<cv::Mat>> columns(1);
+    for (size_t i = 0; i < frames.size() && columns[0].size() < 4; i += std::max<size_t>(1, frames.size() / 4)) {
+      columns[0].push_back(frames[i].bgr);
+    }
+    auto pictures = [&]() -> std::vector<cv::Mat>* {
+      if (picture_path.empty()) return nullptr;
+      columns.emplace_back();
+      return &columns.back();
+    };
+    if (gradient) RunVariant("gradient", *detect::CreateEdgeDetector({}), frames, pictures());
     for (const std::string& m : models) {
-      RunVariant("structured forest " + m + (opencv ? " (OpenCV)" : ""), detect::StructuredEdgeDetector(m, opencv, gain, fragments), frames);
+      RunVariant("structured forest " + m + (opencv ? " (OpenCV)" : ""),
+                 detect::StructuredEdgeDetector(m, opencv, gain, fragments), frames, pictures());
+    }
+    if (!picture_path.empty()) {
+      std::vector<cv::Mat> rows;
+      for (size_t r = 0; r < columns[0].size(); ++r) {
+        std::vector<cv::Mat> row;
+        for (const auto& c : columns) {
+          if (r < c.size()) row.push_back(c[r]);
+        }
+        cv::Mat joined;
+        cv::hconcat(row, joined);
+        rows.push_back(joined);
+      }
+      cv::Mat sheet;
+      cv::vconcat(rows, sheet);
+      cv::imwrite(picture_path, sheet);
+      std::printf("\nwrote %s (rows: frames; columns: image, then each variant's thin edges)\n", picture_path.c_str());
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "edge_proposal_bench: %s\n", e.what());
