@@ -24,7 +24,7 @@ namespace {
 void AddTrainEdgesCommand(CLI::App& train) {
   struct Args {
     std::vector<std::string> roots;
-    std::string split = "train", output;
+    std::string output;
     detect::EdgeTrainingDataOptions data;
     detect::StructuredEdgeTrainOptions options;
   };
