@@ -35,6 +35,7 @@
 #include "capture/dataset/sequence.h"
 #include "detect/box_proposals.h"
 #include "detect/edge_map.h"
+#include "detect/probability_map.h"
 #include "detect/structured_edges.h"
 
 namespace {
@@ -121,11 +122,6 @@ cv::Mat ThinBoundary(const cv::Mat& label, bool obstacles_only) {
   return b;
 }
 
-float IoU(const cv::Rect2f& a, const cv::Rect2f& b) {
-  const float inter = (a & b).area();
-  return inter / (a.area() + b.area() - inter);
-}
-
 struct Counts {
   int n = 0;
   int hit[3][2] = {};  // top 300 / 1000 / 3000 x IoU 0.5 / 0.7
@@ -178,7 +174,7 @@ void RunVariant(const std::string& name, const detect::EdgeDetector& detector, c
     for (const Instance& inst : f.instances) {
       float best[3] = {0, 0, 0};
       for (size_t i = 0; i < props.size(); ++i) {
-        const float iou = IoU(props[i].box, cv::Rect2f(inst.box));
+        const float iou = static_cast<float>(detect::BoxIoU(props[i].box, cv::Rect2f(inst.box)));
         for (int k = 0; k < 3; ++k) {
           if (static_cast<int>(i) < tops[k]) best[k] = std::max(best[k], iou);
         }

@@ -104,6 +104,12 @@ Detector::Detector(DetectorOptions options, CalibrationBundle calibration, Obsta
   edge_detector_ = CreateEdgeDetector(options_.edges);
 }
 
+cv::Size WorkingSize(cv::Size full_size, int working_width) {
+  if (working_width <= 0 || working_width >= full_size.width) return full_size;
+  const double f = static_cast<double>(working_width) / full_size.width;
+  return cv::Size(static_cast<int>(std::lround(full_size.width * f)), static_cast<int>(std::lround(full_size.height * f)));
+}
+
 double Detector::WorkingScale(cv::Size full_size) const {
   if (options_.working_width <= 0 || options_.working_width >= full_size.width) return 1.0;
   return static_cast<double>(options_.working_width) / full_size.width;
@@ -119,9 +125,8 @@ FrameContext Detector::Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base)
   FrameContext context;
   context.full_size = bgr.size();
   context.odom_from_base = odom_from_base;
-  const double f = WorkingScale(bgr.size());
-  if (f < 1.0) {
-    const cv::Size work(static_cast<int>(std::lround(bgr.cols * f)), static_cast<int>(std::lround(bgr.rows * f)));
+  const cv::Size work = WorkingSize(bgr.size(), options_.working_width);
+  if (work != bgr.size()) {
     cv::resize(bgr, context.bgr, work, 0, 0, cv::INTER_AREA);
   } else {
     context.bgr = bgr;

@@ -78,6 +78,12 @@ enum class HomographySource {
   kExternal,  // supplied by the caller per frame (e.g. feature matches + RANSAC)
 };
 
+// The size an image of `full_size` is resized to for the working width
+// (`working_width` <= 0 or >= the image's width: the full size). Detection
+// and edge training both use it, so the edge forest learns at the detector's
+// scale.
+cv::Size WorkingSize(cv::Size full_size, int working_width);
+
 struct DetectorOptions {
   int working_width = 640;       // px; the image is resized to this width (0 = full size)
   EdgeOptions edges;

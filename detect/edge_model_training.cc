@@ -10,6 +10,7 @@
 #include "core/calibration_bundle.h"
 #include "core/error.h"
 #include "core/fixed_format.h"
+#include "detect/detector.h"
 
 namespace org::detect {
 
@@ -34,14 +35,6 @@ cv::Mat BoundaryTruthSegments(const cv::Mat& label, const cv::Mat& object_ids) {
   return segments;
 }
 
-namespace {
-
-cv::Size WorkingSize(cv::Size full, int working_width) {
-  if (working_width <= 0 || working_width >= full.width) return full;
-  return cv::Size(working_width, std::max(1, static_cast<int>(std::lround(full.height * double(working_width) / full.width))));
-}
-
-}  // namespace
 
 EdgeTrainingData LoadEdgeTrainingData(const std::vector<std::filesystem::path>& inputs,
                                       const EdgeTrainingDataOptions& options) {
@@ -75,18 +68,15 @@ EdgeTrainingData LoadEdgeTrainingData(const std::vector<std::filesystem::path>& 
         if (auto read = ReadObjectIds(sequence.paths(), sequence.frames()[i].number, bgr.size())) ids = *read;
       }
       const cv::Size size = WorkingSize(bgr.size(), options.working_width);
-      cv::Mat small_bgr, segments;
+      cv::Mat small_bgr = bgr, small_label = label, small_ids = ids;
       if (size != bgr.size()) {
         cv::resize(bgr, small_bgr, size, 0, 0, cv::INTER_AREA);
-        cv::resize(BoundaryTruthSegments(label, ids), segments, size, 0, 0, cv::INTER_NEAREST);
-      } else {
-        small_bgr = bgr;
-        segments = BoundaryTruthSegments(label, ids);
+        cv::resize(label, small_label, size, 0, 0, cv::INTER_NEAREST);
+        if (!ids.empty()) cv::resize(ids, small_ids, size, 0, 0, cv::INTER_NEAREST);
       }
       data.with_object_ids += ids.empty() ? 0 : 1;
-      cv::Mat small_label;
-      cv::resize(label, small_label, size, 0, 0, cv::INTER_NEAREST);
-      data.frames.push_back({ToForestInput(small_bgr), segments, small_label >= kLabelFirstObstacle});
+      data.frames.push_back(
+          {ToForestInput(small_bgr), BoundaryTruthSegments(small_label, small_ids), small_label >= kLabelFirstObstacle});
     }
     progress.Add(1, std::to_string(data.frames.size()) + " frames");
   }

@@ -212,6 +212,7 @@ StructuredEdgeForest StructuredEdgeForest::Load(const std::filesystem::path& pat
   if (features.size() != childs.size()) throw FormatError(p, "featureIds", "expected one entry per node");
   if (thresholds.size() != childs.size()) throw FormatError(p, "thresholds", "expected one entry per node");
   if (offsets.size() < childs.size() + 1) throw FormatError(p, "edgeBoundaries", "expected one offset per node plus one");
+  const int inner2 = forest.options.inner_size * forest.options.inner_size;
   forest.trees.resize(trees);
   for (size_t t = 0; t < trees; ++t) {
     StructuredEdgeTree& tree = forest.trees[t];
@@ -230,14 +231,9 @@ StructuredEdgeForest StructuredEdgeForest::Load(const std::filesystem::path& pat
       }
       if (tree.child[n] == 0) {
         for (int b = begin; b < end; ++b) {
-          if (bins[b] < 0 || bins[b] >= forest.options.inner_size * forest.options.inner_size) {
-            // OpenCV's own models spread bins over output channels; fold them to the pixel.
-            const int folded = bins[b] % (forest.options.inner_size * forest.options.inner_size);
-            if (bins[b] < 0) throw FormatError(p, "edgeBins", "negative bin at " + std::to_string(b));
-            tree.boundary[n].push_back(static_cast<uint16_t>(folded));
-          } else {
-            tree.boundary[n].push_back(static_cast<uint16_t>(bins[b]));
-          }
+          if (bins[b] < 0) throw FormatError(p, "edgeBins", "negative bin at " + std::to_string(b));
+          // OpenCV's own models spread bins over output channels: folded to the pixel.
+          tree.boundary[n].push_back(static_cast<uint16_t>(bins[b] % inner2));
         }
       }
     }
@@ -265,8 +261,6 @@ cv::Mat StructuredEdgeForest::PredictDense(const cv::Mat& rgb, bool opencv_chann
   ORG_CHECK(rgb.type() == CV_32FC3) << "structured edges need CV_32FC3 RGB in [0, 1]";
   const StructuredEdgeOptions& o = options;
   const EdgeChannels channels = ComputeEdgeChannels(rgb, o, opencv_channels);
-  const int pad = o.Padding();
-  (void)pad;
   const int padded_rows = channels.regular.rows * o.shrink, padded_cols = channels.regular.cols * o.shrink;
   const int height = (padded_rows - o.patch_size + o.stride - 1) / o.stride;
   const int width = (padded_cols - o.patch_size + o.stride - 1) / o.stride;

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/seed_mix.h"
+#include "detect/random_draw.h"
 
 namespace org::detect {
 namespace {
@@ -40,13 +41,12 @@ std::vector<cv::Point> SampleLocations(const cv::Mat& boundary, const cv::Mat& n
   const int inner = o.forest.inner_size, half = inner / 2, stride = o.forest.stride;
   const int max_y = boundary.rows - inner, max_x = boundary.cols - inner;
   std::vector<cv::Point> positives, obstacle_positives, far, far_textured;
-  for (int cy = half; cy <= max_y + half; cy += 1) {
+  for (int cy = half; cy <= max_y + half; cy += stride) {
     const uint8_t* b = boundary.ptr<uint8_t>(cy);
     const uint8_t* nb = near_boundary.ptr<uint8_t>(cy);
     const uint8_t* tx = textured.ptr<uint8_t>(cy);
     const uint8_t* ob = near_obstacle.empty() ? nullptr : near_obstacle.ptr<uint8_t>(cy);
-    for (int cx = half; cx <= max_x + half; cx += 1) {
-      if ((cy - half) % stride != 0 || (cx - half) % stride != 0) continue;
+    for (int cx = half; cx <= max_x + half; cx += stride) {
       if (b[cx]) {
         (ob && ob[cx] ? obstacle_positives : positives).emplace_back(cx - half, cy - half);
       } else if (!nb[cx]) {
@@ -55,14 +55,10 @@ std::vector<cv::Point> SampleLocations(const cv::Mat& boundary, const cv::Mat& n
       }
     }
   }
+  // Draws k more of `from` into `to` (and out of `from`).
   auto draw = [&](std::vector<cv::Point>& from, int k, std::vector<cv::Point>* to) {
-    for (int i = 0; i < k && !from.empty(); ++i) {
-      std::uniform_int_distribution<size_t> pick(0, from.size() - 1);
-      const size_t j = pick(*rng);
-      to->push_back(from[j]);
-      from[j] = from.back();
-      from.pop_back();
-    }
+    const std::vector<cv::Point> drawn = DrawWithoutReplacement(&from, k, *rng);
+    to->insert(to->end(), drawn.begin(), drawn.end());
   };
   std::vector<cv::Point> out;
   const int total = o.positives_per_frame + o.negatives_per_frame;

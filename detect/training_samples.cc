@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "detect/random_draw.h"
 
 namespace org::detect {
 namespace {
@@ -129,19 +130,6 @@ std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& p
     samples.push_back({-1, own, target_of(overlap.Best(own).second), static_cast<int>(k)});
   }
 
-  // `count` entries of `from` drawn at random without replacement (all if fewer).
-  auto draw = [&](std::vector<size_t> from, int count) {
-    std::vector<size_t> drawn;
-    for (int n = 0; n < count && !from.empty(); ++n) {
-      std::uniform_int_distribution<size_t> pick(0, from.size() - 1);
-      const size_t j = pick(rng);
-      drawn.push_back(from[j]);
-      from[j] = from.back();
-      from.pop_back();
-    }
-    return drawn;
-  };
-
   // Negatives with high objectness among the boxes overlapping no instance...
   std::vector<size_t> clear;
   for (size_t c = 0; c < pool.size(); ++c) {
@@ -152,7 +140,7 @@ std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& p
     clear.push_back(c);
   }
   if (options.negatives_high_objectness_random) {
-    for (size_t c : draw(clear, options.negatives_high_objectness)) take(c);
+    for (size_t c : DrawWithoutReplacement(&clear, options.negatives_high_objectness, rng)) take(c);
   } else {
     std::stable_sort(clear.begin(), clear.end(), [&](size_t a, size_t b) {
       return objectness[pool[a].proposal] > objectness[pool[b].proposal];
@@ -164,7 +152,7 @@ std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& p
   for (size_t c = 0; c < pool.size(); ++c) {
     if (!taken[c]) rest.push_back(c);
   }
-  for (size_t c : draw(rest, options.negatives_random)) take(c);
+  for (size_t c : DrawWithoutReplacement(&rest, options.negatives_random, rng)) take(c);
   // ... and, optionally, boxes mostly off the floor (outside the pool).
   if (options.negatives_off_floor > 0) {
     std::vector<size_t> off_floor;
@@ -177,7 +165,7 @@ std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& p
         off_floor.push_back(i);
       }
     }
-    for (size_t i : draw(off_floor, options.negatives_off_floor)) {
+    for (size_t i : DrawWithoutReplacement(&off_floor, options.negatives_off_floor, rng)) {
       samples.push_back({static_cast<int>(i), proposals[i] & image, 0.f, -1});
     }
   }
