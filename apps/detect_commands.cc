@@ -86,7 +86,7 @@ void AddTrainEdgesCommand(CLI::App& train) {
 void AddTrainCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> roots;
-    std::string output, edges = "gradient", edge_model;
+    std::string output, edges = "gradient", edge_model, target = "pixel-iou";
     detect::TrainOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -125,6 +125,12 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--max-frames", o.max_frames, "Stop after this many training frames (0 = all)")
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the sample selection and the forests")->capture_default_str();
+  cmd->add_option("--target", args->target,
+                  "Training target of a box: 'pixel-iou' (its IoU with the obstacle's pixels, the authors') or\n"
+                  "'box-iou' (its IoU with the obstacle's bounding box: thin and hollow shapes, whose pixels\n"
+                  "fill a fraction of any box, still get targets near 1)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"pixel-iou", "box-iou"}));
   cmd->add_option("--negatives-high-objectness", o.samples.negatives_high_objectness,
                   "Negatives per frame among boxes with high objectness and IoU < 0.01 with every obstacle")
       ->capture_default_str();
@@ -152,6 +158,7 @@ void AddTrainCommand(CLI::App& root) {
     } else if (!args->edge_model.empty()) {
       throw UsageError("train: --edge-model is only used with --edges structured-forest");
     }
+    args->options.samples.target = detect::SampleTargetFromString(args->target);
     args->options.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());
     detect::RunTrainImpl(roots, args->output, args->options, std::cout);
@@ -186,6 +193,12 @@ void AddDetectCommand(CLI::App& root) {
   cmd->add_option("--min-travel", o.min_travel_m, "Pairing distance in m (0 = the model's)")->capture_default_str();
   cmd->add_option("--max-frames", o.max_frames, "At most this many frames per sequence (0 = all)")
       ->capture_default_str();
+  cmd->add_option("--map-refine", o.map_refine,
+                  "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
+                  "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
+                  "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
+                  "detect/map_refinement.h. Empty = the detector's default")
+      ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
   cmd->add_flag("--proposals", o.write_proposals,
                 "Also write <frame>_proposals.csv: every proposal the detector scored, before forest\n"

@@ -120,6 +120,18 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--map-min-score", o.map_min_score,
                    "Boxes scoring at or below this are left out of the map (< 0 = the paper's 0.25; 0 = no cut)")
       ->capture_default_str();
+  eval->add_option("--map-refine", o.map_refine,
+                   "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
+                   "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
+                   "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
+                   "detect/map_refinement.h. Empty = the detector's default")
+      ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
+  eval->add_option("--map-refine-gamma", o.map_refine_gamma,
+                   "Exponent of the colour refinement's weight P^gamma (< 0 = the default, 2)")
+      ->capture_default_str();
+  eval->add_option("--map-refine-min-weight", o.map_refine_min_weight,
+                   "Least weight a refined box gives a pixel of its own (< 0 = the default, 0.1)")
+      ->capture_default_str();
   eval->add_option("--features", cmd->features, "Feature type of the feature-homography baseline: sift or orb")
       ->capture_default_str();
   eval->add_option("--feature-ransac-px", o.feature_homography.ransac_threshold_px,

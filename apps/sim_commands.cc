@@ -187,6 +187,9 @@ void AddDatasetCommand(CLI::App& sim) {
   cmd->add_option("--turn-probability", o->trajectory.turn_probability,
                   "Chance that a new path segment is a turn in place (no partner frame either)")
       ->capture_default_str();
+  cmd->add_flag("--avoid-driving", o->trajectory.avoid_driving,
+                "Turn away from walls along an arc at --min-step instead of in place, so that every frame moves\n"
+                "(with --stop-probability 0 --turn-probability 0 nearly every frame then has a partner frame)");
   cmd->add_option("--noise", o->render.noise_sigma, "Sensor noise (grey levels, std)")->capture_default_str();
   cmd->add_flag("--object-ids,!--no-object-ids", o->write_object_ids,
                "Write a 16-bit object-id PNG beside every label (ROOT/objects/<split>/<scene>/\n"

@@ -40,6 +40,8 @@ bool DetectRunOptions::Check(std::string* why) const {
   if (working_width < 0) return fail("--working-width must be >= 0");
   if (!(mask_threshold >= 0 && mask_threshold < 1)) return fail("--mask-threshold must be in [0, 1)");
   if (min_travel_m < 0) return fail("--min-travel must be >= 0");
+  if (!map_refine.empty() && map_refine != "none" && map_refine != "colour" && map_refine != "tight-box")
+    return fail("--map-refine must be none, colour or tight-box, not '" + map_refine + "'");
   if (max_frames < 0) return fail("--max-frames must be >= 0");
   return true;
 }
@@ -152,6 +154,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   if (options.working_width > 0) detector_options.working_width = options.working_width;
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
   detector_options.instances.mask_threshold = options.mask_threshold;
+  if (!options.map_refine.empty()) detector_options.map.refinement.method = MapRefinementFromString(options.map_refine);
   detector_options.variant = ScoringVariantFromString(options.variant);
 
   DetectRunSummary summary;

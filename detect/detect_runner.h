@@ -39,6 +39,7 @@ struct DetectRunOptions {
   int working_width = 0;              // 0 = the model's
   float mask_threshold = 0.515f;
   double min_travel_m = 0;            // 0 = the model's
+  std::string map_refine;             // "" = the detector's default, "none" or "colour" (map_refinement.h)
   bool write_images = true;           // prob/mask/overlay PNGs
   bool write_proposals = false;       // <frame>_proposals.csv
   int max_frames = 0;                 // per sequence, 0 = all

@@ -143,6 +143,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   FrameAnalysis a;
   a.full_size = current.full_size;
   a.work_size = current.bgr.size();
+  a.bgr = current.bgr;
   const double f = static_cast<double>(a.work_size.width) / a.full_size.width;
 
   auto t = Clock::now();
@@ -264,7 +265,15 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
     kept_boxes.push_back(map_boxes[i]);
     r.map_boxes.push_back(r.boxes[i]);
   }
-  const cv::Mat work_map = WeightDecayedMap(kept_boxes, analysis.work_size, options_.map.normalisation);
+  std::vector<cv::Mat> weights;
+  if (options_.map.refinement.method != MapRefinement::kNone) {
+    ORG_CHECK(!analysis.bgr.empty()) << "the map's colour refinement needs the analysis's working image";
+    const BoxColourContrast contrast(analysis.bgr, options_.map.refinement);
+    weights.resize(kept_boxes.size());
+    tbb::parallel_for(size_t(0), kept_boxes.size(), [&](size_t i) { weights[i] = contrast.Weights(kept_boxes[i].box); });
+  }
+  const cv::Mat work_map = WeightDecayedMap(kept_boxes, analysis.work_size, options_.map.normalisation,
+                                            weights.empty() ? nullptr : &weights);
   if (analysis.work_size != analysis.full_size) {
     cv::resize(work_map, r.probability, analysis.full_size, 0, 0, cv::INTER_LINEAR);
   } else {

@@ -138,6 +138,7 @@ struct FrameAnalysis {
   bool has_pair = false;        // geometry available
   int gamma = 1;                // travel direction
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();  // working undistorted px, t -> s
+  cv::Mat bgr;                  // the working image (the map's refinement reads its colours)
   EdgeMap edges;
   std::vector<EdgePoint> edge_points;
   std::vector<PointParallax> parallax;

@@ -31,6 +31,7 @@ bool MapOptions::Check(std::string* why) const {
   if (!(nms_iou > 0 && nms_iou <= 1)) return fail("map.nms_iou must be in (0, 1]");
   if (top_boxes < 1) return fail("map.top_boxes must be >= 1");
   if (!(min_score >= 0 && min_score < 1)) return fail("map.min_score must be in [0, 1)");
+  if (!refinement.Check(why)) return false;
   return true;
 }
 
@@ -62,18 +63,24 @@ std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOp
   return kept;
 }
 
-cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNormalisation normalisation) {
+cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNormalisation normalisation,
+                         const std::vector<cv::Mat>* weights) {
+  ORG_CHECK(weights == nullptr || weights->size() == kept.size()) << "one weight image per map box";
   cv::Mat map(size, CV_32F, cv::Scalar(0));
   cv::Mat rank(size, CV_32S, cv::Scalar(0));
   for (size_t i = 0; i < kept.size(); ++i) {
     ORG_CHECK(i == 0 || kept[i - 1].score >= kept[i].score) << "map boxes must come in decreasing score";
     const cv::Rect r = kept[i].box & cv::Rect(0, 0, size.width, size.height);
+    const cv::Mat* w = weights ? &(*weights)[i] : nullptr;
+    ORG_CHECK(w == nullptr || r.area() == 0 || (w->size() == r.size() && w->type() == CV_32F))
+        << "map box " << i << ": weights must be CV_32F of the clipped box's size";
     for (int y = r.y; y < r.y + r.height; ++y) {
       float* m = map.ptr<float>(y);
       int* k = rank.ptr<int>(y);
+      const float* wy = w ? w->ptr<float>(y - r.y) - r.x : nullptr;
       for (int x = r.x; x < r.x + r.width; ++x) {
         ++k[x];
-        m[x] += kept[i].score / static_cast<float>(k[x]);
+        m[x] += kept[i].score * (wy ? wy[x] : 1.0f) / static_cast<float>(k[x]);
       }
     }
   }

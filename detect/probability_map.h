@@ -13,11 +13,15 @@
 //   kNone          min(S, 1)                        (absolute scores, clamped)
 //   kWeightedMean  S / sum_k 1/k                    (in [0, 1]; one box: its score)
 // and the score cut `min_score` (the paper's 0.25; 0 keeps every box above 0).
+// With a refinement (map_refinement.h) each box paints a per-pixel weight
+// w_b(p) in [0, 1] instead of 1: S(p) = sum_k F(b_k) w_{b_k}(p) / k.
 
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "detect/map_refinement.h"
 
 namespace org::detect {
 
@@ -31,6 +35,7 @@ struct MapOptions {
   float nms_iou = 0.7f;     // greedy NMS: a box overlapping a better kept one more than this is dropped
   int top_boxes = 50;       // tau_b
   MapNormalisation normalisation = MapNormalisation::kFrameMaximum;  // the paper's
+  MapRefinementOptions refinement;  // default none: whole boxes (the paper's)
   bool Check(std::string* why) const;
 };
 
@@ -46,7 +51,10 @@ std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOp
 
 // The map (CV_32F, `size`, values in [0, 1]) from the kept boxes (already
 // selected, in decreasing score), normalised as `normalisation` says.
+// `weights` (optional, one per kept box): CV_32F of the box clipped to the
+// map, the share of the box's score each pixel gets (BoxColourContrast).
 cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size,
-                         MapNormalisation normalisation = MapNormalisation::kFrameMaximum);
+                         MapNormalisation normalisation = MapNormalisation::kFrameMaximum,
+                         const std::vector<cv::Mat>* weights = nullptr);
 
 }  // namespace org::detect

@@ -154,6 +154,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.edge_model = options.detector.edges.method == EdgeMethod::kStructuredForest
                               ? options.detector.edges.model_path
                               : std::string();
+  model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

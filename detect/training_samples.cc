@@ -48,8 +48,19 @@ ObstacleInstancesOfLabel LabelInstances(const cv::Mat& label) {
   return out;
 }
 
-InstanceOverlap::InstanceOverlap(const cv::Mat& label, const ObstacleInstancesOfLabel& instances)
-    : areas_(instances.areas) {
+std::string SampleTargetToString(SampleTarget t) {
+  return t == SampleTarget::kBoxIoU ? "box-iou" : "pixel-iou";
+}
+
+SampleTarget SampleTargetFromString(const std::string& name) {
+  for (SampleTarget t : {SampleTarget::kPixelIoU, SampleTarget::kBoxIoU}) {
+    if (name == SampleTargetToString(t)) return t;
+  }
+  throw UsageError("unknown sample target '" + name + "' (expected pixel-iou or box-iou)");
+}
+
+InstanceOverlap::InstanceOverlap(const cv::Mat& label, const ObstacleInstancesOfLabel& instances, SampleTarget target)
+    : areas_(instances.areas), boxes_(instances.boxes), target_(target) {
   cv::Mat labelled = (label >= 1) / 255;
   cv::integral(labelled, labelled_, CV_32S);
   for (size_t k = 0; k < instances.boxes.size(); ++k) {
@@ -67,6 +78,10 @@ double InstanceOverlap::LabelledFraction(const cv::Rect& box) const {
 
 double InstanceOverlap::IoU(const cv::Rect& box, int k) const {
   if (box.area() <= 0) return 0;
+  if (target_ == SampleTarget::kBoxIoU) {
+    const double inter = (box & boxes_[k]).area();
+    return inter / (static_cast<double>(box.area()) + boxes_[k].area() - inter);
+  }
   const double inter = RectSum(instance_[k], box);
   return inter / (static_cast<double>(box.area()) + areas_[k] - inter);
 }
@@ -86,7 +101,7 @@ std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& p
   ORG_CHECK_EQ(proposals.size(), objectness.size());
   const cv::Rect image(0, 0, label.cols, label.rows);
   const ObstacleInstancesOfLabel instances = LabelInstances(label);
-  const InstanceOverlap overlap(label, instances);
+  const InstanceOverlap overlap(label, instances, options.target);
 
   // The pool, with each box's best instance.
   struct Candidate {

@@ -20,6 +20,14 @@
 //     `off_floor_min_fraction` of their area and not in the pool of step 1),
 //     with target 0 — the detector scores such boxes too.
 // All boxes and the label are at the same (working) resolution.
+//
+// The target (`target`): the authors' pixel IoU above, or, for shapes a box
+// cannot fit (a stool, a mop or a cable fills a quarter of its box, so no box
+// reaches pixel IoU 0.5 and an IoU-trained forest scores every box on it
+// low), the box IoU with the instance's bounding box,
+//   |box & bbox(I)| / |box | bbox(I)|,
+// which is 1 for the instance's own box whatever its shape. Every step above
+// then uses that IoU (pool ranking, negatives, own-box target).
 
 #include <cstdint>
 #include <random>
@@ -30,7 +38,13 @@
 
 namespace org::detect {
 
+// Which overlap the samples' targets are.
+enum class SampleTarget { kPixelIoU, kBoxIoU };
+std::string SampleTargetToString(SampleTarget t);              // "pixel-iou", "box-iou"
+SampleTarget SampleTargetFromString(const std::string& name);  // throws UsageError
+
 struct TrainingSampleOptions {
+  SampleTarget target = SampleTarget::kPixelIoU;  // the authors'
   double min_labelled_fraction = 0.4;  // pool: share of the box labelled >= 1
   int top_per_instance = 5;
   int negatives_high_objectness = 4;
@@ -61,10 +75,12 @@ struct ObstacleInstancesOfLabel {
 };
 ObstacleInstancesOfLabel LabelInstances(const cv::Mat& label);
 
-// Per-pixel IoU of a box with every instance (integral images).
+// IoU of a box with every instance: per pixel (integral images) or with the
+// instance's bounding box (SampleTarget).
 class InstanceOverlap {
  public:
-  InstanceOverlap(const cv::Mat& label, const ObstacleInstancesOfLabel& instances);
+  InstanceOverlap(const cv::Mat& label, const ObstacleInstancesOfLabel& instances,
+                  SampleTarget target = SampleTarget::kPixelIoU);
   double LabelledFraction(const cv::Rect& box) const;  // share of the box with label >= 1
   double IoU(const cv::Rect& box, int instance) const;
   // Best instance and its IoU (-1, 0 when none overlaps).
@@ -74,6 +90,8 @@ class InstanceOverlap {
   cv::Mat labelled_;                 // CV_32S integral
   std::vector<cv::Mat> instance_;    // CV_32S integrals
   std::vector<int> areas_;
+  std::vector<cv::Rect> boxes_;
+  SampleTarget target_;
 };
 
 std::vector<TrainingSample> SelectTrainingSamples(const std::vector<cv::Rect>& proposals,

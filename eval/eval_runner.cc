@@ -199,6 +199,8 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
   else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
     *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
+  else if (!map_refine.empty() && map_refine != "none" && map_refine != "colour" && map_refine != "tight-box")
+    *why = "map refinement must be none, colour or tight-box, not '" + map_refine + "'";
   else if (!perturbation.Check(why)) return false;
   else if (!metrics.Check(why)) return false;
   else if (!feature_homography.Check(why)) return false;
@@ -222,6 +224,9 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
   if (options.map_min_score >= 0) detector_options.map.min_score = static_cast<float>(options.map_min_score);
+  if (!options.map_refine.empty()) detector_options.map.refinement.method = detect::MapRefinementFromString(options.map_refine);
+  if (options.map_refine_gamma >= 0) detector_options.map.refinement.gamma = options.map_refine_gamma;
+  if (options.map_refine_min_weight >= 0) detector_options.map.refinement.min_weight = options.map_refine_min_weight;
   PairingOptions common_pairing = detector_options.pairing;
   common_pairing.min_travel_m = options.common_pair_travel_m;
   detector_options.variant = ScoringVariant::kAR;  // scoring variants are chosen per call
@@ -400,7 +405,10 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   report.detector = {{"working_width", detector_options.working_width},
                      {"min_travel_m", detector_options.pairing.min_travel_m},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
-                     {"map_min_score", detector_options.map.min_score}};
+                     {"map_min_score", detector_options.map.min_score},
+                     {"map_refinement", detect::MapRefinementToString(detector_options.map.refinement.method)},
+                     {"map_refinement_gamma", detector_options.map.refinement.gamma},
+                     {"map_refinement_min_weight", detector_options.map.refinement.min_weight}};
   report.frames = jobs.size();
   report.frames_with_pair = frames_with_pair;
   report.analysis_ms_mean = analysis_ms / jobs.size();

@@ -60,6 +60,11 @@ struct EvalOptions {
   // (< 0 = the paper's 0.25).
   std::string map = "paper";
   double map_min_score = -1;
+  // The map's refinement (map_refinement.h): "" = the detector's default,
+  // "none" (whole boxes, the paper's) or "colour"; its gamma (< 0 = default).
+  std::string map_refine;
+  double map_refine_gamma = -1;
+  double map_refine_min_weight = -1;
   // Where instances are lost and false blobs lie (miss_diagnosis.h), for
   // `variant` (or AGR+AR with `variants`), at its operating point.
   bool diagnose = false;

@@ -90,8 +90,15 @@ std::vector<Pose2> GenerateTrajectory(const TrajectoryOptions& options, const Dr
         break;
       }
       case Mode::kStop: break;
-      case Mode::kTurn:
-      case Mode::kAvoid: p.yaw = WrapAngle(p.yaw + turn_rate); break;
+      case Mode::kAvoid:
+        if (options.avoid_driving) {
+          const double mid = p.yaw + 0.5 * turn_rate;
+          p.x += options.min_step * std::cos(mid);
+          p.y += options.min_step * std::sin(mid);
+        }
+        p.yaw = WrapAngle(p.yaw + turn_rate);
+        break;
+      case Mode::kTurn: p.yaw = WrapAngle(p.yaw + turn_rate); break;
     }
     --left;
     if (mode == Mode::kAvoid && left <= 0) mode = Mode::kForward, left = 0;

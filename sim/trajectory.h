@@ -10,7 +10,11 @@
 //   turn      an in-place rotation at 0.04..0.12 rad per frame.
 // When the base comes within `margin` of the drivable area's border, or
 // heads towards it with less than `lookahead` metres to go, it turns in
-// place towards the area's centre before going on.
+// place towards the area's centre before going on; with `avoid_driving`
+// it turns along an arc instead, at the slowest speed and the same turn
+// rate (radius min_step / rate, 0.25..0.75 m at 3 cm per frame), so that
+// every frame moves and has a partner frame (small offices otherwise give
+// sequences that only turn).
 
 #include <vector>
 
@@ -43,6 +47,7 @@ struct TrajectoryOptions {
   double max_turn_rate = 0.12;
   double margin = 0.8;             // m kept from the area's border
   double lookahead = 1.5;          // m: turn before heading into the border
+  bool avoid_driving = false;      // turn away from the border along an arc, not in place
 
   bool Check(std::string* why) const;
 };

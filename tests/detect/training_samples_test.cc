@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+
 namespace org::detect {
 namespace {
 
@@ -139,6 +141,37 @@ TEST(TrainingSamples, OffFloorNegatives) {
   EXPECT_EQ(wall_samples(options), 3);
   options.negatives_off_floor = 10;
   EXPECT_EQ(wall_samples(options), 5);  // all there are
+}
+
+// A hollow obstacle (a 20 x 20 frame 2 px thick, like a stool seen from the
+// side): its pixels fill 36% of its bounding box, so the pixel IoU of even
+// its own box stays below 0.5; the box-IoU target gives that box 1.
+TEST(TrainingSamples, BoxIoUTargetForShapesABoxCannotFit) {
+  cv::Mat label(100, 100, CV_8U, cv::Scalar(1));
+  label(cv::Rect(40, 40, 20, 20)).setTo(2);
+  label(cv::Rect(42, 42, 16, 16)).setTo(1);
+  const std::vector<cv::Rect> proposals = {cv::Rect(40, 40, 20, 20), cv::Rect(40, 40, 20, 10), cv::Rect(0, 0, 20, 20)};
+  const std::vector<float> objectness = {0.5f, 0.4f, 0.3f};
+  TrainingSampleOptions options;
+  std::mt19937_64 rng(1);
+  auto target_of = [&](const std::vector<TrainingSample>& samples, int proposal) {
+    for (const auto& s : samples) {
+      if (s.proposal == proposal) return s.target;
+    }
+    ADD_FAILURE() << "proposal " << proposal << " not sampled";
+    return -1.f;
+  };
+  const auto pixel = SelectTrainingSamples(proposals, objectness, label, options, rng);
+  EXPECT_NEAR(target_of(pixel, 0), 144.0 / 400.0, 1e-6);
+  EXPECT_NEAR(target_of(pixel, -1), 144.0 / 400.0, 1e-6);  // the own box too
+  options.target = SampleTarget::kBoxIoU;
+  const auto box = SelectTrainingSamples(proposals, objectness, label, options, rng);
+  EXPECT_FLOAT_EQ(target_of(box, 0), 1.f);
+  EXPECT_FLOAT_EQ(target_of(box, -1), 1.f);
+  EXPECT_NEAR(target_of(box, 1), 0.5, 1e-6);  // half of the box
+  EXPECT_EQ(target_of(box, 2), 0.f);          // floor
+  EXPECT_EQ(SampleTargetFromString("box-iou"), SampleTarget::kBoxIoU);
+  EXPECT_THROW(SampleTargetFromString("coverage"), UsageError);
 }
 
 }  // namespace

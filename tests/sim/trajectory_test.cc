@@ -30,6 +30,31 @@ TEST(Trajectory, StepsWithinLimitsAndInsideArea) {
   EXPECT_GT(turning_in_place, 0);
 }
 
+// A small office: without stops and turns the base still turns in place at
+// every wall; with avoid_driving every frame moves, inside the area.
+TEST(Trajectory, AvoidDrivingMovesEveryFrameInASmallRoom) {
+  TrajectoryOptions options;
+  options.frames = 300;
+  options.stop_probability = 0;
+  options.turn_probability = 0;
+  options.min_step = 0.03;
+  options.max_step = 0.08;
+  const DriveArea room{-2, 2, -1.8, 1.8};
+  auto still_frames = [&](const std::vector<Pose2>& path) {
+    int still = 0;
+    for (size_t i = 1; i < path.size(); ++i) {
+      const double step = std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
+      still += step < 1e-9;
+      EXPECT_TRUE(room.Contains(path[i].x, path[i].y, 0.0)) << "frame " << i;
+    }
+    return still;
+  };
+  SimRng a(4), b(4);
+  EXPECT_GT(still_frames(GenerateTrajectory(options, room, Pose2{0, 0, 0.3}, a)), 20);
+  options.avoid_driving = true;
+  EXPECT_EQ(still_frames(GenerateTrajectory(options, room, Pose2{0, 0, 0.3}, b)), 0);
+}
+
 TEST(Trajectory, SameSeedSamePathOtherSeedOtherPath) {
   TrajectoryOptions options;
   options.frames = 50;
