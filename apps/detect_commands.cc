@@ -86,7 +86,7 @@ void AddTrainEdgesCommand(CLI::App& train) {
 void AddTrainCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> roots;
-    std::string output, edges = "gradient", edge_model, target = "pixel-iou";
+    std::string output, edges = "gradient", edge_model, target = "box-iou";
     detect::TrainOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -126,9 +126,9 @@ void AddTrainCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the sample selection and the forests")->capture_default_str();
   cmd->add_option("--target", args->target,
-                  "Training target of a box: 'pixel-iou' (its IoU with the obstacle's pixels, the authors') or\n"
-                  "'box-iou' (its IoU with the obstacle's bounding box: thin and hollow shapes, whose pixels\n"
-                  "fill a fraction of any box, still get targets near 1)")
+                  "Training target of a box: 'box-iou' (its IoU with the obstacle's bounding box: thin and\n"
+                  "hollow shapes, whose pixels fill a fraction of any box, still get targets near 1) or\n"
+                  "'pixel-iou' (its IoU with the obstacle's pixels, the authors')")
       ->capture_default_str()
       ->check(CLI::IsMember({"pixel-iou", "box-iou"}));
   cmd->add_option("--negatives-high-objectness", o.samples.negatives_high_objectness,

@@ -44,7 +44,10 @@ std::string SampleTargetToString(SampleTarget t);              // "pixel-iou", "
 SampleTarget SampleTargetFromString(const std::string& name);  // throws UsageError
 
 struct TrainingSampleOptions {
-  SampleTarget target = SampleTarget::kPixelIoU;  // the authors'
+  // Box IoU by default: on a validation render (issue 15 note) it found
+  // 53% of the obstacles at FPR 2% against 44% with the authors' pixel IoU,
+  // with fewer false blobs.
+  SampleTarget target = SampleTarget::kBoxIoU;
   double min_labelled_fraction = 0.4;  // pool: share of the box labelled >= 1
   int top_per_instance = 5;
   int negatives_high_objectness = 4;

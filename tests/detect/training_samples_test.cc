@@ -153,6 +153,7 @@ TEST(TrainingSamples, BoxIoUTargetForShapesABoxCannotFit) {
   const std::vector<cv::Rect> proposals = {cv::Rect(40, 40, 20, 20), cv::Rect(40, 40, 20, 10), cv::Rect(0, 0, 20, 20)};
   const std::vector<float> objectness = {0.5f, 0.4f, 0.3f};
   TrainingSampleOptions options;
+  options.target = SampleTarget::kPixelIoU;  // the authors'
   std::mt19937_64 rng(1);
   auto target_of = [&](const std::vector<TrainingSample>& samples, int proposal) {
     for (const auto& s : samples) {
