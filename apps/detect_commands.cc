@@ -125,6 +125,10 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--max-frames", o.max_frames, "Stop after this many training frames (0 = all)")
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "Seed of the sample selection and the forests")->capture_default_str();
+  cmd->add_option("--kappa", o.detector.proposals.kappa,
+                  "EdgeBoxes' box size normalisation: objectness = edges inside / perimeter^kappa (smaller\n"
+                  "favours larger boxes); the model records it and detection uses the same")
+      ->capture_default_str();
   cmd->add_option("--target", args->target,
                   "Training target of a box: 'box-iou' (its IoU with the obstacle's bounding box: thin and\n"
                   "hollow shapes, whose pixels fill a fraction of any box, still get targets near 1) or\n"

@@ -17,6 +17,7 @@
 //    (from ROOT/sim_<split>.json when the root was rendered);
 //  - milliseconds per frame of the edges and of the proposals.
 // --opencv: run the models through cv::ximgproc::StructuredEdgeDetection.
+// --kappa K, --alpha A, --beta B, --no-tighten: proposal options (box_proposals.h).
 // --gain G (default 2, EdgeOptions::forest_gain), --fragments W (the
 // fragment-mean grouping of edge_fragments.h, 0 = off), --picture F.png (a
 // sheet: four frames, each beside every variant's thin edges).
@@ -136,7 +137,7 @@ cv::Mat EdgePicture(const detect::EdgeMap& edges) {
 }
 
 void RunVariant(const std::string& name, const detect::EdgeDetector& detector, const std::vector<BenchFrame>& frames,
-                std::vector<cv::Mat>* pictures) {
+                const detect::ProposalOptions& proposal_options, std::vector<cv::Mat>* pictures) {
   constexpr int kThresholds = 19;
   std::vector<double> matched_pred(kThresholds), pred(kThresholds), matched_gt(kThresholds), matched_obst(kThresholds);
   double gt = 0, obst = 0, edge_ms = 0, prop_ms = 0, boxes = 0;
@@ -150,7 +151,7 @@ void RunVariant(const std::string& name, const detect::EdgeDetector& detector, c
       pictures->push_back(EdgePicture(edges));
     }
     t = Clock::now();
-    detect::ProposalOptions po;
+    detect::ProposalOptions po = proposal_options;
     po.max_boxes = 3000;
     const std::vector<detect::BoxProposal> props = detect::ProposeBoxes(edges, po);
     prop_ms += Ms(t);
@@ -179,8 +180,11 @@ void RunVariant(const std::string& name, const detect::EdgeDetector& detector, c
           if (static_cast<int>(i) < tops[k]) best[k] = std::max(best[k], iou);
         }
       }
-      for (const std::string& key : {std::string("all"), std::string(inst.full_area < 1000 ? "size < 1000" : "size >= 1000"),
-                                     "type " + inst.type}) {
+      std::vector<std::string> keys = {std::string("all"), std::string(inst.full_area < 1000 ? "size < 1000" : "size >= 1000"),
+                                       "type " + inst.type};
+      // 4000 px at 640 x 360, the diagnosis's largest bin.
+      if (inst.full_area >= 36000) keys.push_back("size >= 36000");
+      for (const std::string& key : keys) {
         Counts& c = by[key];
         ++c.n;
         for (int k = 0; k < 3; ++k) {
@@ -224,6 +228,7 @@ int main(int argc, char** argv) {
   bool opencv = false, gradient = true;
   std::string picture_path;
   float gain = 2.f, fragments = 0.f;
+  detect::ProposalOptions proposal_options;
   std::vector<std::string> models;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -236,6 +241,10 @@ int main(int argc, char** argv) {
     else if (a == "--fragments" && i + 1 < argc) fragments = std::stof(argv[++i]);
     else if (a == "--no-gradient") gradient = false;
     else if (a == "--picture" && i + 1 < argc) picture_path = argv[++i];
+    else if (a == "--kappa" && i + 1 < argc) proposal_options.kappa = std::stof(argv[++i]);
+    else if (a == "--alpha" && i + 1 < argc) proposal_options.alpha = std::stof(argv[++i]);
+    else if (a == "--beta" && i + 1 < argc) proposal_options.beta = std::stof(argv[++i]);
+    else if (a == "--no-tighten") proposal_options.tighten = false;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -257,10 +266,10 @@ int main(int argc, char** argv) {
       columns.emplace_back();
       return &columns.back();
     };
-    if (gradient) RunVariant("gradient", *detect::CreateEdgeDetector({}), frames, pictures());
+    if (gradient) RunVariant("gradient", *detect::CreateEdgeDetector({}), frames, proposal_options, pictures());
     for (const std::string& m : models) {
       RunVariant("structured forest " + m + (opencv ? " (OpenCV)" : ""),
-                 detect::StructuredEdgeDetector(m, opencv, gain, fragments), frames, pictures());
+                 detect::StructuredEdgeDetector(m, opencv, gain, fragments), frames, proposal_options, pictures());
     }
     if (!picture_path.empty()) {
       std::vector<cv::Mat> rows;

@@ -84,6 +84,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
     options.edges.method = EdgeMethod::kStructuredForest;
     options.edges.model_path = model.info.edge_model;
   }
+  options.proposals.kappa = model.info.proposal_kappa;
   return options;
 }
 

@@ -53,6 +53,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "notes" << YAML::Value << info.notes;
   e << YAML::Key << "edge_method" << YAML::Value << info.edge_method;
   e << YAML::Key << "edge_model" << YAML::Value << info.edge_model;
+  e << YAML::Key << "proposal_kappa" << YAML::Value << info.proposal_kappa;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -72,10 +73,15 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.notes = n["notes"].as<std::string>("");
     info.edge_method = n["edge_method"].as<std::string>("gradient");
     info.edge_model = n["edge_model"].as<std::string>("");
+    info.proposal_kappa = n["proposal_kappa"].as<float>(1.7f);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
   if (info.working_width < 0) throw FormatError(source, "info.working_width", "expected >= 0");
+  if (!(info.proposal_kappa > 0 && info.proposal_kappa < 10)) {
+    throw FormatError(source, "info.proposal_kappa", "expected a value in (0, 10)");
+  }
+
   if (info.edge_method != "gradient" && info.edge_method != "structured-forest") {
     throw FormatError(source, "info.edge_method", "expected 'gradient' or 'structured-forest', got '" + info.edge_method + "'");
   }

@@ -56,6 +56,9 @@ struct ObstacleModelInfo {
   // to a path usable as it is.
   std::string edge_method = "gradient";
   std::string edge_model;
+  // The proposals the forests were trained on: EdgeBoxes' kappa (files
+  // without it: 1.7, what every model before session 6 used).
+  float proposal_kappa = 1.7f;
 };
 
 struct NamedForest {

@@ -155,6 +155,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
                               ? options.detector.edges.model_path
                               : std::string();
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
+  model.info.proposal_kappa = options.detector.proposals.kappa;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

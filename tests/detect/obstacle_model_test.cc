@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "detect/detector.h"
 #include "tests/support/test_dir.h"
 
 namespace org::detect {
@@ -54,12 +55,25 @@ TEST(ObstacleModel, SaveLoadRoundTrip) {
   EXPECT_EQ(back.info.working_width, 320);
   EXPECT_DOUBLE_EQ(back.info.min_travel_m, 0.1);
   EXPECT_EQ(back.info.notes, "test");
+  EXPECT_FLOAT_EQ(back.info.proposal_kappa, 1.7f);  // the default, written and read
   EXPECT_EQ(back.ForestNames(), model.ForestNames());
   BoxFeatureVector f;
   for (int i = 0; i < kNumBoxFeatures; ++i) f[i] = 0.05f * i;
   EXPECT_EQ(back.Predict(kForestAR, f), model.Predict(kForestAR, f));
   EXPECT_EQ(back.Predict(kForestAGR, f), model.Predict(kForestAGR, f));
   EXPECT_THROW(back.Forest(kForestAGRNoDeviationAngle), Error);
+}
+
+// The proposals' kappa travels with the model, and detection uses it.
+TEST(ObstacleModel, ProposalKappaRoundTripAndDetectorOptions) {
+  testing::TestDir dir;
+  ObstacleModel model;
+  model.info.proposal_kappa = 1.5f;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  model.Save(dir / "k.orgmodel");
+  const ObstacleModel back = ObstacleModel::Load(dir / "k.orgmodel");
+  EXPECT_FLOAT_EQ(back.info.proposal_kappa, 1.5f);
+  EXPECT_FLOAT_EQ(DetectorOptions::FromModel(back).proposals.kappa, 1.5f);
 }
 
 TEST(ObstacleModel, LoadNamesTheFileOnBadData) {
