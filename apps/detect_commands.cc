@@ -114,6 +114,10 @@ void AddTrainCommand(CLI::App& root) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--working-width", o.detector.working_width, "Working width in px (images are resized to it)")
       ->capture_default_str();
+  cmd->add_option("--tracking-width", o.detector.tracking_width,
+                  "Width in px of the images LK tracks the edge points on (0 = the working width); finer than\n"
+                  "the working width resolves smaller parallax. Recorded in the model; detect and eval use it")
+      ->capture_default_str();
   cmd->add_option("--min-travel", o.detector.pairing.min_travel_m,
                   "Pairing: the partner is the most recent earlier frame at least this far away (m)")
       ->capture_default_str();
@@ -182,6 +186,9 @@ void AddDetectCommand(CLI::App& root) {
   cmd->add_option("--variant", o.variant, "Scoring: AR, AGR, AGR-no-homography-error, AGR-no-deviation-angle, AGR+AR")
       ->capture_default_str();
   cmd->add_option("--working-width", o.working_width, "Working width in px (0 = the model's)")->capture_default_str();
+  cmd->add_option("--tracking-width", o.tracking_width,
+                  "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
+      ->capture_default_str();
   cmd->add_option("--mask-threshold", o.mask_threshold, "Mask = probability > this")->capture_default_str();
   cmd->add_option("--min-travel", o.min_travel_m, "Pairing distance in m (0 = the model's)")->capture_default_str();
   cmd->add_option("--max-frames", o.max_frames, "At most this many frames per sequence (0 = all)")
@@ -206,7 +213,7 @@ void AddDetectCommand(CLI::App& root) {
 void AddBenchCommand(CLI::App& root) {
   struct Args {
     std::string model = "data/models/default.orgmodel", root;
-    int width = 1920, height = 1080, repeats = 5, working_width = 0, max_proposals = -1;
+    int width = 1920, height = 1080, repeats = 5, working_width = 0, tracking_width = 0, max_proposals = -1;
     int tracker_points = -1, tracker_window = -1, tracker_iterations = -1;
   };
   auto args = std::make_shared<Args>();
@@ -223,6 +230,9 @@ void AddBenchCommand(CLI::App& root) {
   cmd->add_option("--repeats", args->repeats, "Timed runs")->capture_default_str();
   cmd->add_option("--working-width", args->working_width, "Working width in px (0 = the model's)")
       ->capture_default_str();
+  cmd->add_option("--tracking-width", args->tracking_width,
+                  "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
+      ->capture_default_str();
   cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
       ->capture_default_str();
   cmd->add_option("--tracker-points", args->tracker_points,
@@ -237,6 +247,7 @@ void AddBenchCommand(CLI::App& root) {
     const detect::ObstacleModel model = detect::ObstacleModel::Load(args->model);
     detect::DetectorOptions options = detect::DetectorOptions::FromModel(model);
     if (args->working_width > 0) options.working_width = args->working_width;
+    if (args->tracking_width > 0) options.tracking_width = args->tracking_width;
     if (args->max_proposals >= 0) options.max_proposals = args->max_proposals;
     if (args->tracker_points >= 0) options.tracker.max_points = args->tracker_points;
     if (args->tracker_window >= 0) options.tracker.window = args->tracker_window;

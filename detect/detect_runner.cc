@@ -38,6 +38,7 @@ bool DetectRunOptions::Check(std::string* why) const {
   if (model_path.empty()) return fail("--model is required");
   if (output_dir.empty()) return fail("-o/--output is required");
   if (working_width < 0) return fail("--working-width must be >= 0");
+  if (tracking_width < 0) return fail("--tracking-width must be >= 0");
   if (!(mask_threshold >= 0 && mask_threshold < 1)) return fail("--mask-threshold must be in [0, 1)");
   if (min_travel_m < 0) return fail("--min-travel must be >= 0");
   if (max_frames < 0) return fail("--max-frames must be >= 0");
@@ -150,6 +151,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   const ObstacleModel model = ObstacleModel::Load(options.model_path);
   DetectorOptions detector_options = DetectorOptions::FromModel(model);
   if (options.working_width > 0) detector_options.working_width = options.working_width;
+  if (options.tracking_width > 0) detector_options.tracking_width = options.tracking_width;
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
   detector_options.instances.mask_threshold = options.mask_threshold;
   detector_options.variant = ScoringVariantFromString(options.variant);

@@ -37,6 +37,7 @@ struct DetectRunOptions {
   std::string split;                  // "" = every split
   std::string variant = "AGR+AR";
   int working_width = 0;              // 0 = the model's
+  int tracking_width = 0;             // 0 = the model's
   float mask_threshold = 0.515f;
   double min_travel_m = 0;            // 0 = the model's
   bool write_images = true;           // prob/mask/overlay PNGs

@@ -70,6 +70,8 @@ bool DetectorOptions::Check(std::string* why) const {
   };
   if (working_width < 0) return fail("working_width must be >= 0 (0 = full size)");
   if (working_width > 0 && working_width < 32) return fail("working_width must be >= 32 px");
+  if (tracking_width < 0) return fail("tracking_width must be >= 0 (0 = the working width)");
+  if (tracking_width > 0 && tracking_width < 32) return fail("tracking_width must be >= 32 px");
   if (max_proposals < 0) return fail("max_proposals must be >= 0 (0 = all)");
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
   return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
@@ -79,6 +81,7 @@ bool DetectorOptions::Check(std::string* why) const {
 DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   DetectorOptions options;
   options.working_width = model.info.working_width;
+  options.tracking_width = model.info.tracking_width;
   options.pairing.min_travel_m = model.info.min_travel_m;
   if (model.info.edge_method == "structured-forest") {
     options.edges.method = EdgeMethod::kStructuredForest;
@@ -101,6 +104,10 @@ Detector::Detector(DetectorOptions options, CalibrationBundle calibration, Obsta
     Log().warn("detector: working width {} differs from the model's {} (features are resolution dependent)",
                options_.working_width, model_.info.working_width);
   }
+  if (!analysis_only && model_.info.tracking_width != options_.tracking_width) {
+    Log().info("detector: tracking width {} differs from the model's {} (0 = the working width)",
+               options_.tracking_width, model_.info.tracking_width);
+  }
   edge_detector_ = CreateEdgeDetector(options_.edges);
 }
 
@@ -113,6 +120,11 @@ cv::Size WorkingSize(cv::Size full_size, int working_width) {
 double Detector::WorkingScale(cv::Size full_size) const {
   if (options_.working_width <= 0 || options_.working_width >= full_size.width) return 1.0;
   return static_cast<double>(options_.working_width) / full_size.width;
+}
+
+cv::Size Detector::TrackingSize(cv::Size full_size) const {
+  if (options_.tracking_width <= 0) return WorkingSize(full_size, options_.working_width);
+  return WorkingSize(full_size, options_.tracking_width);
 }
 
 CameraModel Detector::WorkingCamera(cv::Size full_size) const {
@@ -132,7 +144,15 @@ FrameContext Detector::Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base)
     context.bgr = bgr;
   }
   cv::cvtColor(context.bgr, context.gray, cv::COLOR_BGR2GRAY);
-  context.tracking = BuildTrackingImage(context.gray, options_.tracker);
+  const cv::Size track = TrackingSize(bgr.size());
+  if (track == work) {
+    context.tracking = BuildTrackingImage(context.gray, options_.tracker);
+  } else {
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    if (track != bgr.size()) cv::resize(gray, gray, track, 0, 0, cv::INTER_AREA);
+    context.tracking = BuildTrackingImage(gray, options_.tracker);
+  }
   return context;
 }
 
@@ -179,7 +199,9 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     std::vector<cv::Point2f> points;
     points.reserve(keep.size());
     for (size_t i : keep) points.push_back(a.edge_points[i].pixel);
-    const std::vector<TrackedPoint> tracks = TrackPoints(current.tracking, previous->tracking, points, options_.tracker);
+    // Edge points are in working pixels; tracking may run finer and gives them back in working pixels.
+    const std::vector<TrackedPoint> tracks =
+        TrackPointsAtScale(current.tracking, previous->tracking, points, a.work_size, options_.tracker);
     a.timings.tracking = MillisecondsSince(t);
     t = Clock::now();
     a.parallax = ComputeParallax(tracks, WorkingCamera(a.full_size), a.homography, a.gamma, options_.parallax);

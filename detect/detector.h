@@ -16,6 +16,10 @@
 // Everything up to the features runs at a working resolution (the image
 // resized to `working_width`); the map is upsampled to the full image size
 // and boxes, instances and footprints are given in full-image pixels.
+// Tracking may run finer (`tracking_width`): the pyramid is built from the
+// input resized to that width, the edge points are scaled up to it and the
+// correspondences and fb errors scaled back (TrackPointsAtScale), so the
+// parallax and features stay in working pixels.
 //
 // Usage, one frame at a time (the caller does the pairing):
 //   Detector detector(options, calibration, model);
@@ -86,6 +90,7 @@ cv::Size WorkingSize(cv::Size full_size, int working_width);
 
 struct DetectorOptions {
   int working_width = 640;       // px; the image is resized to this width (0 = full size)
+  int tracking_width = 0;        // px; LK runs on the image resized to this width (0 = the working width)
   EdgeOptions edges;
   EdgePointOptions points;
   ProposalOptions proposals;
@@ -99,15 +104,15 @@ struct DetectorOptions {
   ScoringVariant variant = ScoringVariant::kAGRPlusAR;
   HomographySource homography_source = HomographySource::kOdometry;
   bool Check(std::string* why) const;
-  // Defaults with the model's working width and pairing distance.
+  // Defaults with the model's working and tracking widths and pairing distance.
   static DetectorOptions FromModel(const ObstacleModel& model);
 };
 
 // One frame prepared for pairing: resized image, pyramid, pose.
 struct FrameContext {
   cv::Mat bgr;                  // working resolution
-  cv::Mat gray;
-  TrackingImage tracking;
+  cv::Mat gray;                 // working resolution
+  TrackingImage tracking;       // at the tracking size (TrackingSize)
   Rigid3 odom_from_base;
   cv::Size full_size;           // the input image's size
 };
@@ -169,6 +174,9 @@ class Detector {
   // The camera at the working resolution of an image of `full_size`.
   CameraModel WorkingCamera(cv::Size full_size) const;
   double WorkingScale(cv::Size full_size) const;
+  // The size the tracking pyramid of an image of `full_size` is built at
+  // (the working size unless options().tracking_width says otherwise).
+  cv::Size TrackingSize(cv::Size full_size) const;
 
   FrameContext Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base) const;
 

@@ -43,6 +43,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   YAML::Emitter e;
   e << YAML::BeginMap;
   e << YAML::Key << "working_width" << YAML::Value << info.working_width;
+  e << YAML::Key << "tracking_width" << YAML::Value << info.tracking_width;
   e << YAML::Key << "min_travel_m" << YAML::Value << info.min_travel_m;
   e << YAML::Key << "seed" << YAML::Value << info.seed;
   e << YAML::Key << "num_frames" << YAML::Value << info.num_frames;
@@ -62,6 +63,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
   try {
     const YAML::Node n = YAML::Load(text);
     info.working_width = n["working_width"].as<int>();
+    info.tracking_width = n["tracking_width"].as<int>(0);  // absent in older files: the working width
     info.min_travel_m = n["min_travel_m"].as<double>();
     info.seed = n["seed"].as<uint64_t>();
     info.num_frames = n["num_frames"].as<size_t>();
@@ -76,6 +78,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
   if (info.working_width < 0) throw FormatError(source, "info.working_width", "expected >= 0");
+  if (info.tracking_width < 0) throw FormatError(source, "info.tracking_width", "expected >= 0 (0 = the working width)");
   if (info.edge_method != "gradient" && info.edge_method != "structured-forest") {
     throw FormatError(source, "info.edge_method", "expected 'gradient' or 'structured-forest', got '" + info.edge_method + "'");
   }

@@ -39,9 +39,11 @@ inline constexpr uint32_t kObstacleModelVersion = 1;
 std::vector<int> FeatureIndicesOf(const std::string& forest_name);
 
 // What the model was trained with; the detector should run with the same
-// working resolution and pairing distance (DetectorOptions::FromModel).
+// working and tracking resolutions and pairing distance
+// (DetectorOptions::FromModel).
 struct ObstacleModelInfo {
   int working_width = 640;          // px; images were resized to this width
+  int tracking_width = 0;           // px; LK ran at this width (0 = the working width; files without it: 0)
   double min_travel_m = 0.05;       // pairing distance used for training
   uint64_t seed = 1;
   size_t num_frames = 0;            // labelled frames with a pair that were used

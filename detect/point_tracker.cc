@@ -86,4 +86,25 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
   return out;
 }
 
+std::vector<TrackedPoint> TrackPointsAtScale(const TrackingImage& image_t, const TrackingImage& image_s,
+                                             const std::vector<cv::Point2f>& points_t, cv::Size points_size,
+                                             const TrackerOptions& options) {
+  if (image_t.size == points_size) return TrackPoints(image_t, image_s, points_t, options);
+  ORG_CHECK(points_size.width > 0 && points_size.height > 0) << "tracking: the points' image size is empty";
+  const float sx = static_cast<float>(image_t.size.width) / points_size.width;
+  const float sy = static_cast<float>(image_t.size.height) / points_size.height;
+  const float fb_scale = 1.f / std::sqrt(sx * sy);
+  std::vector<cv::Point2f> scaled;
+  scaled.reserve(points_t.size());
+  for (const cv::Point2f& p : points_t) scaled.emplace_back(sx * (p.x + 0.5f) - 0.5f, sy * (p.y + 0.5f) - 0.5f);
+  std::vector<TrackedPoint> tracks = TrackPoints(image_t, image_s, scaled, options);
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    TrackedPoint& p = tracks[i];
+    p.x = points_t[i];
+    p.a = cv::Point2f((p.a.x + 0.5f) / sx - 0.5f, (p.a.y + 0.5f) / sy - 0.5f);
+    if (p.ok) p.fb_error *= fb_scale;
+  }
+  return tracks;
+}
+
 }  // namespace org::detect

@@ -47,6 +47,20 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
                                       const std::vector<cv::Point2f>& points_t,
                                       const TrackerOptions& options);
 
+// TrackPoints for points given in the pixels of an image of `points_size`
+// while the tracking images have another size (tracking at a finer
+// resolution than the proposals: at 640 px and a 5 cm baseline a 2 cm
+// obstacle's parallax is ~0.2 px, below LK's noise). With the scales
+// s_x = W_track / W_points, s_y = H_track / H_points (pixel centres kept,
+// as cv::resize does):
+//   u_track + 0.5 = s_x (u + 0.5),  v_track + 0.5 = s_y (v + 0.5)
+// each point is tracked at the tracking size and its correspondence a is
+// mapped back the same way; fb_error is divided by sqrt(s_x s_y). So x, a
+// and fb_error are in the points' pixels. Equal sizes: TrackPoints itself.
+std::vector<TrackedPoint> TrackPointsAtScale(const TrackingImage& image_t, const TrackingImage& image_s,
+                                             const std::vector<cv::Point2f>& points_t, cv::Size points_size,
+                                             const TrackerOptions& options);
+
 // Evenly spaced subset of indices 0..n-1 of at most max_points (all when 0).
 std::vector<size_t> SubsampleIndices(size_t n, int max_points);
 

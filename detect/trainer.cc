@@ -146,6 +146,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   }
   ObstacleModel model;
   model.info.working_width = options.detector.working_width;
+  model.info.tracking_width = options.detector.tracking_width;
   model.info.min_travel_m = options.detector.pairing.min_travel_m;
   model.info.seed = options.seed;
   model.info.num_frames = set.frames_used;

@@ -48,7 +48,11 @@ nlohmann::json EvalReport::ToJson() const {
   j["target_fpr"] = target_fpr;
   if (!detector.is_null()) j["detector"] = detector;
   if (!deviation_separability.is_null()) j["deviation_separability"] = deviation_separability;
-  j["timings_ms"] = {{"analysis_mean", analysis_ms_mean}, {"metrics_mean", metrics_ms_mean}, {"total_s", total_seconds}};
+  j["timings_ms"] = {{"analysis_mean", analysis_ms_mean},
+                     {"prepare_mean", prepare_ms_mean},
+                     {"tracking_mean", tracking_ms_mean},
+                     {"metrics_mean", metrics_ms_mean},
+                     {"total_s", total_seconds}};
   const ConfidenceStats& c = confidence;
   j["confidence"] = {{"tau_gc", c.tau_gc},
                      {"points", c.points},

@@ -14,7 +14,7 @@
 // JSON ("format": "org-eval-report/1"):
 //   {format, created, roots[], split, model, calibration, mifp_rule,
 //    perturbation{...}, frames, frames_with_pair, target_fpr,
-//    timings_ms{analysis_mean, metrics_mean, total_s},
+//    timings_ms{analysis_mean, prepare_mean, tracking_mean, metrics_mean, total_s},
 //    variants[{name, slug, description, frames, frames_with_geometry,
 //              operating_point{threshold,tpr,fpr,itpr,mifp},
 //              curve[{threshold,tpr,fpr,itpr,mifp} x 201],
@@ -23,7 +23,7 @@
 //    confidence{tau_gc, points, tracked, boxes_with_geometry, boxes_below_tau,
 //               fb_median_px, fb_p90_px, fb_p99_px, confidence_p01,
 //               confidence_p10, confidence_median, lost_share_mean},
-//    detector{working_width, min_travel_m, map, map_min_score},
+//    detector{working_width, tracking_width, min_travel_m, map, map_min_score},
 //    deviation_separability{auc, obstacle_boxes, floor_boxes,
 //                           obstacle_median_rad, floor_median_rad}?,
 //    reference{file, operating_point}?}
@@ -96,7 +96,9 @@ struct EvalReport {
   nlohmann::json detector;        // the detector settings evaluated (map variant, widths, ...)
   size_t frames = 0;
   size_t frames_with_pair = 0;
-  double analysis_ms_mean = 0;
+  double analysis_ms_mean = 0;   // per labelled frame: preparing its images, analysis (all odometry work)
+  double prepare_ms_mean = 0;    // Detector::Prepare per image read (resize, grey, tracking pyramid)
+  double tracking_ms_mean = 0;   // LK of the edge points per frame with a pair (odometry analysis)
   double metrics_ms_mean = 0;
   double total_seconds = 0;
   ConfidenceStats confidence;

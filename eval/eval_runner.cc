@@ -193,6 +193,7 @@ bool EvalOptions::Check(std::string* why) const {
   else if (output_dir.empty()) *why = "an output folder is required (-o)";
   else if (split.empty()) *why = "the split must not be empty";
   else if (working_width < 0) *why = "working width must be >= 0";
+  else if (tracking_width < 0) *why = "tracking width must be >= 0 (0 = the model's)";
   else if (!(min_travel_m >= 0)) *why = "min travel must be >= 0 m (0 = the model's)";
   else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
@@ -217,6 +218,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   const std::vector<VariantSpec> specs = SelectVariants(options, model);
   DetectorOptions detector_options = DetectorOptions::FromModel(model);
   if (options.working_width > 0) detector_options.working_width = options.working_width;
+  if (options.tracking_width > 0) detector_options.tracking_width = options.tracking_width;
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
@@ -278,6 +280,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   HomographyStats feature_stats;
   double inlier_ratio_sum = 0, feature_ms_sum = 0;
   double analysis_ms = 0, metrics_ms = 0;
+  double prepare_ms = 0, tracking_ms = 0;  // parts of the analysis: Prepare() per frame, tracking per pair
+  size_t frames_prepared = 0, pairs_tracked = 0;
   size_t frames_with_pair = 0;
   const bool any_feature = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return s.feature_homography; });
   const bool any_odometry = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return !s.feature_homography; });
@@ -315,7 +319,10 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
       if (options.perturbation.HasBlur()) {
         image = ApplyMotionBlur(image, options.perturbation, FrameKey(sequence.frames()[f].name));
       }
+      const auto prepare_start = Clock::now();
       FrameContext context = detector.Prepare(image, poses[f]);
+      prepare_ms += MillisecondsSince(prepare_start);
+      ++frames_prepared;
       return cache.emplace(f, std::make_pair(image, std::move(context))).first->second;
     };
     for (; j < jobs.size() && jobs[j].sequence == seq_index; ++j) {
@@ -333,6 +340,10 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
       std::optional<FrameAnalysis> analysis;
       if (any_odometry) {
         analysis = detector.Analyze(current, previous);
+        if (analysis->has_pair) {
+          tracking_ms += analysis->timings.tracking;
+          ++pairs_tracked;
+        }
         confidence_samples.Add(*analysis, tau_gc);
         separability.Add(*analysis, label);
       }
@@ -398,12 +409,15 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   report.perturbation_json = PerturbationJson(options.perturbation);
   report.target_fpr = options.metrics.target_fpr;
   report.detector = {{"working_width", detector_options.working_width},
+                     {"tracking_width", detector_options.tracking_width},
                      {"min_travel_m", detector_options.pairing.min_travel_m},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
                      {"map_min_score", detector_options.map.min_score}};
   report.frames = jobs.size();
   report.frames_with_pair = frames_with_pair;
   report.analysis_ms_mean = analysis_ms / jobs.size();
+  report.prepare_ms_mean = frames_prepared > 0 ? prepare_ms / frames_prepared : 0;
+  report.tracking_ms_mean = pairs_tracked > 0 ? tracking_ms / pairs_tracked : 0;
   report.confidence = confidence_samples.Finish(tau_gc);
   if (any_odometry) report.deviation_separability = separability.ToJson();
   report.metrics_ms_mean = metrics_ms / (jobs.size() * std::max<size_t>(1, specs.size()));
@@ -442,10 +456,11 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   }
   report.total_seconds = MillisecondsSince(run_start) / 1000.0;
   report.Write(options.output_dir);
-  Log().info("eval: {} frames ({} with a pair) in {}; analysis {:.0f} ms/frame; metrics {:.1f} ms/frame/variant; "
-             "wrote {}",
+  Log().info("eval: {} frames ({} with a pair) in {}; analysis {:.0f} ms/frame (prepare {:.1f} ms per image, "
+             "tracking {:.1f} ms per pair); metrics {:.1f} ms/frame/variant; wrote {}",
              report.frames, report.frames_with_pair, FormatDuration(report.total_seconds), report.analysis_ms_mean,
-             report.metrics_ms_mean, (options.output_dir / "report.json").string());
+             report.prepare_ms_mean, report.tracking_ms_mean, report.metrics_ms_mean,
+             (options.output_dir / "report.json").string());
   return report;
 }
 

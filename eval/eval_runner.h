@@ -49,6 +49,7 @@ struct EvalOptions {
   FeatureHomographyOptions feature_homography;
   size_t max_frames = 0;                 // labelled frames evaluated, evenly spread (0 = all)
   int working_width = 0;                 // detector working width (0 = the model's)
+  int tracking_width = 0;                // width LK tracks at (0 = the model's)
   double min_travel_m = 0;               // pairing distance (0 = the model's)
   // > 0: evaluate only the labelled frames that have a partner at this
   // travel, so that runs with different min_travel_m score the same frames.

@@ -1,9 +1,12 @@
 #include "detect/detector.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "detect/frame_pairing.h"
+#include "sim/sim_sequence.h"
 
 namespace org::detect {
 namespace {
@@ -48,6 +51,60 @@ TEST(Detector, OptionsCheck) {
   options.pairing.min_travel_m = 0;
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("min_travel"), std::string::npos);
+}
+
+// Median homography error |a - H x| of the tracked points (working px).
+double MedianTrackedError(const FrameAnalysis& analysis) {
+  std::vector<float> errors;
+  for (const PointParallax& p : analysis.parallax) {
+    if (p.tracked) errors.push_back(p.error);
+  }
+  EXPECT_GT(errors.size(), 50u);
+  if (errors.empty()) return 1e9;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return errors[errors.size() / 2];
+}
+
+TEST(Detector, TracksAtTheTrackingWidthAndReportsWorkingPixels) {
+  sim::SimSequenceSpec spec;  // 320 x 180, 5 cm per frame
+  spec.frames = 3;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  DetectorOptions options;
+  options.working_width = 160;
+  const Detector coarse(options, seq.calibration, ObstacleModel());
+  options.tracking_width = 320;
+  const Detector fine(options, seq.calibration, ObstacleModel());
+  EXPECT_EQ(coarse.TrackingSize(cv::Size(320, 180)), cv::Size(160, 90));
+  EXPECT_EQ(fine.TrackingSize(cv::Size(320, 180)), cv::Size(320, 180));
+
+  const FrameContext s = fine.Prepare(seq.images[0], seq.odom_from_base[0]);
+  const FrameContext t = fine.Prepare(seq.images[2], seq.odom_from_base[2]);
+  EXPECT_EQ(t.bgr.size(), cv::Size(160, 90));
+  EXPECT_EQ(t.tracking.size, cv::Size(320, 180));
+  const FrameAnalysis a_fine = fine.Analyze(t, &s);
+  const FrameAnalysis a_coarse =
+      coarse.Analyze(coarse.Prepare(seq.images[2], seq.odom_from_base[2]),
+                     &static_cast<const FrameContext&>(coarse.Prepare(seq.images[0], seq.odom_from_base[0])));
+  ASSERT_EQ(a_fine.edge_points.size(), a_coarse.edge_points.size());  // same working-resolution stages
+  ASSERT_EQ(a_fine.parallax.size(), a_coarse.parallax.size());
+  for (size_t i = 0; i < a_fine.parallax.size(); ++i) EXPECT_EQ(a_fine.parallax[i].x, a_coarse.parallax[i].x);
+  // Correspondences back in working pixels: the edge points (floor, walls,
+  // the obstacle) are as far from H x as at the working width (1.5 px median
+  // both; unscaled, a would lie at twice the coordinates, tens of px off).
+  const double fine_error = MedianTrackedError(a_fine), coarse_error = MedianTrackedError(a_coarse);
+  EXPECT_LT(fine_error, coarse_error + 0.5) << "coarse " << coarse_error;
+}
+
+TEST(Detector, TrackingWidthComesFromTheModelAndIsChecked) {
+  ObstacleModel model;
+  model.info.tracking_width = 1280;
+  EXPECT_EQ(DetectorOptions::FromModel(model).tracking_width, 1280);
+  EXPECT_EQ(DetectorOptions().tracking_width, 0);
+  DetectorOptions options;
+  options.tracking_width = 16;
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("tracking_width"), std::string::npos);
 }
 
 TEST(FramePairing, MostRecentFrameFarEnough) {

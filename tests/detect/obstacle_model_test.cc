@@ -1,5 +1,6 @@
 #include "detect/obstacle_model.h"
 
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,27 @@ TEST(ObstacleModel, SaveLoadRoundTrip) {
   EXPECT_EQ(back.Predict(kForestAR, f), model.Predict(kForestAR, f));
   EXPECT_EQ(back.Predict(kForestAGR, f), model.Predict(kForestAGR, f));
   EXPECT_THROW(back.Forest(kForestAGRNoDeviationAngle), Error);
+}
+
+TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {
+  ObstacleModel model;
+  model.info.tracking_width = 1280;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 4));
+  EXPECT_EQ(ObstacleModel::Deserialize(model.Serialize(), "m").info.tracking_width, 1280);
+  // A file written before the field existed: the info text without it.
+  model.info.tracking_width = 0;
+  std::string bytes = model.Serialize();
+  const std::string field = "tracking_width: 0\n";
+  const size_t at = bytes.find(field);
+  ASSERT_NE(at, std::string::npos);
+  bytes.erase(at, field.size());
+  uint32_t length = 0;  // the info text's length, after magic and version
+  std::memcpy(&length, bytes.data() + 12, 4);
+  length -= static_cast<uint32_t>(field.size());
+  std::memcpy(bytes.data() + 12, &length, 4);
+  const ObstacleModel old = ObstacleModel::Deserialize(bytes, "old.orgmodel");
+  EXPECT_EQ(old.info.tracking_width, 0);
+  EXPECT_EQ(old.ForestNames(), model.ForestNames());
 }
 
 TEST(ObstacleModel, LoadNamesTheFileOnBadData) {

@@ -68,6 +68,93 @@ TEST(PointTracker, LostPointsAreFlaggedWithInfiniteError) {
   EXPECT_TRUE(TrackPoints(BuildTrackingImage(t, options), BuildTrackingImage(s, options), {}, options).empty());
 }
 
+// A sharp texture at 4x the working size, shifted there by 4 * shift_x
+// working px, and both frames downsized (INTER_AREA) to `factor` times the
+// working size: the pair a camera at that resolution would see.
+struct ScaledPair {
+  TrackingImage t, s;
+};
+ScaledPair ShiftedPairAt(cv::Size work, float shift_x, int factor, const TrackerOptions& options) {
+  cv::Mat noise(4 * work.height, 4 * work.width, CV_32F);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 1.5);
+  cv::normalize(noise, noise, 0, 255, cv::NORM_MINMAX);
+  cv::Mat fine_t;
+  noise.convertTo(fine_t, CV_8U);
+  const cv::Mat fine_s = Shifted(fine_t, 4 * shift_x, 0.f);
+  const cv::Size size(factor * work.width, factor * work.height);
+  cv::Mat t, s;
+  cv::resize(fine_t, t, size, 0, 0, cv::INTER_AREA);
+  cv::resize(fine_s, s, size, 0, 0, cv::INTER_AREA);
+  return {BuildTrackingImage(t, options), BuildTrackingImage(s, options)};
+}
+
+// Mean |recovered - true shift| in working px of a grid of working points.
+double MeanShiftError(const std::vector<TrackedPoint>& tracks, float shift_x) {
+  double sum = 0;
+  for (const TrackedPoint& p : tracks) {
+    EXPECT_TRUE(p.ok);
+    sum += std::hypot(p.a.x - p.x.x - shift_x, p.a.y - p.x.y);
+  }
+  return sum / tracks.size();
+}
+
+TEST(PointTracker, FinerTrackingRecoversASubPixelShiftBetterInWorkingPixels) {
+  const TrackerOptions options;
+  const cv::Size work(160, 120);
+  const float shift = 0.3f;  // working px: 0.6 px at 2x
+  std::vector<cv::Point2f> points;
+  for (int y = 30; y <= 90; y += 6) {
+    for (int x = 30; x <= 130; x += 6) points.emplace_back(static_cast<float>(x), static_cast<float>(y));
+  }
+  const ScaledPair at1 = ShiftedPairAt(work, shift, 1, options);
+  const ScaledPair at2 = ShiftedPairAt(work, shift, 2, options);
+  ASSERT_EQ(at2.t.size, cv::Size(320, 240));
+  const auto coarse = TrackPointsAtScale(at1.t, at1.s, points, work, options);
+  const auto fine = TrackPointsAtScale(at2.t, at2.s, points, work, options);
+  ASSERT_EQ(fine.size(), points.size());
+  for (size_t i = 0; i < fine.size(); ++i) {
+    EXPECT_EQ(fine[i].x, points[i]);  // the working point itself, not its tracking-size image
+    EXPECT_NEAR(fine[i].a.x, points[i].x + shift, 0.1f) << i;  // a in working px
+    EXPECT_NEAR(fine[i].a.y, points[i].y, 0.1f) << i;
+  }
+  // Measured: 0.030 px at 1x, 0.004 px at 2x.
+  const double coarse_error = MeanShiftError(coarse, shift), fine_error = MeanShiftError(fine, shift);
+  EXPECT_LT(fine_error, 0.6 * coarse_error) << "1x: " << coarse_error << " px, 2x: " << fine_error << " px";
+}
+
+TEST(PointTracker, ScaledTrackingGivesFbErrorsInThePointsPixels) {
+  const TrackerOptions options;
+  const cv::Mat t = Texture(3);
+  const cv::Mat s = Shifted(t, 1.3f, 0.4f);
+  const TrackingImage image_t = BuildTrackingImage(t, options), image_s = BuildTrackingImage(s, options);
+  // Points given at half the images' size (s = 2): the same tracks as
+  // TrackPoints at 2 u + 0.5, with a and fb halved.
+  const cv::Size half(t.cols / 2, t.rows / 2);
+  std::vector<cv::Point2f> points, doubled;
+  for (int y = 20; y < 60; y += 7) {
+    for (int x = 20; x < 100; x += 7) {
+      points.emplace_back(x + 0.25f, y);
+      doubled.emplace_back(2 * (x + 0.25f) + 0.5f, 2 * y + 0.5f);
+    }
+  }
+  const auto scaled = TrackPointsAtScale(image_t, image_s, points, half, options);
+  const auto direct = TrackPoints(image_t, image_s, doubled, options);
+  ASSERT_EQ(scaled.size(), direct.size());
+  for (size_t i = 0; i < scaled.size(); ++i) {
+    ASSERT_TRUE(direct[i].ok) << i;
+    ASSERT_TRUE(scaled[i].ok) << i;
+    EXPECT_EQ(scaled[i].x, points[i]);
+    EXPECT_FLOAT_EQ(scaled[i].a.x, (direct[i].a.x + 0.5f) / 2 - 0.5f);
+    EXPECT_FLOAT_EQ(scaled[i].a.y, (direct[i].a.y + 0.5f) / 2 - 0.5f);
+    EXPECT_FLOAT_EQ(scaled[i].fb_error, direct[i].fb_error / 2);
+  }
+  // Same size: TrackPoints itself.
+  const auto same = TrackPointsAtScale(image_t, image_s, doubled, t.size(), options);
+  for (size_t i = 0; i < same.size(); ++i) EXPECT_EQ(same[i].a, direct[i].a);
+}
+
 TEST(PointTracker, SubsampleIndicesIsEvenAndCapped) {
   EXPECT_EQ(SubsampleIndices(5, 0).size(), 5u);
   EXPECT_EQ(SubsampleIndices(5, 10).size(), 5u);
