@@ -115,8 +115,9 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--working-width", o.detector.working_width, "Working width in px (images are resized to it)")
       ->capture_default_str();
   cmd->add_option("--tracking-width", o.detector.tracking_width,
-                  "Width in px of the images LK tracks the edge points on (0 = the working width); finer than\n"
-                  "the working width resolves smaller parallax. Recorded in the model; detect and eval use it")
+                  "Width in px of the images LK tracks the edge points on (0 = the working width; at most the\n"
+                  "images' own width); finer than the working width resolves smaller parallax. Recorded in the\n"
+                  "model; detect and eval use it")
       ->capture_default_str();
   cmd->add_option("--min-travel", o.detector.pairing.min_travel_m,
                   "Pairing: the partner is the most recent earlier frame at least this far away (m)")

@@ -98,7 +98,8 @@ void AddEvalCommands(CLI::App& root) {
       ->capture_default_str();
   eval->add_option("--tracking-width", o.tracking_width,
                    "Width in px of the images LK tracks the edge points on (0 = the model's; the model's 0 =\n"
-                   "the working width); the parallax and features stay in working pixels")
+                   "the working width; at most the images' own width); the parallax and features stay in\n"
+                   "working pixels")
       ->capture_default_str();
   eval->add_option("--min-travel", o.min_travel_m,
                    "Pairing: the partner is the most recent earlier frame at least this far away (m; 0 = the "

@@ -19,7 +19,9 @@
 // Tracking may run finer (`tracking_width`): the pyramid is built from the
 // input resized to that width, the edge points are scaled up to it and the
 // correspondences and fb errors scaled back (TrackPointsAtScale), so the
-// parallax and features stay in working pixels.
+// parallax and features stay in working pixels. The tracking size is capped
+// at the input's size like the working size (WorkingSize): on 640-wide
+// images a tracking width of 1280 tracks at 640.
 //
 // Usage, one frame at a time (the caller does the pairing):
 //   Detector detector(options, calibration, model);
@@ -90,7 +92,8 @@ cv::Size WorkingSize(cv::Size full_size, int working_width);
 
 struct DetectorOptions {
   int working_width = 640;       // px; the image is resized to this width (0 = full size)
-  int tracking_width = 0;        // px; LK runs on the image resized to this width (0 = the working width)
+  int tracking_width = 0;        // px; LK runs on the image resized to this width (0 = the working width;
+                                 // at most the input's own width: no upsampling)
   EdgeOptions edges;
   EdgePointOptions points;
   ProposalOptions proposals;
