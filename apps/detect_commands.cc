@@ -140,6 +140,15 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--negatives-off-floor", o.samples.negatives_off_floor,
                   "Also this many negatives per frame among boxes mostly (> 50%) on label 0: walls, furniture")
       ->capture_default_str();
+  cmd->add_option("--hard-negative-rounds", o.hard_negatives.rounds,
+                  "Hard-negative mining: after training, score every training frame's proposals with the\n"
+                  "forests (AGR+AR routing), add per frame the --hard-negatives highest-scoring boxes\n"
+                  "with IoU < 0.01 with every obstacle (pool or off-floor boxes, not samples yet) as\n"
+                  "negatives and train again; this many rounds (0 = train once, as the authors)")
+      ->capture_default_str();
+  cmd->add_option("--hard-negatives", o.hard_negatives.per_frame,
+                  "Hard-negative mining: boxes added per frame and round (> 0 with --hard-negative-rounds)")
+      ->capture_default_str();
   AddTrainEdgesCommand(*cmd);
   cmd->callback([args, cmd] {
     if (cmd->got_subcommand("edges")) return;

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <ostream>
 #include <random>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,6 +36,34 @@ RegressionData Project(const TrainingSet& set, const std::vector<int>& indices, 
   return d;
 }
 
+// The frame's proposals that mining may add: eligible and not sampled.
+HardNegativeCandidates MiningCandidates(const FrameAnalysis& analysis, const std::vector<cv::Rect>& proposal_boxes,
+                                        const std::vector<size_t>& proposal_slot,
+                                        const std::vector<TrainingSample>& samples, const cv::Mat& label,
+                                        const TrainOptions& options) {
+  std::vector<uint8_t> sampled(proposal_boxes.size(), 0);
+  for (const TrainingSample& s : samples) {
+    if (s.proposal >= 0) sampled[s.proposal] = 1;
+  }
+  const std::vector<uint8_t> eligible = HardNegativeEligible(proposal_boxes, label, options.samples);
+  HardNegativeCandidates candidates;
+  for (size_t i = 0; i < proposal_boxes.size(); ++i) {
+    if (!eligible[i] || sampled[i]) continue;
+    const ScoredBox& b = analysis.boxes[proposal_slot[i]];
+    candidates.Add(b.features, TrainsGeometryForest(b.geometry, options.detector.confidence_threshold));
+  }
+  return candidates;
+}
+
+std::string MiningNote(const TrainOptions& options, const TrainSummary& s) {
+  const HardNegativeReport& first = s.mining.front();
+  const HardNegativeReport& last = s.mining.back();
+  return "hard-negative mining: " + std::to_string(options.hard_negatives.rounds) + " round(s), " +
+         std::to_string(options.hard_negatives.per_frame) + " per frame (AGR+AR scores); samples AR " +
+         std::to_string(first.samples_ar_before) + " -> " + std::to_string(last.samples_ar_after) + ", AGR " +
+         std::to_string(first.samples_agr_before) + " -> " + std::to_string(last.samples_agr_after);
+}
+
 }  // namespace
 
 bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc) {
@@ -42,7 +71,7 @@ bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc) {
 }
 
 bool TrainOptions::Check(std::string* why) const {
-  if (!detector.Check(why) || !samples.Check(why) || !forest.Check(why)) return false;
+  if (!detector.Check(why) || !samples.Check(why) || !hard_negatives.Check(why) || !forest.Check(why)) return false;
   if (max_frames < 0) {
     if (why) *why = "max_frames must be >= 0";
     return false;
@@ -129,6 +158,9 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
         set.all.Add(b.features.data(), s.target);
         set.has_geometry.push_back(TrainsGeometryForest(b.geometry, options.detector.confidence_threshold) ? 1 : 0);
       }
+      if (options.hard_negatives.rounds > 0) {
+        set.candidates.push_back(MiningCandidates(analysis, proposal_boxes, proposal_slot, samples, label, options));
+      }
       ++set.frames_used;
       // Frames before the partner are not needed again.
       while (!cache.empty() && cache.begin()->first < *pairs[t]) cache.erase(cache.begin());
@@ -162,6 +194,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   }
   TrainSummary local;
   TrainSummary& s = summary ? *summary : local;
+  s.forests.clear();
   s.sequences = set.sequences;
   s.labelled_frames = set.labelled_frames;
   s.frames_used = set.frames_used;
@@ -192,18 +225,95 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   return model;
 }
 
+ObstacleModel TrainWithHardNegatives(TrainingSet* set, const TrainOptions& options, TrainSummary* summary) {
+  TrainSummary local;
+  TrainSummary& s = summary ? *summary : local;
+  ObstacleModel model = TrainFromSet(*set, options, &s);
+  const HardNegativeOptions& mining = options.hard_negatives;
+  if (mining.rounds == 0) return model;
+  ORG_CHECK_EQ(set->candidates.size(), set->frames_used) << "mining needs the candidates of every used frame";
+  s.hard_negatives_per_frame = mining.per_frame;
+  s.forests_before_mining = s.forests;
+  double train_seconds = s.train_seconds;
+  for (int r = 1; r <= mining.rounds; ++r) {
+    HardNegativeReport report;
+    report.samples_ar_before = s.samples_ar;
+    report.samples_agr_before = s.samples_agr;
+    size_t open = 0;
+    for (const HardNegativeCandidates& c : set->candidates) {
+      for (uint8_t taken : c.sampled) open += taken ? 0 : 1;
+    }
+    if (!options.quiet) {
+      Log().info("train: hard negatives, round {}/{}: scoring {} candidate boxes of {} frames", r, mining.rounds, open,
+                 set->candidates.size());
+    }
+    const auto start = std::chrono::steady_clock::now();
+    report.mined = MineHardNegatives(model, kForestAGR, mining.per_frame, &set->candidates, &set->all,
+                                     &set->has_geometry);
+    report.mining_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!options.quiet) {
+      Log().info("train: hard negatives, round {}/{}: added {} ({} with geometry) from {} frames, mean score {:.3f}", r,
+                 mining.rounds, report.mined.added, report.mined.added_geometry, report.mined.frames,
+                 report.mined.mean_score);
+    }
+    model = TrainFromSet(*set, options, &s);  // leaves the mining fields as they are
+    report.samples_ar_after = s.samples_ar;
+    report.samples_agr_after = s.samples_agr;
+    report.train_seconds = s.train_seconds;
+    train_seconds += s.train_seconds;
+    s.mining.push_back(report);
+  }
+  s.train_seconds = train_seconds;
+  model.info.notes = model.info.notes.empty() ? MiningNote(options, s) : model.info.notes + "; " + MiningNote(options, s);
+  return model;
+}
+
 ObstacleModel TrainObstacleModel(const std::vector<std::filesystem::path>& roots, const TrainOptions& options,
                                  TrainSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
-  const TrainingSet set = CollectTrainingSet(roots, options);
+  TrainingSet set = CollectTrainingSet(roots, options);
   const double extract = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  ObstacleModel model = TrainFromSet(set, options, summary);
+  ObstacleModel model = TrainWithHardNegatives(&set, options, summary);
   std::string joined;
   for (const auto& r : roots) joined += (joined.empty() ? "" : ";") + r.string();
   model.info.roots = joined;
   if (summary) summary->extract_seconds = extract;
   return model;
 }
+
+namespace {
+
+// The mining rounds and, per forest, samples and OOB MSE before / after.
+void PrintMiningSummary(const TrainSummary& s, std::ostream& out) {
+  out << "\nhard-negative mining: " << s.mining.size() << " round(s), " << s.hard_negatives_per_frame
+      << " per frame\n";
+  out << std::left << std::setw(8) << "round" << std::right << std::setw(10) << "added" << std::setw(12)
+      << "w/ geometry" << std::setw(8) << "frames" << std::setw(12) << "mean score" << std::setw(20) << "AR samples"
+      << std::setw(20) << "AGR samples" << std::setw(10) << "mine s" << std::setw(10) << "train s" << "\n";
+  for (size_t r = 0; r < s.mining.size(); ++r) {
+    const HardNegativeReport& m = s.mining[r];
+    out << std::left << std::setw(8) << r + 1 << std::right << std::setw(10) << m.mined.added << std::setw(12)
+        << m.mined.added_geometry << std::setw(8) << m.mined.frames << std::setw(12) << std::fixed
+        << std::setprecision(3) << m.mined.mean_score << std::setw(20)
+        << (std::to_string(m.samples_ar_before) + " -> " + std::to_string(m.samples_ar_after)) << std::setw(20)
+        << (std::to_string(m.samples_agr_before) + " -> " + std::to_string(m.samples_agr_after)) << std::setw(10)
+        << std::setprecision(1) << m.mining_seconds << std::setw(10) << m.train_seconds << "\n";
+  }
+  out << std::left << std::setw(26) << "forest" << std::right << std::setw(22) << "samples before/after"
+      << std::setw(26) << "OOB MSE before/after" << "\n";
+  for (const ForestReport& after : s.forests) {
+    for (const ForestReport& before : s.forests_before_mining) {
+      if (before.name != after.name) continue;
+      std::ostringstream mse;
+      mse << std::fixed << std::setprecision(5) << before.summary.oob_mse << " -> " << after.summary.oob_mse;
+      out << std::left << std::setw(26) << after.name << std::right << std::setw(22)
+          << (std::to_string(before.summary.num_samples) + " -> " + std::to_string(after.summary.num_samples))
+          << std::setw(26) << mse.str() << "\n";
+    }
+  }
+}
+
+}  // namespace
 
 void PrintTrainSummary(const TrainSummary& s, std::ostream& out) {
   out << "sequences: " << s.sequences << ", labelled frames: " << s.labelled_frames << ", used: " << s.frames_used
@@ -219,6 +329,7 @@ void PrintTrainSummary(const TrainSummary& s, std::ostream& out) {
         << std::setw(10) << f.summary.total_nodes << std::setw(12) << std::setprecision(5) << f.summary.oob_mse
         << std::setw(12) << std::setprecision(3) << f.summary.oob_variance_explained << "\n";
   }
+  if (!s.mining.empty()) PrintMiningSummary(s, out);
   out << "\nfeature importance (share of the squared-error decrease, %)\n";
   out << std::left << std::setw(22) << "feature" << std::right;
   for (const ForestReport& f : s.forests) out << std::setw(12) << f.name.substr(0, 11);

@@ -12,6 +12,10 @@
 //   with `variants` also AGR-no-homography-error / AGR-no-deviation-angle
 //   on the AGR samples without feature 17 / 18.
 // Frames without a partner are skipped (reference_notes item 3).
+// Optionally (hard_negatives.rounds > 0; hard_negative_mining.h) the forests
+// are trained again, each round with the K highest-scoring target-0 boxes
+// per frame that are not samples yet added as negatives; the frames'
+// candidate boxes and features are kept from the one analysis per frame.
 
 #include <filesystem>
 #include <iosfwd>
@@ -19,6 +23,7 @@
 #include <vector>
 
 #include "detect/detector.h"
+#include "detect/hard_negative_mining.h"
 #include "detect/obstacle_model.h"
 #include "detect/regression_forest.h"
 #include "detect/training_samples.h"
@@ -28,6 +33,7 @@ namespace org::detect {
 struct TrainOptions {
   DetectorOptions detector;          // working width, edges, proposals, pairing, tracker
   TrainingSampleOptions samples;
+  HardNegativeOptions hard_negatives;  // rounds 0 (default): train once, as the authors
   ForestOptions forest;              // 50 trees, mtry floor(D/3), node size 5
   std::string split = "train";       // "" = every split
   bool variants = false;             // also the two ablation forests
@@ -43,6 +49,15 @@ struct ForestReport {
   ForestSummary summary;
 };
 
+// One round of hard-negative mining and the training after it.
+struct HardNegativeReport {
+  HardNegativeRound mined;
+  size_t samples_ar_before = 0, samples_ar_after = 0;
+  size_t samples_agr_before = 0, samples_agr_after = 0;
+  double mining_seconds = 0;         // scoring and selection
+  double train_seconds = 0;          // the forests after it
+};
+
 struct TrainSummary {
   size_t sequences = 0;
   size_t labelled_frames = 0;
@@ -53,7 +68,11 @@ struct TrainSummary {
   double positive_share = 0;         // of AR samples with target > 0
   std::vector<ForestReport> forests;
   double extract_seconds = 0;
-  double train_seconds = 0;
+  double train_seconds = 0;          // all forest trainings (every mining round included)
+  // With hard-negative mining: the first training's forests and each round.
+  int hard_negatives_per_frame = 0;
+  std::vector<ForestReport> forests_before_mining;
+  std::vector<HardNegativeReport> mining;
 };
 
 // Whether a training box trains the geometry forests: exactly when AGR+AR
@@ -65,6 +84,8 @@ bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc);
 struct TrainingSet {
   RegressionData all;                // 19 features, every sample
   std::vector<uint8_t> has_geometry; // per sample: TrainsGeometryForest (geometry and confidence >= tau_gc)
+  // Per used frame, only with hard_negatives.rounds > 0: the boxes mining may add.
+  std::vector<HardNegativeCandidates> candidates;
   size_t frames_used = 0, frames_without_pair = 0, labelled_frames = 0, sequences = 0;
 };
 TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, const TrainOptions& options);
@@ -72,7 +93,13 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
 // Forests from a collected set.
 ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, TrainSummary* summary);
 
-// Both of the above; `roots` are dataset roots (each with calibration.yaml).
+// TrainFromSet, then options.hard_negatives.rounds rounds of mining
+// (MineHardNegatives with the AGR+AR routing) and training again on the
+// enlarged `set`; the last model, its info notes naming the setting.
+// Without rounds, TrainFromSet.
+ObstacleModel TrainWithHardNegatives(TrainingSet* set, const TrainOptions& options, TrainSummary* summary);
+
+// CollectTrainingSet + TrainWithHardNegatives; `roots` are dataset roots (each with calibration.yaml).
 ObstacleModel TrainObstacleModel(const std::vector<std::filesystem::path>& roots, const TrainOptions& options,
                                  TrainSummary* summary = nullptr);
 

@@ -44,5 +44,44 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
   EXPECT_TRUE(model.Has(kForestAGR));
 }
 
+// Mining rounds grow the set by what each round added, retrain, and name the
+// setting in the model's notes; without rounds the set stays as it is.
+TEST(Trainer, HardNegativeRoundsAddNegativesAndRetrain) {
+  TrainingSet set;
+  set.all.num_features = kNumBoxFeatures;
+  BoxFeatureVector x{};
+  for (int i = 0; i < 40; ++i) {
+    x.fill(static_cast<float>(i % 2));
+    set.all.Add(x.data(), i % 2 ? 0.8f : 0.0f);
+    set.has_geometry.push_back(i % 4 < 2);
+  }
+  set.frames_used = 2;
+  set.candidates.resize(2);
+  for (int i = 0; i < 5; ++i) {
+    x.fill(0.1f * i);
+    set.candidates[0].Add(x, i % 2 == 0);
+  }
+  set.candidates[1].Add(x, false);  // a frame with one candidate only
+  TrainOptions options;
+  options.forest.num_trees = 3;
+  options.quiet = true;
+  options.hard_negatives = {2, 2};
+  TrainSummary summary;
+  const ObstacleModel model = TrainWithHardNegatives(&set, options, &summary);
+  ASSERT_EQ(summary.mining.size(), 2u);
+  EXPECT_EQ(summary.mining[0].mined.added, 3u);  // 2 + 1
+  EXPECT_EQ(summary.mining[1].mined.added, 2u);  // 2 + 0
+  EXPECT_EQ(summary.mining[0].samples_ar_before, 40u);
+  EXPECT_EQ(summary.mining[1].samples_ar_after, 45u);
+  EXPECT_EQ(summary.samples_ar, 45u);
+  EXPECT_EQ(set.all.num_samples(), 45u);
+  EXPECT_EQ(summary.forests_before_mining.size(), 2u);
+  EXPECT_EQ(summary.forests.size(), 2u);
+  EXPECT_EQ(summary.forests[0].summary.num_samples + summary.forests[1].summary.num_samples,
+            summary.samples_ar + summary.samples_agr);
+  EXPECT_NE(model.info.notes.find("hard-negative mining: 2 round(s), 2 per frame"), std::string::npos);
+  EXPECT_NE(model.info.notes.find("AR 40 -> 45"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace org::detect
