@@ -25,7 +25,7 @@ std::vector<uint8_t> HardNegativeEligible(const std::vector<cv::Rect>& boxes, co
                                           const TrainingSampleOptions& options) {
   const cv::Rect image(0, 0, label.cols, label.rows);
   const ObstacleInstancesOfLabel instances = LabelInstances(label);
-  const InstanceOverlap overlap(label, instances);
+  const InstanceOverlap overlap(label, instances, options.target);  // target 0 in the samples' own IoU
   std::vector<uint8_t> eligible(boxes.size(), 0);
   for (size_t i = 0; i < boxes.size(); ++i) {
     const cv::Rect box = boxes[i] & image;

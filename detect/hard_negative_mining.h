@@ -7,7 +7,8 @@
 // just-trained forests, routed as the detector routes them (AGR+AR: AGR when
 // the box trains the geometry forests, TrainsGeometryForest, else AR). Per
 // frame the `per_frame` highest-scoring boxes that
-//   - have target 0: IoU < negative_max_iou with every obstacle instance,
+//   - have target 0: IoU < negative_max_iou with every obstacle instance
+//     (the IoU of the samples' target: pixel or box, training_samples.h),
 //   - are boxes the samples could hold: more than min_labelled_fraction of
 //     the box labelled (>= 1; the pool), or off the floor (more than
 //     off_floor_min_fraction on label 0),

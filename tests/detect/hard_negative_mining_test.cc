@@ -60,6 +60,20 @@ TEST(HardNegativeMining, SkipsObstacleBoxesAndSamples) {
   EXPECT_EQ(SelectHardNegatives(scores, eligible, sampled, 2), (std::vector<size_t>{5, 4}));
 }
 
+// Inside a hollow obstacle's bounding box but off its pixels: target 0 by
+// pixel IoU, not by box IoU, so only the pixel target may mine it.
+TEST(HardNegativeMining, TargetZeroInTheSamplesOwnIoU) {
+  cv::Mat label(60, 60, CV_8U, cv::Scalar(1));
+  label(cv::Rect(10, 10, 30, 30)).setTo(2);
+  label(cv::Rect(12, 12, 26, 26)).setTo(1);
+  const std::vector<cv::Rect> boxes = {cv::Rect(18, 18, 14, 14)};
+  TrainingSampleOptions options;
+  options.target = SampleTarget::kPixelIoU;
+  EXPECT_EQ(HardNegativeEligible(boxes, label, options)[0], 1);
+  options.target = SampleTarget::kBoxIoU;
+  EXPECT_EQ(HardNegativeEligible(boxes, label, options)[0], 0);
+}
+
 TEST(HardNegativeMining, OptionsCheck) {
   EXPECT_TRUE(HardNegativeOptions{}.Check(nullptr));
   EXPECT_TRUE((HardNegativeOptions{1, 10}).Check(nullptr));
