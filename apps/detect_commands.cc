@@ -91,6 +91,14 @@ void AddTrainCommand(CLI::App& root) {
   };
   auto args = std::make_shared<Args>();
   detect::TrainOptions& o = args->options;
+  // The command's defaults (session 6, issue 15 note): on a validation render
+  // more negatives (8 off the floor, 32 at random) and one round of 10 hard
+  // negatives per frame cut the false blobs per frame from 1.49 to 0.95; the
+  // library's TrainOptions keep the authors' sampling (4 + 16, no mining).
+  o.samples.negatives_off_floor = 8;
+  o.samples.negatives_random = 32;
+  o.hard_negatives.rounds = 1;
+  o.hard_negatives.per_frame = 10;
   CLI::App* cmd = root.add_subcommand(
       "train",
       "Train the obstacle model (the paper's AGR and AR regression forests) on labelled frames.\n"
@@ -177,6 +185,10 @@ void AddTrainCommand(CLI::App& root) {
       throw UsageError("train: --edge-model is only used with --edges structured-forest");
     }
     args->options.samples.target = detect::SampleTargetFromString(args->target);
+    // `--hard-negative-rounds 0` alone turns mining off (the per-frame default goes with it).
+    if (args->options.hard_negatives.rounds == 0 && cmd->count("--hard-negatives") == 0) {
+      args->options.hard_negatives.per_frame = 0;
+    }
     args->options.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> roots(args->roots.begin(), args->roots.end());
     detect::RunTrainImpl(roots, args->output, args->options, std::cout);
@@ -218,7 +230,7 @@ void AddDetectCommand(CLI::App& root) {
                   "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
                   "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
                   "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
-                  "detect/map_refinement.h. Empty = the detector's default")
+                  "detect/map_refinement.h. Empty = the detector's default, colour")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
   cmd->add_flag("--proposals", o.write_proposals,

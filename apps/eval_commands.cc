@@ -129,13 +129,13 @@ void AddEvalCommands(CLI::App& root) {
                    "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
                    "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
                    "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
-                   "detect/map_refinement.h. Empty = the detector's default")
+                   "detect/map_refinement.h. Empty = the detector's default, colour")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
   eval->add_option("--map-refine-gamma", o.map_refine_gamma,
                    "Exponent of the colour refinement's weight P^gamma (< 0 = the default, 2)")
       ->capture_default_str();
   eval->add_option("--map-refine-min-weight", o.map_refine_min_weight,
-                   "Least weight a refined box gives a pixel of its own (< 0 = the default, 0.1)")
+                   "Least weight a refined box gives a pixel of its own (< 0 = the default, 0.3)")
       ->capture_default_str();
   eval->add_option("--features", cmd->features, "Feature type of the feature-homography baseline: sift or orb")
       ->capture_default_str();

@@ -1,6 +1,7 @@
 #pragma once
 
-// Stage 9a (not in the paper, optional): the map refined to an obstacle's
+// Stage 9a (not in the paper; on by default, kNone gives the paper's map):
+// the map refined to an obstacle's
 // pixels inside each kept box. A box that fits an obstacle also holds floor
 // (a stool, a mop or a cable fills a quarter of its box), and the paper's map
 // paints the whole box, so the FPR-2% threshold pays for floor pixels around
@@ -43,11 +44,15 @@ std::string MapRefinementToString(MapRefinement r);            // "none", "colou
 MapRefinement MapRefinementFromString(const std::string& name);  // throws UsageError
 
 struct MapRefinementOptions {
-  MapRefinement method = MapRefinement::kNone;  // the paper's map: whole boxes
+  // Colour by default: on a validation render (issue 15 note) with the
+  // mined model it found 67% of the obstacles at FPR 2% with 1.56 false
+  // blobs per frame (w_min 0.5: 63% and 1.32), against 52% and 0.95 with
+  // the paper's whole boxes.
+  MapRefinement method = MapRefinement::kColour;
   int bins = 8;                 // colour levels per channel (8^3 histogram bins)
   double surround_scale = 1.6;  // surround: the box grown to this size, minus the box
   double gamma = 2.0;           // w = P^gamma
-  double min_weight = 0.1;      // w_min
+  double min_weight = 0.3;      // w_min: lower finds more and splits false boxes into more blobs
   double smoothing = 0.06;      // Gaussian sigma as a share of the box's shorter side (0 = none)
   double tight_share = 0.96;    // kTightBox: central share of the object pixels the tight box spans
   bool Check(std::string* why) const;

@@ -36,6 +36,7 @@ MapRefinementOptions Colour(double smoothing = 0) {
   MapRefinementOptions o;
   o.method = MapRefinement::kColour;
   o.smoothing = smoothing;
+  o.min_weight = 0.1;
   return o;
 }
 
