@@ -36,6 +36,8 @@ int RunEval(const EvalCommand& cmd) {
   std::vector<std::filesystem::path> roots(cmd.roots.begin(), cmd.roots.end());
   const eval::EvalReport report = eval::RunEvalImpl(roots, options);
   std::fputs(report.Table().c_str(), stdout);
+  const std::string breakdown = report.BreakdownTable();
+  if (!breakdown.empty()) std::printf("\n%s", breakdown.c_str());
   if (report.diagnosis) std::printf("\n%s", report.diagnosis_table.c_str());
   std::printf("wrote %s, %s and roc_<variant>.csv\n", (options.output_dir / "report.json").string().c_str(),
               (options.output_dir / "roc.png").string().c_str());
@@ -55,7 +57,10 @@ void AddEvalCommands(CLI::App& root) {
       "label > 1, more than 50% covered) and MIFP (predicted blobs less than 50% on obstacles,\n"
       "per frame), reported at the threshold whose FPR is nearest 2%.\n"
       "Writes OUTDIR/report.json, OUTDIR/roc.png and OUTDIR/roc_<variant>.csv (the authors'\n"
-      "CSV columns) and prints a table like the paper's.\n"
+      "CSV columns) and prints a table like the paper's; then, for AGR+AR (or --variant), ITPR by\n"
+      "obstacle type (rendered roots: ROOT/sim_<split>.json) and by size, and ITPR/MIFP/TPR over the\n"
+      "frames with a partner frame and over those without, at its operating point (all variants'\n"
+      "are in report.json).\n"
       "Example: org eval data/sim-test --model model.orgmodel -o eval/ --variants");
   AddDatasetInputs(eval, "roots", &cmd->roots, &o.split, "Split to evaluate")->check(CLI::ExistingPath);
   eval->add_option("--model", o.model_path, "Trained model (*.orgmodel, from org train)")->required()->check(CLI::ExistingFile);

@@ -92,6 +92,7 @@ nlohmann::json EvalReport::ToJson() const {
                      {"ar_no_geometry", r.ar_no_geometry},
                      {"ar_low_confidence", r.ar_low_confidence},
                      {"share_ar", r.ShareAR()}};
+    if (v.breakdown) vj.update(v.breakdown->ToJson());
     j["variants"].push_back(vj);
   }
   if (reference && reference_file) {
@@ -162,6 +163,17 @@ std::string EvalReport::Table() const {
                 100 * target_fpr, mifp_rule.c_str(), perturbation.c_str());
   out += line;
   return out;
+}
+
+std::string EvalReport::BreakdownTable() const {
+  for (const VariantResult& v : variants) {
+    if (v.name != breakdown_variant || !v.breakdown) continue;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%s at its operating point (threshold %.3f):\n", v.name.c_str(),
+                  v.breakdown->threshold);
+    return line + v.breakdown->Table();
+  }
+  return "";
 }
 
 void EvalReport::Write(const std::filesystem::path& output_dir) const {

@@ -11,6 +11,10 @@
 //   variant                     ITPR %   MIFP   TPR %   FPR %   thresh
 //   AR                           64.47   1.86   61.39    2.00    0.515
 //
+// After it (BreakdownTable, for one variant: AGR+AR, or the single one) ITPR
+// by obstacle type and size and the metrics over the frames with and without
+// a partner frame, at that variant's operating point (instance_breakdown.h).
+//
 // JSON ("format": "org-eval-report/1"):
 //   {format, created, roots[], split, model, calibration, mifp_rule,
 //    perturbation{...}, frames, frames_with_pair, target_fpr,
@@ -19,7 +23,10 @@
 //              operating_point{threshold,tpr,fpr,itpr,mifp},
 //              curve[{threshold,tpr,fpr,itpr,mifp} x 201],
 //              timings_ms{score_mean}, homography{...}?,
-//              routing{boxes, by_agr, ar_no_geometry, ar_low_confidence, share_ar}}],
+//              routing{boxes, by_agr, ar_no_geometry, ar_low_confidence, share_ar},
+//              by_type[{type, instances, found, itpr}]? (roots with sim_<split>.json),
+//              by_size[{size, instances, found, itpr}],
+//              paired{frames, gt_instances, itpr, mifp, tpr, fpr}, unpaired{...}}],
 //    confidence{tau_gc, points, tracked, boxes_with_geometry, boxes_below_tau,
 //               fb_median_px, fb_p90_px, fb_p99_px, confidence_p01,
 //               confidence_p10, confidence_median, lost_share_mean},
@@ -36,6 +43,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/evaluation.h"
+#include "eval/instance_breakdown.h"
 
 namespace org::eval {
 
@@ -82,6 +90,8 @@ struct VariantResult {
   double score_ms_mean = 0;
   std::optional<HomographyStats> homography;
   RoutingStats routing;
+  // At the operating point: ITPR by type and size, paired / unpaired frames.
+  std::optional<BreakdownSummary> breakdown;
 };
 
 struct EvalReport {
@@ -112,10 +122,14 @@ struct EvalReport {
   std::optional<nlohmann::json> diagnosis;
   std::string diagnosis_variant;
   std::string diagnosis_table;
+  // The variant whose breakdown BreakdownTable prints.
+  std::string breakdown_variant;
 
   nlohmann::json ToJson() const;
   // The paper-style table (one row per variant, then the reference).
   std::string Table() const;
+  // The breakdown of `breakdown_variant` ("" when it has none).
+  std::string BreakdownTable() const;
   // report.json, roc_<slug>.csv per variant, roc.png (all curves, reference dashed).
   void Write(const std::filesystem::path& output_dir) const;
 };

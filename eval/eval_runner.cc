@@ -16,6 +16,8 @@
 #include "detect/detector.h"
 #include "detect/obstacle_model.h"
 #include "eval/deviation_separability.h"
+#include "eval/instance_breakdown.h"
+#include "eval/obstacle_types.h"
 
 namespace org::eval {
 
@@ -91,7 +93,17 @@ struct Job {
 struct OpenedSequence {
   size_t root = 0;
   Sequence sequence;
+  std::optional<LabelTypes> label_types;  // from ROOT/sim_<split>.json, if the root has one
 };
+
+// The variant the extra tables are for: the single one, or AGR+AR (odometry H) of the table.
+size_t MainVariant(const std::vector<VariantSpec>& specs, const EvalOptions& options) {
+  const std::string wanted = options.variants ? std::string("AGR+AR") : specs.front().name;
+  for (size_t v = 0; v < specs.size(); ++v) {
+    if (specs[v].name == wanted && !specs[v].feature_homography) return v;
+  }
+  return 0;
+}
 
 // The selected jobs: all, or `max_frames` evenly spread over them.
 std::vector<Job> Subsample(const std::vector<Job>& jobs, size_t max_frames) {
@@ -244,9 +256,15 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     DetectorOptions external_options = detector_options;
     external_options.homography_source = HomographySource::kExternal;
     root_contexts[r].external = std::make_unique<Detector>(external_options, root_contexts[r].calibration, model);
+    const std::optional<ObstacleTypes> types = ObstacleTypes::ReadForRoot(selection.root, options.split);
+    if (types) {
+      Log().info("eval: obstacle types of {} sequences from {}", types->sequences(),
+                 ObstacleTypes::PathFor(selection.root, options.split).string());
+    }
     for (const SequenceId& id : selection.sequences) {
       if (id.split != options.split) continue;
-      OpenedSequence opened{r, Sequence::Open(selection.root, id)};
+      OpenedSequence opened{r, Sequence::Open(selection.root, id), std::nullopt};
+      if (types) opened.label_types = types->Of(id.scene, id.seq);
       std::vector<std::optional<size_t>> common;
       if (options.common_pair_travel_m > 0) {
         std::vector<Rigid3> poses;
@@ -275,6 +293,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
              sequences.size(), specs.size(), detector_options.pairing.min_travel_m, options.perturbation.Describe());
 
   std::vector<MetricsAccumulator> accumulators(specs.size(), MetricsAccumulator(options.metrics));
+  std::vector<InstanceBreakdown> breakdowns(specs.size(), InstanceBreakdown(options.metrics));
   std::vector<size_t> with_geometry(specs.size(), 0);
   std::vector<double> score_ms(specs.size(), 0);
   std::vector<RoutingStats> routing(specs.size());
@@ -287,15 +306,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   const bool any_feature = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return s.feature_homography; });
   const bool any_odometry = std::any_of(specs.begin(), specs.end(), [](const VariantSpec& s) { return !s.feature_homography; });
 
-  // The diagnosed variant: the single one, or AGR+AR (odometry H) of the table.
-  size_t diagnosed = specs.size();
-  if (options.diagnose) {
-    const std::string wanted = options.variants ? std::string("AGR+AR") : specs.front().name;
-    for (size_t v = 0; v < specs.size(); ++v) {
-      if (specs[v].name == wanted && !specs[v].feature_homography) diagnosed = v;
-    }
-    if (diagnosed == specs.size()) diagnosed = 0;
-  }
+  const size_t main_variant = MainVariant(specs, options);
+  const size_t diagnosed = options.diagnose ? main_variant : specs.size();
   MissDiagnosis diagnosis(options.diagnosis, detector_options.map.min_score);
   DeviationSeparability separability;  // odometry analysis
 
@@ -307,6 +319,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     // One sequence at a time, in frame order.
     const size_t seq_index = jobs[j].sequence;
     const Sequence& sequence = sequences[seq_index].sequence;
+    const std::optional<LabelTypes>& label_types = sequences[seq_index].label_types;
     RootContext& root = root_contexts[sequences[seq_index].root];
     const Detector& detector = *root.odometry;
     std::vector<Rigid3> poses;
@@ -380,8 +393,11 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         CountRouting(result, specs[v].variant, tau_gc, &routing[v]);
         with_geometry[v] += a.has_pair;
         const auto metrics_start = Clock::now();
-        accumulators[v].AddFrame(result.probability, label);
+        const FrameMetrics frame_metrics = MeasureFrame(result.probability, label, options.metrics);
+        accumulators[v].Add(frame_metrics);
         metrics_ms += MillisecondsSince(metrics_start);
+        breakdowns[v].AddFrame(result.probability, label, label_types ? &*label_types : nullptr, s.has_value(),
+                               frame_metrics);
         if (v == diagnosed) diagnosis.AddFrame(result, label);
       }
       progress.Add(1, name);
@@ -425,6 +441,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     result.score_ms_mean = score_ms[v] / jobs.size();
     result.routing = routing[v];
     SetOperatingPoint(&result, options.metrics.target_fpr);
+    result.breakdown = breakdowns[v].Finish(result.operating_index);
     if (specs[v].feature_homography) {
       HomographyStats stats = feature_stats;
       const size_t ok = stats.attempts - stats.failures;
@@ -438,6 +455,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
     }
     report.variants.push_back(std::move(result));
   }
+  report.breakdown_variant = specs[main_variant].name;
   if (!options.reference_roc.empty()) {
     report.reference_file = options.reference_roc.string();
     report.reference = ReadRocCsv(options.reference_roc);

@@ -23,6 +23,11 @@
 // (perturbation.h), motion blur on both images (each frame its own
 // direction, keyed by its name). Unlabelled frames are only read when they
 // are some labelled frame's partner.
+//
+// At each variant's operating point the report also breaks ITPR down by
+// obstacle type (from ROOT/sim_<split>.json, where a rendered root has one:
+// obstacle_types.h) and by instance size, and gives ITPR / MIFP / TPR over
+// the frames with a partner and over those without (instance_breakdown.h).
 
 #include <filesystem>
 #include <string>

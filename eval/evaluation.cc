@@ -287,10 +287,11 @@ MetricsAccumulator::MetricsAccumulator(const EvaluationOptions& options) : optio
   false_instances_.assign(n, 0);
 }
 
-void MetricsAccumulator::AddFrame(const cv::Mat& map, const cv::Mat& label) {
+FrameMetrics MeasureFrame(const cv::Mat& map, const cv::Mat& label, const EvaluationOptions& options) {
   CheckInputs(map, label);
   const cv::Mat map32 = MapAsFloat(map);
-  const int n = static_cast<int>(thresholds_.size());
+  const std::vector<double> thresholds = options.Thresholds();
+  const int n = static_cast<int>(thresholds.size());
   // Histograms of the threshold bins of obstacle and floor pixels.
   std::vector<long long> obstacle_hist(n + 1, 0), floor_hist(n + 1, 0);
   for (int y = 0; y < map32.rows; ++y) {
@@ -298,26 +299,44 @@ void MetricsAccumulator::AddFrame(const cv::Mat& map, const cv::Mat& label) {
     const uint8_t* l = label.ptr<uint8_t>(y);
     for (int x = 0; x < map32.cols; ++x) {
       if (l[x] == 0) continue;
-      const int k = ThresholdBin(m[x], thresholds_, options_.threshold_step);
+      const int k = ThresholdBin(m[x], thresholds, options.threshold_step);
       (l[x] >= 2 ? obstacle_hist : floor_hist)[k]++;
     }
   }
+  FrameMetrics frame;
+  frame.tp.assign(n, 0);
+  frame.fp.assign(n, 0);
   long long tp = 0, fp = 0;
   for (int i = n - 1; i >= 0; --i) {  // predicted at i: bins > i
     tp += obstacle_hist[i + 1];
     fp += floor_hist[i + 1];
-    tp_[i] += tp;
-    fp_[i] += fp;
+    frame.tp[i] = tp;
+    frame.fp[i] = fp;
   }
-  obstacle_pixels_ += tp + obstacle_hist[0];
-  floor_pixels_ += fp + floor_hist[0];
+  frame.obstacle_pixels = tp + obstacle_hist[0];
+  frame.floor_pixels = fp + floor_hist[0];
+  frame.instances = CountInstances(map32, label, options);
+  return frame;
+}
 
-  const FrameInstanceCounts counts = CountInstances(map32, label, options_);
-  for (int i = 0; i < n; ++i) {
-    detected_[i] += counts.detected_gt[i];
-    false_instances_[i] += counts.false_instances[i];
+void MetricsAccumulator::AddFrame(const cv::Mat& map, const cv::Mat& label) {
+  Add(MeasureFrame(map, label, options_));
+}
+
+void MetricsAccumulator::Add(const FrameMetrics& frame) {
+  const size_t n = thresholds_.size();
+  ORG_CHECK(frame.tp.size() == n && frame.fp.size() == n && frame.instances.detected_gt.size() == n &&
+            frame.instances.false_instances.size() == n)
+      << "frame metrics of " << frame.tp.size() << " thresholds added to an accumulator of " << n;
+  for (size_t i = 0; i < n; ++i) {
+    tp_[i] += frame.tp[i];
+    fp_[i] += frame.fp[i];
+    detected_[i] += frame.instances.detected_gt[i];
+    false_instances_[i] += frame.instances.false_instances[i];
   }
-  gt_instances_ += counts.gt_instances;
+  obstacle_pixels_ += frame.obstacle_pixels;
+  floor_pixels_ += frame.floor_pixels;
+  gt_instances_ += frame.instances.gt_instances;
   ++frames_;
 }
 

@@ -94,11 +94,26 @@ FrameInstanceCounts CountInstances(const cv::Mat& map, const cv::Mat& label,
 FrameInstanceCounts CountInstancesPerThreshold(const cv::Mat& map, const cv::Mat& label,
                                                const EvaluationOptions& options);
 
-// Pools the metrics over test frames (add them in any order).
+// One frame's share of the pooled metrics, for every threshold t_i.
+struct FrameMetrics {
+  std::vector<long long> tp, fp;        // obstacle / floor pixels with P > t_i
+  long long obstacle_pixels = 0;        // label >= 2
+  long long floor_pixels = 0;           // label 1
+  FrameInstanceCounts instances;
+};
+
+// The frame's share (same inputs as CountInstances).
+FrameMetrics MeasureFrame(const cv::Mat& map, const cv::Mat& label, const EvaluationOptions& options);
+
+// Pools the metrics over test frames (add them in any order). AddFrame(map,
+// label) is Add(MeasureFrame(map, label, options())); Add lets one frame's
+// measurement go to several pools (all frames, and a subset of them).
 class MetricsAccumulator {
  public:
   explicit MetricsAccumulator(const EvaluationOptions& options = {});
   void AddFrame(const cv::Mat& map, const cv::Mat& label);
+  // `frame` must come from MeasureFrame with this accumulator's options.
+  void Add(const FrameMetrics& frame);
   RocCurve Curve() const;
   size_t frames() const { return frames_; }
   const EvaluationOptions& options() const { return options_; }

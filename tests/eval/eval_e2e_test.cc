@@ -101,6 +101,22 @@ TEST_F(EvalE2E, OrgEvalWritesTheReport) {
   }
   EXPECT_TRUE(report["variants"][5].contains("homography"));
   EXPECT_TRUE(report.contains("reference"));
+  // The breakdown at each operating point: frame 1 has no partner; no sim_test.json, so no types.
+  for (const auto& v : report["variants"]) {
+    EXPECT_FALSE(v.contains("by_type")) << v["name"];
+    EXPECT_EQ(v["paired"]["frames"], report["frames_with_pair"]) << v["name"];
+    EXPECT_EQ(v["unpaired"]["frames"].get<int>(), 5 - report["frames_with_pair"].get<int>()) << v["name"];
+    EXPECT_GE(v["unpaired"]["frames"].get<int>(), 1) << v["name"];
+    int instances = 0, found = 0;
+    for (const auto& g : v["by_size"]) {
+      instances += g["instances"].get<int>();
+      found += g["found"].get<int>();
+    }
+    EXPECT_EQ(instances, v["gt_instances"].get<int>()) << v["name"];
+    EXPECT_NEAR(static_cast<double>(found) / instances, v["operating_point"]["itpr"].get<double>(), 1e-12);
+  }
+  EXPECT_THAT(output, ::testing::HasSubstr("AGR+AR at its operating point"));
+  EXPECT_THAT(output, ::testing::HasSubstr("without a partner"));
   const cv::Mat png = cv::imread((out / "roc.png").string());
   ASSERT_FALSE(png.empty());
   EXPECT_GT(png.cols, 500);
@@ -138,6 +154,32 @@ TEST_F(EvalE2E, RobustnessOptionsAndAuthorsRule) {
   EvalOptions bad = options;
   bad.model_path.clear();
   EXPECT_THROW(RunEvalImpl({dir_->path() / "data"}, bad), UsageError);
+}
+
+// With ROOT/sim_test.json the instances get the types of their label values.
+TEST_F(EvalE2E, ObstacleTypesFromTheSimManifest) {
+  const std::filesystem::path manifest = dir_->path() / "data" / "sim_test.json";
+  const std::string scene = Dataset::Open(dir_->path() / "data").Sequences("test").front().scene;
+  std::ofstream(manifest) << R"({"scenes": [{"name": ")" << scene
+                          << R"(", "sequences": [{"seq": "001", "obstacles": [{"label": 2, "type": "stool"}]}]}]})";
+  EvalOptions options;
+  options.model_path = dir_->path() / "model.orgmodel";
+  options.output_dir = dir_->path() / "eval-types";
+  options.variant = "AR";
+  options.quiet = true;
+  const EvalReport report = RunEvalImpl({dir_->path() / "data"}, options);
+  std::filesystem::remove(manifest);
+  ASSERT_EQ(report.variants.size(), 1u);
+  ASSERT_TRUE(report.variants[0].breakdown.has_value());
+  const BreakdownSummary& b = *report.variants[0].breakdown;
+  ASSERT_TRUE(b.has_types);
+  long long typed = 0;
+  for (const InstanceGroup& g : b.by_type) typed += g.instances;
+  EXPECT_EQ(typed, report.variants[0].curve.gt_instances);
+  EXPECT_EQ(b.by_type.front().name, "stool");
+  EXPECT_THAT(report.BreakdownTable(), ::testing::HasSubstr("ITPR by obstacle type"));
+  const nlohmann::json json = nlohmann::json::parse(std::ifstream(options.output_dir / "report.json"));
+  EXPECT_EQ(json["variants"][0]["by_type"][0]["type"], "stool");
 }
 
 // The real pipeline's confidences on rendered data reach both forests of

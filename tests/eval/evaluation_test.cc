@@ -119,6 +119,31 @@ TEST(Evaluation, UnionFindMatchesPerThresholdComponents) {
   }
 }
 
+// One frame's measurement added to two pools gives each what AddFrame gives.
+TEST(Evaluation, AddOfMeasuredFramesEqualsAddFrame) {
+  std::mt19937 rng(3);
+  MetricsAccumulator by_frame, by_measure;
+  for (int trial = 0; trial < 5; ++trial) {
+    cv::Mat map, label;
+    RandomFrame(&rng, &map, &label);
+    by_frame.AddFrame(map, label);
+    by_measure.Add(MeasureFrame(map, label, by_measure.options()));
+  }
+  const RocCurve a = by_frame.Curve(), b = by_measure.Curve();
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.gt_instances, b.gt_instances);
+  EXPECT_EQ(a.obstacle_pixels, b.obstacle_pixels);
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].tpr, b.points[i].tpr);
+    EXPECT_EQ(a.points[i].fpr, b.points[i].fpr);
+    EXPECT_EQ(a.points[i].itpr, b.points[i].itpr);
+    EXPECT_EQ(a.points[i].mifp, b.points[i].mifp);
+  }
+  EvaluationOptions coarse;
+  coarse.num_thresholds = 11;
+  EXPECT_THROW(by_measure.Add(MeasureFrame(cv::Mat::zeros(4, 4, CV_32F), cv::Mat::ones(4, 4, CV_8U), coarse)), Error);
+}
+
 TEST(Evaluation, OperatingPointNearestTwoPercent) {
   RocCurve curve;
   const double fprs[] = {0.30, 0.05, 0.024, 0.017, 0.016, 0.0};
