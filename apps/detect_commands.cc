@@ -230,7 +230,7 @@ void AddDetectCommand(CLI::App& root) {
                   "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
                   "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
                   "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
-                  "detect/map_refinement.h. Empty = the detector's default, colour")
+                  "detect/map_refinement.h. Empty = the detector's default, none")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
   cmd->add_flag("--proposals", o.write_proposals,

@@ -134,7 +134,7 @@ void AddEvalCommands(CLI::App& root) {
                    "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
                    "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
                    "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
-                   "detect/map_refinement.h. Empty = the detector's default, colour")
+                   "detect/map_refinement.h. Empty = the detector's default, none")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
   eval->add_option("--map-refine-gamma", o.map_refine_gamma,
                    "Exponent of the colour refinement's weight P^gamma (< 0 = the default, 2)")

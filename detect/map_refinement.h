@@ -1,7 +1,6 @@
 #pragma once
 
-// Stage 9a (not in the paper; on by default, kNone gives the paper's map):
-// the map refined to an obstacle's
+// Stage 9a (not in the paper, optional): the map refined to an obstacle's
 // pixels inside each kept box. A box that fits an obstacle also holds floor
 // (a stool, a mop or a cable fills a quarter of its box), and the paper's map
 // paints the whole box, so the FPR-2% threshold pays for floor pixels around
@@ -44,11 +43,13 @@ std::string MapRefinementToString(MapRefinement r);            // "none", "colou
 MapRefinement MapRefinementFromString(const std::string& name);  // throws UsageError
 
 struct MapRefinementOptions {
-  // Colour by default: on a validation render (issue 15 note) with the
-  // mined model it found 67% of the obstacles at FPR 2% with 1.56 false
-  // blobs per frame (w_min 0.5: 63% and 1.32), against 52% and 0.95 with
-  // the paper's whole boxes.
-  MapRefinement method = MapRefinement::kColour;
+  // The paper's whole boxes by default. Colour, on a validation render
+  // (issue 15 note) with the mined model, found 67% of the obstacles at FPR
+  // 2% with 1.56 false blobs per frame (w_min 0.5: 63% and 1.32) against 52%
+  // and 0.95; but an obstacle's mirror image, of the obstacle's own colours,
+  // then comes out as a separate small instance just below it
+  // (tests/detect/detector_e2e_test fails with it), so it stays an option.
+  MapRefinement method = MapRefinement::kNone;
   int bins = 8;                 // colour levels per channel (8^3 histogram bins)
   double surround_scale = 1.6;  // surround: the box grown to this size, minus the box
   double gamma = 2.0;           // w = P^gamma
