@@ -41,8 +41,6 @@ bool DetectRunOptions::Check(std::string* why) const {
   if (tracking_width < 0) return fail("--tracking-width must be >= 0");
   if (!(mask_threshold >= 0 && mask_threshold < 1)) return fail("--mask-threshold must be in [0, 1)");
   if (min_travel_m < 0) return fail("--min-travel must be >= 0");
-  if (!map_refine.empty() && map_refine != "none" && map_refine != "colour" && map_refine != "tight-box")
-    return fail("--map-refine must be none, colour or tight-box, not '" + map_refine + "'");
   if (max_frames < 0) return fail("--max-frames must be >= 0");
   return true;
 }

@@ -77,10 +77,10 @@ cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNorm
     for (int y = r.y; y < r.y + r.height; ++y) {
       float* m = map.ptr<float>(y);
       int* k = rank.ptr<int>(y);
-      const float* wy = w ? w->ptr<float>(y - r.y) - r.x : nullptr;
+      const float* wy = w ? w->ptr<float>(y - r.y) : nullptr;  // the clipped box's row
       for (int x = r.x; x < r.x + r.width; ++x) {
         ++k[x];
-        m[x] += kept[i].score * (wy ? wy[x] : 1.0f) / static_cast<float>(k[x]);
+        m[x] += kept[i].score * (wy ? wy[x - r.x] : 1.0f) / static_cast<float>(k[x]);
       }
     }
   }

@@ -212,8 +212,6 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
   else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
     *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
-  else if (!map_refine.empty() && map_refine != "none" && map_refine != "colour" && map_refine != "tight-box")
-    *why = "map refinement must be none, colour or tight-box, not '" + map_refine + "'";
   else if (!perturbation.Check(why)) return false;
   else if (!metrics.Check(why)) return false;
   else if (!feature_homography.Check(why)) return false;
