@@ -2,7 +2,8 @@
 // 1920x1080 and at working resolutions, on a rendered frame (sim renderer at
 // 960x540, resized; a corridor with tiles, a strong reflection and three
 // obstacles), with OpenCV's EdgeBoxes on the same edge map for reference,
-// and of stage 5 (forward-backward LK) on a rendered pair at 640x360.
+// and of stage 5 (forward-backward LK) on a rendered pair at 640x360, and
+// of the map's area opening (stage 9b).
 //
 //   detect_stages_bench [--benchmark_filter=...]
 //
@@ -24,6 +25,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/edgeboxes.hpp>
 
+#include "detect/area_opening.h"
 #include "detect/box_proposals.h"
 #include "detect/edge_map.h"
 #include "detect/edge_points.h"
@@ -227,6 +229,22 @@ void BM_OpenCvEdgeBoxes(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes.size());
 }
 
+// Stage 9b: the map's area opening at 3e-4 of the image, on a map like the
+// detector's (50 boxes of random scores over a W x 9W/16 grid, normalised).
+void BM_AreaOpening(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0)), height = width * 9 / 16;
+  cv::RNG rng(3);
+  cv::Mat map(height, width, CV_32F, cv::Scalar(0));
+  for (int i = 0; i < 50; ++i) {
+    const int w = rng.uniform(width / 40, width / 6), h = rng.uniform(height / 40, height / 4);
+    map(cv::Rect(rng.uniform(0, width - w), rng.uniform(0, height - h), w, h)) += rng.uniform(0.25f, 1.0f);
+  }
+  cv::normalize(map, map, 0, 1, cv::NORM_MINMAX);
+  const int min_area = static_cast<int>(3e-4 * width * height);
+  for (auto _ : state) benchmark::DoNotOptimize(detect::AreaOpening(map, min_area).data);
+}
+
+BENCHMARK(BM_AreaOpening)->Arg(640)->Arg(1920)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Downscale1080p)->Arg(640)->Arg(960)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgeMap)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EdgePoints)->Arg(640)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond);

@@ -53,6 +53,25 @@ std::pair<int, int> CentralRange(const std::vector<double>& counts, double share
   return {first, last};
 }
 
+// One box paints one object: of the regions where the (smoothed) weight is
+// at least `level` (8-connected), only the one with the largest total
+// weight keeps its weights; the others drop to 0 (then w_min). Without this
+// an obstacle's mirror image, of the obstacle's own colours and separated
+// from it by the darker contact line, comes out as an instance of its own.
+void KeepStrongestRegion(double level, cv::Mat* weights) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(*weights >= level, labels, 8, CV_32S);
+  std::vector<double> mass(n, 0.0);
+  for (int y = 0; y < weights->rows; ++y) {
+    const float* w = weights->ptr<float>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < weights->cols; ++x) mass[l[x]] += l[x] > 0 ? w[x] : 0.0;
+  }
+  int keep = n > 1 ? 1 : 0;  // 0: no region
+  for (int i = 2; i < n; ++i) keep = mass[i] > mass[keep] ? i : keep;
+  weights->setTo(0.0f, (labels != keep) & (labels != 0));
+}
+
 }  // namespace
 
 cv::Mat BoxColourContrast::TightBoxWeights(const cv::Mat& likelihood, double object_level) const {
@@ -136,6 +155,7 @@ cv::Mat BoxColourContrast::Weights(const cv::Rect& box_in) const {
     cv::GaussianBlur(weights, weights, cv::Size(0, 0), sigma, sigma, cv::BORDER_REPLICATE);
   }
   if (options_.method == MapRefinement::kTightBox) return TightBoxWeights(weights, std::pow(2.0 / 3.0, options_.gamma));
+  if (options_.single_region) KeepStrongestRegion(std::pow(2.0 / 3.0, options_.gamma), &weights);
   cv::max(weights, options_.min_weight, weights);
   return weights;
 }

@@ -20,6 +20,12 @@
 // smoothed by a Gaussian G of sigma = `smoothing` x the box's shorter side
 // (at least 1 px): per-pixel colour bins are noisy, and a speckled map falls
 // apart into many small blobs at the threshold, each a false instance.
+// One box paints one object (`single_region`): of the 8-connected regions
+// of smoothed P >= 2/3 (colours at least twice as common inside as around),
+// only the one with the largest sum of w keeps its weights, the others get
+// w_min. Otherwise an obstacle's mirror image, of the obstacle's own colours
+// and apart from it by the darker contact line, comes out as an instance of
+// its own in every box that holds both.
 // `kTightBox` keeps boxes: b paints 1 on the bounding box of its object
 // pixels (smoothed P >= 2/3: colours at least twice as common inside as
 // around; the
@@ -43,18 +49,18 @@ std::string MapRefinementToString(MapRefinement r);            // "none", "colou
 MapRefinement MapRefinementFromString(const std::string& name);  // throws UsageError
 
 struct MapRefinementOptions {
-  // The paper's whole boxes by default. Colour, on a validation render
-  // (issue 15 note) with the mined model, found 67% of the obstacles at FPR
-  // 2% with 1.56 false blobs per frame (w_min 0.5: 63% and 1.32) against 52%
-  // and 0.95; but an obstacle's mirror image, of the obstacle's own colours,
-  // then comes out as a separate small instance just below it
-  // (tests/detect/detector_e2e_test fails with it), so it stays an option.
-  MapRefinement method = MapRefinement::kNone;
+  // Colour by default; kNone is the paper's whole boxes. On a validation
+  // render (issue 15 note, session 7) with the mined model, the colour map,
+  // one region per box and the map's area opening (probability_map.h) find
+  // 66.9% of the obstacles at FPR 2% with 1.00 false blobs per frame; the
+  // paper's map 51.8% and 0.95 (colour alone: 67.1% and 1.51).
+  MapRefinement method = MapRefinement::kColour;
   int bins = 8;                 // colour levels per channel (8^3 histogram bins)
   double surround_scale = 1.6;  // surround: the box grown to this size, minus the box
   double gamma = 2.0;           // w = P^gamma
   double min_weight = 0.3;      // w_min: lower finds more and splits false boxes into more blobs
   double smoothing = 0.06;      // Gaussian sigma as a share of the box's shorter side (0 = none)
+  bool single_region = true;    // kColour: only the box's strongest object region keeps its weights
   double tight_share = 0.96;    // kTightBox: central share of the object pixels the tight box spans
   bool Check(std::string* why) const;
 };

@@ -31,6 +31,7 @@ bool MapOptions::Check(std::string* why) const {
   if (!(nms_iou > 0 && nms_iou <= 1)) return fail("map.nms_iou must be in (0, 1]");
   if (top_boxes < 1) return fail("map.top_boxes must be >= 1");
   if (!(min_score >= 0 && min_score < 1)) return fail("map.min_score must be in [0, 1)");
+  if (!(min_blob_share >= 0 && min_blob_share < 0.1)) return fail("map.min_blob_share must be in [0, 0.1)");
   if (!refinement.Check(why)) return false;
   return true;
 }

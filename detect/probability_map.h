@@ -14,7 +14,9 @@
 //   kWeightedMean  S / sum_k 1/k                    (in [0, 1]; one box: its score)
 // and the score cut `min_score` (the paper's 0.25; 0 keeps every box above 0).
 // With a refinement (map_refinement.h) each box paints a per-pixel weight
-// w_b(p) in [0, 1] instead of 1: S(p) = sum_k F(b_k) w_{b_k}(p) / k.
+// w_b(p) in [0, 1] instead of 1: S(p) = sum_k F(b_k) w_{b_k}(p) / k. The
+// detector then removes blobs smaller than `min_blob_share` of the map at
+// every threshold (area_opening.h) and divides by the maximum again.
 
 #include <string>
 #include <vector>
@@ -35,7 +37,13 @@ struct MapOptions {
   float nms_iou = 0.7f;     // greedy NMS: a box overlapping a better kept one more than this is dropped
   int top_boxes = 50;       // tau_b
   MapNormalisation normalisation = MapNormalisation::kFrameMaximum;  // the paper's
-  MapRefinementOptions refinement;  // default none: whole boxes (the paper's)
+  MapRefinementOptions refinement;  // default colour; kNone: whole boxes (the paper's)
+  // The map's area opening (area_opening.h): blobs smaller than this share
+  // of the map's pixels (3e-4: 69 px at 640 x 360) are removed at every
+  // threshold (0 = off, the paper's). Chosen on a validation render (issue
+  // 15 note): with the colour refinement 1e-4 / 3e-4 / 1e-3 gave ITPR 66.9 /
+  // 66.9 / 63.1% and MIFP 1.20 / 1.07 / 0.92 against 67.1% and 1.51 without.
+  double min_blob_share = 3e-4;
   bool Check(std::string* why) const;
 };
 

@@ -210,6 +210,7 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
+  else if (!(map_min_blob < 0.1)) *why = "map min blob must be < 0.1 (a share of the image; < 0 = the default)";
   else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
     *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
   else if (!perturbation.Check(why)) return false;
@@ -236,6 +237,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
   if (options.map_min_score >= 0) detector_options.map.min_score = static_cast<float>(options.map_min_score);
+  if (options.map_min_blob >= 0) detector_options.map.min_blob_share = options.map_min_blob;
   if (!options.map_refine.empty()) detector_options.map.refinement.method = detect::MapRefinementFromString(options.map_refine);
   if (options.map_refine_gamma >= 0) detector_options.map.refinement.gamma = options.map_refine_gamma;
   if (options.map_refine_min_weight >= 0) detector_options.map.refinement.min_weight = options.map_refine_min_weight;
@@ -407,7 +409,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         metrics_ms += MillisecondsSince(metrics_start);
         breakdowns[v].AddFrame(result.probability, label, label_types ? &*label_types : nullptr, s.has_value(),
                                frame_metrics);
-        if (v == diagnosed) diagnosis.AddFrame(result, label);
+        if (v == diagnosed) diagnosis.AddFrame(result, label, name);
       }
       progress.Add(1, name);
       // Keep only frames a later partner can still need.
@@ -432,6 +434,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"min_travel_m", detector_options.pairing.min_travel_m},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
                      {"map_min_score", detector_options.map.min_score},
+                     {"map_min_blob_share", detector_options.map.min_blob_share},
                      {"map_refinement", detect::MapRefinementToString(detector_options.map.refinement.method)},
                      {"map_refinement_gamma", detector_options.map.refinement.gamma},
                      {"map_refinement_min_weight", detector_options.map.refinement.min_weight}};

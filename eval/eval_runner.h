@@ -66,6 +66,7 @@ struct EvalOptions {
   // (< 0 = the paper's 0.25).
   std::string map = "paper";
   double map_min_score = -1;
+  double map_min_blob = -1;  // < 0: the detector's default (MapOptions::min_blob_share)
   // The map's refinement (map_refinement.h): "" = the detector's default,
   // "none" (whole boxes, the paper's) or "colour"; its gamma (< 0 = default).
   std::string map_refine;

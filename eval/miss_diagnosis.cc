@@ -120,7 +120,7 @@ MissDiagnosis::MissDiagnosis(DiagnosisOptions options, float map_min_score)
   if (!options_.Check(&why)) throw UsageError(why);
 }
 
-void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label) {
+void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label, const std::string& name) {
   ORG_CHECK(label.type() == CV_8U && label.size() == result.probability.size())
       << "diagnosis: label must be 8-bit at the map's size";
   const size_t frame = maps_.size();
@@ -157,6 +157,7 @@ void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label) {
   cv::Mat map16;
   result.probability.convertTo(map16, CV_16U, 65535.0);
   maps_.push_back(map16);
+  names_.push_back(name);
   labels_.push_back(label.clone());
 }
 
@@ -164,6 +165,7 @@ DiagnosisSummary MissDiagnosis::Finish(double threshold) const {
   DiagnosisSummary s;
   s.threshold = threshold;
   s.frames = maps_.size();
+  s.frame_names = names_;
   s.instances = instances_;
   for (const InstanceRecord& r : instances_) {
     MissCause c = MissCause::kFound;
@@ -216,11 +218,16 @@ DiagnosisSummary MissDiagnosis::Finish(double threshold) const {
   return s;
 }
 
+std::string DiagnosisSummary::FrameName(size_t frame) const {
+  return frame < frame_names.size() ? frame_names[frame] : std::string();
+}
+
 nlohmann::json DiagnosisSummary::ToJson() const {
   nlohmann::json inst = nlohmann::json::array();
   for (size_t i = 0; i < instances.size(); ++i) {
     const InstanceRecord& r = instances[i];
     inst.push_back({{"frame", r.frame},
+                    {"frame_name", FrameName(r.frame)},
                     {"area_px", r.area_px},
                     {"box", {r.box.x, r.box.y, r.box.width, r.box.height}},
                     {"fill", r.fill},
@@ -235,6 +242,7 @@ nlohmann::json DiagnosisSummary::ToJson() const {
   nlohmann::json blobs = nlohmann::json::array();
   for (const BlobRecord& b : false_blobs) {
     blobs.push_back({{"frame", b.frame},
+                     {"frame_name", FrameName(b.frame)},
                      {"area_px", b.area_px},
                      {"box", {b.box.x, b.box.y, b.box.width, b.box.height}},
                      {"place", BlobPlaceToString(b.place)}});

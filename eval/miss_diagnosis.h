@@ -88,9 +88,11 @@ struct BlobRecord {
 struct DiagnosisSummary {
   double threshold = 0;
   size_t frames = 0;
+  std::vector<std::string> frame_names;    // per frame index ("" where not given)
   std::vector<InstanceRecord> instances;
   std::vector<MissCause> causes;           // per instance
   std::vector<BlobRecord> false_blobs;
+  std::string FrameName(size_t frame) const;  // "" where not given
   nlohmann::json ToJson() const;
   // Two small tables: misses by cause and size, false blobs by place.
   std::string Table() const;
@@ -99,8 +101,9 @@ struct DiagnosisSummary {
 class MissDiagnosis {
  public:
   explicit MissDiagnosis(DiagnosisOptions options = {}, float map_min_score = 0.25f);
-  // One scored frame: `result` from Detector::Score, `label` at the map's size.
-  void AddFrame(const detect::FrameResult& result, const cv::Mat& label);
+  // One scored frame: `result` from Detector::Score, `label` at the map's
+  // size; `name` (optional) names the frame in the JSON (its image's stem).
+  void AddFrame(const detect::FrameResult& result, const cv::Mat& label, const std::string& name = "");
   // Causes and false blobs at the operating threshold.
   DiagnosisSummary Finish(double threshold) const;
   size_t frames() const { return maps_.size(); }
@@ -111,6 +114,7 @@ class MissDiagnosis {
   std::vector<InstanceRecord> instances_;
   std::vector<cv::Mat> maps_;    // CV_16U, map * 65535
   std::vector<cv::Mat> labels_;
+  std::vector<std::string> names_;
 };
 
 // The best pixel IoU of any box with the instance `mask` (CV_8U, != 0 on it)

@@ -32,10 +32,11 @@ struct FloorWithObstacle {
 };
 
 // Unsmoothed unless asked: the exact per-bin weights.
-MapRefinementOptions Colour(double smoothing = 0) {
+MapRefinementOptions Colour(double smoothing = 0, bool single_region = true) {
   MapRefinementOptions o;
   o.method = MapRefinement::kColour;
   o.smoothing = smoothing;
+  o.single_region = single_region;
   o.min_weight = 0.1;
   return o;
 }
@@ -124,7 +125,7 @@ TEST(MapRefinement, SmoothingKeepsOneBlobPerObstacle) {
   }
   const std::vector<MapBox> kept = {{scene.box, 0.8f}};
   auto blobs_of = [&](double smoothing) {
-    const BoxColourContrast contrast(scene.bgr, Colour(smoothing));
+    const BoxColourContrast contrast(scene.bgr, Colour(smoothing, /*single_region=*/false));
     const std::vector<cv::Mat> weights = {contrast.Weights(scene.box)};
     const cv::Mat map = WeightDecayedMap(kept, scene.bgr.size(), MapNormalisation::kFrameMaximum, &weights);
     const cv::Mat above = map > 0.5f;
@@ -133,6 +134,30 @@ TEST(MapRefinement, SmoothingKeepsOneBlobPerObstacle) {
   };
   EXPECT_GT(blobs_of(0), 10);
   EXPECT_EQ(blobs_of(MapRefinementOptions().smoothing), 1);
+}
+
+// A box over an obstacle and its mirror image on the floor below (the same
+// colours, a little darker, apart by a 7 px floor band at the contact line):
+// one box paints one object, so only the obstacle, the stronger region,
+// keeps its weights and the mirror image drops to the least weight; with
+// every region kept both come out as blobs.
+TEST(MapRefinement, OneBoxPaintsOneObjectNotItsMirrorImage) {
+  FloorWithObstacle scene;
+  const cv::Rect mirror(50, 57, 20, 9);  // shorter: the box cuts it
+  scene.bgr(mirror).setTo(cv::Scalar(25, 35, 170));
+  const cv::Rect box(40, 20, 40, 46);
+  const std::vector<MapBox> kept = {{box, 0.8f}};
+  auto map_of = [&](bool single_region) {
+    const BoxColourContrast contrast(scene.bgr, Colour(MapRefinementOptions().smoothing, single_region));
+    const std::vector<cv::Mat> weights = {contrast.Weights(box)};
+    return cv::Mat(WeightDecayedMap(kept, scene.bgr.size(), MapNormalisation::kFrameMaximum, &weights) > 0.5f);
+  };
+  const cv::Mat one = map_of(true), both = map_of(false);
+  EXPECT_EQ(Blobs(one), 1);
+  EXPECT_GE(cv::countNonZero(one(scene.obstacle)), scene.obstacle.area() * 9 / 10);
+  EXPECT_EQ(cv::countNonZero(one(mirror)), 0);
+  EXPECT_EQ(Blobs(both), 2);
+  EXPECT_GE(cv::countNonZero(both(mirror)), mirror.area() / 2);
 }
 
 // The tight box: a box four times an obstacle's size, with stray obstacle-

@@ -67,7 +67,7 @@ TEST(MissDiagnosis, EachMissGetsItsCause) {
 TEST(MissDiagnosis, FalseBlobsByPlace) {
   Scene scene;
   MissDiagnosis diagnosis;
-  diagnosis.AddFrame(scene.result, scene.label);
+  diagnosis.AddFrame(scene.result, scene.label, "scene_001_0000007");
   const DiagnosisSummary s = diagnosis.Finish(0.5);
   // In raster order of their first pixel: wall, halo (1 px gap to `found`), floor.
   ASSERT_EQ(s.false_blobs.size(), 3u);
@@ -79,6 +79,8 @@ TEST(MissDiagnosis, FalseBlobsByPlace) {
   EXPECT_EQ(s.false_blobs[2].area_px, 144);
   EXPECT_NE(s.Table().find("near obstacle"), std::string::npos);
   EXPECT_EQ(s.ToJson()["false_blobs"].size(), 3u);
+  EXPECT_EQ(s.ToJson()["false_blobs"][2]["frame_name"], "scene_001_0000007");  // where to look
+  EXPECT_EQ(s.ToJson()["instances"][0]["frame_name"], "scene_001_0000007");
   // Touching `found`, the halo joins it: 100 of 140 px on GT, a true blob.
   scene.result.probability(cv::Rect(20, 40, 4, 10)).setTo(0.8f);
   MissDiagnosis second;
