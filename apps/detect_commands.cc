@@ -142,6 +142,15 @@ void AddTrainCommand(CLI::App& root) {
                   "EdgeBoxes' box size normalisation: objectness = edges inside / perimeter^kappa (smaller\n"
                   "favours larger boxes); the model records it and detection uses the same")
       ->capture_default_str();
+  cmd->add_flag("--refine-max-boxes", o.detector.proposals.refine_at_least_max_boxes,
+                "Proposals: refine as many of the best sliding windows as proposals are kept (--max-proposals)\n"
+                "instead of the best 1000, so that no kept box is an unrefined window (finds the boxes of\n"
+                "large straight-sided obstacles; about twice the proposal time); the model records it and\n"
+                "detection uses the same");
+  cmd->add_flag("--refine-best-direction", o.detector.proposals.refine_best_direction,
+                "Proposals: each refinement step moves a box side to the better of its two trial positions\n"
+                "(out or in), not the first that raises the objectness; the model records it and detection\n"
+                "uses the same");
   cmd->add_option("--target", args->target,
                   "Training target of a box: 'box-iou' (its IoU with the obstacle's bounding box: thin and\n"
                   "hollow shapes, whose pixels fill a fraction of any box, still get targets near 1) or\n"

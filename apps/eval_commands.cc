@@ -106,6 +106,12 @@ void AddEvalCommands(CLI::App& root) {
                    "the working width; at most the images' own width); the parallax and features stay in\n"
                    "working pixels")
       ->capture_default_str();
+  eval->add_flag("--refine-max-boxes", o.refine_at_least_max_boxes,
+                 "Proposals: refine as many sliding windows as proposals are kept (off = the model's, as\n"
+                 "trained; see `org train --refine-max-boxes`)");
+  eval->add_flag("--refine-best-direction", o.refine_best_direction,
+                 "Proposals: refinement moves a side to the better of its two trial positions (off = the\n"
+                 "model's, as trained; see `org train --refine-best-direction`)");
   eval->add_option("--min-travel", o.min_travel_m,
                    "Pairing: the partner is the most recent earlier frame at least this far away (m; 0 = the "
                    "model's, as trained)")

@@ -17,7 +17,9 @@
 //    (from ROOT/sim_<split>.json when the root was rendered);
 //  - milliseconds per frame of the edges and of the proposals.
 // --opencv: run the models through cv::ximgproc::StructuredEdgeDetection.
-// --kappa K, --alpha A, --beta B, --no-tighten: proposal options (box_proposals.h).
+// --kappa K, --alpha A, --beta B, --no-tighten, --refine-top N,
+// --refine-max-boxes, --refine-best-direction: proposal options
+// (box_proposals.h).
 // --gain G (default 2, EdgeOptions::forest_gain), --fragments W (the
 // fragment-mean grouping of edge_fragments.h, 0 = off), --picture F.png (a
 // sheet: four frames, each beside every variant's thin edges).
@@ -245,6 +247,9 @@ int main(int argc, char** argv) {
     else if (a == "--alpha" && i + 1 < argc) proposal_options.alpha = std::stof(argv[++i]);
     else if (a == "--beta" && i + 1 < argc) proposal_options.beta = std::stof(argv[++i]);
     else if (a == "--no-tighten") proposal_options.tighten = false;
+    else if (a == "--refine-top" && i + 1 < argc) proposal_options.refine_top = std::stoi(argv[++i]);
+    else if (a == "--refine-max-boxes") proposal_options.refine_at_least_max_boxes = true;
+    else if (a == "--refine-best-direction") proposal_options.refine_best_direction = true;
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;

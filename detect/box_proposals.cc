@@ -37,6 +37,11 @@ bool ProposalOptions::Check(std::string* why) const {
   return out.str().empty();
 }
 
+int RefineCount(const ProposalOptions& options) {
+  if (options.refine_top == 0) return 0;
+  return options.refine_at_least_max_boxes ? std::max(options.refine_top, options.max_boxes) : options.refine_top;
+}
+
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size) {
   return options.min_box_area_1080p * static_cast<float>(image_size.area()) / (1920.f * 1080.f);
 }
@@ -393,7 +398,9 @@ static float ScoreBox(const EdgeBoxScorer::State& s, Box* box, float keep_at_lea
 
 // Coordinate descent on the four sides with halving steps (EdgeBoxes' refinement).
 // A move is taken only when it scores more than the box, so each trial is
-// scored with the box's score as its threshold: most end at a bound.
+// scored with the box's score as its threshold: most end at a bound. Each
+// side tries one position, then the other when the first does not beat the
+// box (the original), or always both (refine_best_direction), keeping the better.
 static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, float step_ratio, Box* box,
                       EdgeBoxScorer::Scratch* scratch) {
   int r_step = static_cast<int>((box->r1 - box->r0) * step_ratio);
@@ -403,10 +410,11 @@ static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, f
     b.*side -= step;
     const float to_beat = std::max(o.min_score, box->score);
     ScoreBox(s, &b, to_beat, scratch);
-    if (b.score <= box->score) {
-      b = *box;
-      b.*side += step;
-      ScoreBox(s, &b, to_beat, scratch);
+    if (b.score <= box->score || o.refine_best_direction) {
+      Box other = *box;
+      other.*side += step;
+      ScoreBox(s, &other, std::max(to_beat, b.score), scratch);
+      if (other.score > b.score) b = other;
     }
     if (b.score > box->score) *box = b;
   };
@@ -624,7 +632,7 @@ static std::vector<Box> TightenAndSuppress(const EdgeBoxScorer::State& s, const 
   return GreedyNms(kept, o);
 }
 
-// Refinement of the refine_top best windows, size limits, greedy NMS at
+// Refinement of the RefineCount best windows, size limits, greedy NMS at
 // beta (adaptive when eta < 1) stopping at max_boxes. *complete: NMS
 // stopped at max_boxes (rather than running out of boxes).
 static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const ProposalOptions& o, float step_ratio,
@@ -632,7 +640,8 @@ static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const P
   using Clock = SteadyClock;
   auto phase = Clock::now();
   std::sort(boxes.begin(), boxes.end(), Better);
-  const int refine = o.refine_top > 0 ? std::min<int>(o.refine_top, static_cast<int>(boxes.size()))
+  const int refine_count = RefineCount(o);
+  const int refine = refine_count > 0 ? std::min<int>(refine_count, static_cast<int>(boxes.size()))
                                       : static_cast<int>(boxes.size());
   const int n = s.groups.count();
   cv::parallel_for_(cv::Range(0, refine), [&](const cv::Range& range) {
@@ -667,12 +676,13 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
   // refined or to reach NMS before it stops matter. Every kSampleStride-th
   // task is screened at min_score; the score of rank k / kSampleStride in
   // that sample estimates T, the score of the k-th window (k = 1.3
-  // max(max_boxes, refine_top)). The rest is screened at T. The result is
-  // the one of screening everything at min_score when at least refine_top
+  // max(max_boxes, RefineCount)). The rest is screened at T. The result is
+  // the one of screening everything at min_score when at least RefineCount
   // windows reach T and NMS stops at max_boxes (every box it looked at
   // scores >= T, all of them present); otherwise the rest is screened
   // again, at the estimate for 2.6 k, then at min_score.
   auto phase = Clock::now();
+  const int refine_count = RefineCount(o);
   std::vector<int> sample_ids, rest_ids;
   for (int i = 0; i < static_cast<int>(tasks.size()); ++i) {
     (o.rank_pruning && i % kSampleStride == 0 ? sample_ids : rest_ids).push_back(i);
@@ -682,7 +692,7 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
   std::vector<float> thresholds;
   if (o.rank_pruning) {
     const double needed =
-        std::max(o.max_boxes, o.refine_top > 0 ? o.refine_top : std::numeric_limits<int>::max() / 4);
+        std::max(o.max_boxes, refine_count > 0 ? refine_count : std::numeric_limits<int>::max() / 4);
     std::vector<float> scores(sample.size());
     for (size_t i = 0; i < sample.size(); ++i) scores[i] = sample[i].score;
     std::sort(scores.begin(), scores.end(), std::greater<float>());
@@ -695,7 +705,7 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
     }
   }
   thresholds.push_back(o.min_score);
-  const int refine_needed = o.refine_top > 0 ? o.refine_top : std::numeric_limits<int>::max();
+  const int refine_needed = refine_count > 0 ? refine_count : std::numeric_limits<int>::max();
   std::vector<Box> boxes, kept;
   float threshold = o.min_score;
   for (size_t attempt = 0; attempt < thresholds.size(); ++attempt) {
@@ -710,7 +720,7 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
     kept = RefineAndSuppress(s, o, step_ratio, boxes, &complete, &st);
     phase = Clock::now();
     // Exact when NMS filled max_boxes from boxes >= T and the refined ones
-    // were the best refine_top of all; otherwise try the next threshold.
+    // were the best RefineCount of all; otherwise try the next threshold.
     if (threshold <= o.min_score || (complete && static_cast<int>(boxes.size()) >= refine_needed)) break;
   }
   if (o.tighten) {

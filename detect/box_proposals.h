@@ -41,6 +41,27 @@ struct ProposalOptions {
   // Only the refine_top best windows are refined (0 = all, as the original;
   // refining tens of thousands of windows is what makes it slow).
   int refine_top = 1000;
+  // Refine at least max_boxes windows (RefineCount): with refine_top 1000
+  // and the detector's 3000 boxes, two thirds of what comes back are
+  // unrefined grid windows, whose sides lie up to a tenth of the box size
+  // off. Near an object with long straight sides (a cube: a few strong
+  // groups chained at affinity ~1, continued by its mirror image or a
+  // floor line) a window whose side crosses the outline loses the whole
+  // chain, so these windows rank below refine_top and the object's box is
+  // never formed, though it would score in the top 1000 (issue 14/15 note:
+  // on the validation render 80 of the 442 obstacles had a box of IoU >=
+  // 0.7 scoring in the top 1000 and no proposal overlapping it > 0.75).
+  // About 3x the refinement time at 3000 boxes; false is the behaviour
+  // before (the models record which one they were trained with).
+  bool refine_at_least_max_boxes = false;
+  // Refinement moves each side to the better of its two trial positions
+  // (out and in by the step), not to the first that raises the score (out
+  // first, as the original): a window holding a large object with some
+  // floor around it otherwise grows into the floor texture (a higher score
+  // than the window's, lower than the object's own box) and stays there.
+  // Up to one more score per trial; false is the behaviour before (the
+  // models record which one they were trained with).
+  bool refine_best_direction = false;
   // Screen most windows against the estimated score of the last box that
   // can matter instead of min_score (same result, see EdgeBoxScorer;
   // false screens every window at min_score, for tests and comparisons).
@@ -71,6 +92,10 @@ struct ProposalOptions {
 // Proposals in decreasing objectness.
 std::vector<BoxProposal> ProposeBoxes(const EdgeMap& edges, const ProposalOptions& options = {});
 
+// The number of best windows refined: refine_top, at least max_boxes with
+// refine_at_least_max_boxes; 0 = all.
+int RefineCount(const ProposalOptions& options);
+
 // min_box_area_1080p scaled to an image of `image_size` (px).
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
 
@@ -96,7 +121,7 @@ struct ProposalStats {
 // of sqrt(1/alpha), aspect ratios (1+alpha)/(2 alpha) apart up to
 // max_aspect_ratio, positions (1-alpha)/(1+alpha) of the box size apart, so
 // that neighbouring windows overlap by IoU ~ alpha; every window scoring at
-// least min_score (or the refine_top best of them) is refined by coordinate
+// least min_score (or the RefineCount best of them) is refined by coordinate
 // descent on its sides, then greedy NMS at IoU beta keeps at most max_boxes;
 // with `tighten`, each kept box is then shrunk to the bounding box of the
 // groups wholly inside its interior (read off the row and column runs,

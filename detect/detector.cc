@@ -88,6 +88,8 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
     options.edges.model_path = model.info.edge_model;
   }
   options.proposals.kappa = model.info.proposal_kappa;
+  options.proposals.refine_at_least_max_boxes = model.info.proposal_refine_at_least_max_boxes;
+  options.proposals.refine_best_direction = model.info.proposal_refine_best_direction;
   return options;
 }
 

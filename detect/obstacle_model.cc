@@ -55,6 +55,8 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "edge_method" << YAML::Value << info.edge_method;
   e << YAML::Key << "edge_model" << YAML::Value << info.edge_model;
   e << YAML::Key << "proposal_kappa" << YAML::Value << info.proposal_kappa;
+  e << YAML::Key << "proposal_refine_at_least_max_boxes" << YAML::Value << info.proposal_refine_at_least_max_boxes;
+  e << YAML::Key << "proposal_refine_best_direction" << YAML::Value << info.proposal_refine_best_direction;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -76,6 +78,8 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.edge_method = n["edge_method"].as<std::string>("gradient");
     info.edge_model = n["edge_model"].as<std::string>("");
     info.proposal_kappa = n["proposal_kappa"].as<float>(1.7f);
+    info.proposal_refine_at_least_max_boxes = n["proposal_refine_at_least_max_boxes"].as<bool>(false);
+    info.proposal_refine_best_direction = n["proposal_refine_best_direction"].as<bool>(false);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }

@@ -61,6 +61,10 @@ struct ObstacleModelInfo {
   // The proposals the forests were trained on: EdgeBoxes' kappa (files
   // without it: 1.7, what every model before session 6 used).
   float proposal_kappa = 1.7f;
+  // ProposalOptions::refine_at_least_max_boxes and refine_best_direction
+  // (files without them: false, the proposals before issue 14/15).
+  bool proposal_refine_at_least_max_boxes = false;
+  bool proposal_refine_best_direction = false;
 };
 
 struct NamedForest {

@@ -189,6 +189,8 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
                               : std::string();
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
   model.info.proposal_kappa = options.detector.proposals.kappa;
+  model.info.proposal_refine_at_least_max_boxes = options.detector.proposals.refine_at_least_max_boxes;
+  model.info.proposal_refine_best_direction = options.detector.proposals.refine_best_direction;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

@@ -30,7 +30,9 @@
 //    confidence{tau_gc, points, tracked, boxes_with_geometry, boxes_below_tau,
 //               fb_median_px, fb_p90_px, fb_p99_px, confidence_p01,
 //               confidence_p10, confidence_median, lost_share_mean},
-//    detector{working_width, tracking_width, min_travel_m, map, map_min_score},
+//    detector{working_width, tracking_width, min_travel_m,
+//             refine_at_least_max_boxes, refine_best_direction, map,
+//             map_min_score, ...},
 //    deviation_separability{auc, obstacle_boxes, floor_boxes,
 //                           obstacle_median_rad, floor_median_rad}?,
 //    reference{file, operating_point}?}

@@ -232,6 +232,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.working_width > 0) detector_options.working_width = options.working_width;
   if (options.tracking_width > 0) detector_options.tracking_width = options.tracking_width;
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
+  if (options.refine_at_least_max_boxes) detector_options.proposals.refine_at_least_max_boxes = true;
+  if (options.refine_best_direction) detector_options.proposals.refine_best_direction = true;
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
@@ -430,6 +432,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   report.detector = {{"working_width", detector_options.working_width},
                      {"tracking_width", detector_options.tracking_width},
                      {"min_travel_m", detector_options.pairing.min_travel_m},
+                     {"refine_at_least_max_boxes", detector_options.proposals.refine_at_least_max_boxes},
+                     {"refine_best_direction", detector_options.proposals.refine_best_direction},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
                      {"map_min_score", detector_options.map.min_score},
                      {"map_refinement", detect::MapRefinementToString(detector_options.map.refinement.method)},

@@ -56,6 +56,10 @@ struct EvalOptions {
   int working_width = 0;                 // detector working width (0 = the model's)
   int tracking_width = 0;                // width LK tracks at (0 = the model's)
   double min_travel_m = 0;               // pairing distance (0 = the model's)
+  // Proposals: ProposalOptions::refine_at_least_max_boxes and
+  // refine_best_direction (false = the model's).
+  bool refine_at_least_max_boxes = false;
+  bool refine_best_direction = false;
   // > 0: evaluate only the labelled frames that have a partner at this
   // travel, so that runs with different min_travel_m score the same frames.
   double common_pair_travel_m = 0;

@@ -1,6 +1,8 @@
 #include "detect/box_proposals.h"
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -237,6 +239,8 @@ TEST(EdgeBoxRankPruning, SameBoxesAsScreeningEveryWindow) {
       ProposalOptions options;
       options.max_boxes = max_boxes;
       options.refine_top = 100;
+      options.refine_best_direction = seed == 2;       // the options of issue 14/15 keep it exact
+      options.refine_at_least_max_boxes = seed == 3;
       ProposalOptions reference_options = options;
       reference_options.rank_pruning = false;
       ProposalStats stats, reference_stats;
@@ -255,6 +259,76 @@ TEST(EdgeBoxRankPruning, SameBoxesAsScreeningEveryWindow) {
     }
   }
   EXPECT_GE(pruned, 3);  // the pruning did take effect
+}
+
+// Issue 14/15: a large flat square (its outline four straight edges) on a
+// textured floor of short fragments, at the detector's working size (640 x
+// 360) and number of boxes (3000). A sliding window whose side crosses the
+// outline cuts a group of a straight side and loses the whole side (the
+// groups along it follow at affinity ~1): of the windows near the square
+// only one holding it all scores. Refined the original way its top side
+// moves out first, into the texture, and stays at a box of IoU 0.58; or it
+// ranks below the 1000 windows refined. The square's own box scores in the
+// top 1000 all the same.
+EdgeMap SquareOnTexture(const cv::Rect& square, int fragments, float texture_strength) {
+  const cv::Size size(640, 360);
+  cv::Mat strength(size, CV_32F, cv::Scalar(0)), orientation(size, CV_32F, cv::Scalar(0));
+  auto put = [&](int x, int y, float s, float o) {
+    if (x < 1 || y < 1 || x >= size.width - 1 || y >= size.height - 1) return;
+    strength.at<float>(y, x) = s;
+    orientation.at<float>(y, x) = o;
+  };
+  cv::RNG rng(14);
+  // Straight fragments of 3-7 px, their normal at random in [0, pi).
+  for (int i = 0; i < fragments; ++i) {
+    const float o = rng.uniform(0.f, static_cast<float>(CV_PI));
+    const float dx = -std::sin(o), dy = std::cos(o);  // along the fragment
+    const int x = rng.uniform(0, size.width), y = rng.uniform(0, size.height), length = rng.uniform(3, 8);
+    for (int k = 0; k < length; ++k) {
+      put(x + static_cast<int>(std::lround(k * dx)), y + static_cast<int>(std::lround(k * dy)), texture_strength, o);
+    }
+  }
+  // The square's flat faces: no texture on it or within 3 px.
+  strength(cv::Rect(square.x - 3, square.y - 3, square.width + 6, square.height + 6)).setTo(0);
+  const float horizontal = static_cast<float>(CV_PI / 2), vertical = 0.f;
+  for (int x = square.x; x < square.br().x; ++x) {
+    put(x, square.y, 0.6f, horizontal);
+    put(x, square.br().y - 1, 0.6f, horizontal);
+  }
+  for (int y = square.y; y < square.br().y; ++y) {
+    put(square.x, y, 0.6f, vertical);
+    put(square.br().x - 1, y, 0.6f, vertical);
+  }
+  return {strength, orientation};
+}
+
+TEST(EdgeBoxRefinement, LargeStraightSidedObjectGetsItsBox) {
+  const cv::Rect square(260, 100, 120, 110);
+  // {fragments, strength}: the square's windows refined into the texture;
+  // ranked below the refined ones as well.
+  for (const auto& [fragments, texture_strength] : std::vector<std::pair<int, float>>{{1500, 0.4f}, {1200, 0.5f}}) {
+    const EdgeMap edges = SquareOnTexture(square, fragments, texture_strength);
+    auto options = [](bool fixed) {
+      ProposalOptions o;
+      o.max_boxes = 3000;  // the detector's
+      o.refine_at_least_max_boxes = fixed;
+      o.refine_best_direction = fixed;
+      return o;
+    };
+    auto best_iou = [&](bool fixed) {
+      std::vector<cv::Rect2f> boxes;
+      for (const BoxProposal& p : ProposeBoxes(edges, options(fixed))) boxes.push_back(p.box);
+      return BestIoU(boxes, square, 1000);
+    };
+    const EdgeBoxScorer scorer(edges, options(false));
+    const std::vector<BoxProposal> before = scorer.Propose();
+    ASSERT_GT(before.size(), 1000u);
+    // A box 1 px outside the outline would be among the best 1000.
+    const float own = scorer.Score(cv::Rect2f(square.x - 1, square.y - 1, square.width + 2, square.height + 2));
+    EXPECT_GT(own, before[999].objectness) << fragments;
+    EXPECT_LT(best_iou(false), 0.7f) << fragments;  // the behaviour before: no box
+    EXPECT_GE(best_iou(true), 0.9f) << fragments;
+  }
 }
 
 TEST(BoxProposalOptions, Check) {

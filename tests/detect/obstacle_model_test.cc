@@ -77,6 +77,23 @@ TEST(ObstacleModel, ProposalKappaRoundTripAndDetectorOptions) {
   EXPECT_FLOAT_EQ(DetectorOptions::FromModel(back).proposals.kappa, 1.5f);
 }
 
+// So do the refinement options of issue 14/15 (off in files without them).
+TEST(ObstacleModel, ProposalRefinementRoundTripAndDetectorOptions) {
+  testing::TestDir dir;
+  ObstacleModel model;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  model.Save(dir / "off.orgmodel");
+  const ObstacleModel off = ObstacleModel::Load(dir / "off.orgmodel");
+  EXPECT_FALSE(off.info.proposal_refine_at_least_max_boxes);
+  EXPECT_FALSE(off.info.proposal_refine_best_direction);
+  model.info.proposal_refine_at_least_max_boxes = true;
+  model.info.proposal_refine_best_direction = true;
+  model.Save(dir / "on.orgmodel");
+  const DetectorOptions on = DetectorOptions::FromModel(ObstacleModel::Load(dir / "on.orgmodel"));
+  EXPECT_TRUE(on.proposals.refine_at_least_max_boxes);
+  EXPECT_TRUE(on.proposals.refine_best_direction);
+}
+
 TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {
   ObstacleModel model;
   model.info.tracking_width = 1280;
