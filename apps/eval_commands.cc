@@ -152,6 +152,11 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--map-refine-min-weight", o.map_refine_min_weight,
                    "Least weight a refined box gives a pixel of its own (< 0 = the default, 0.3)")
       ->capture_default_str();
+  eval->add_option("--map-refine-smoothing", o.map_refine_smoothing,
+                   "Gaussian sigma of the colour weights, as a share of the box's shorter side (< 0 = the default, 0.06)")
+      ->capture_default_str();
+  eval->add_option("--map-top-boxes", o.map_top_boxes, "Boxes painted into the map, best first (tau_b; < 0 = the default, 50)")
+      ->capture_default_str();
   eval->add_option("--features", cmd->features, "Feature type of the feature-homography baseline: sift or orb")
       ->capture_default_str();
   eval->add_option("--feature-ransac-px", o.feature_homography.ransac_threshold_px,

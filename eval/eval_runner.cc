@@ -243,6 +243,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (!options.map_refine.empty()) detector_options.map.refinement.method = detect::MapRefinementFromString(options.map_refine);
   if (options.map_refine_gamma >= 0) detector_options.map.refinement.gamma = options.map_refine_gamma;
   if (options.map_refine_min_weight >= 0) detector_options.map.refinement.min_weight = options.map_refine_min_weight;
+  if (options.map_refine_smoothing >= 0) detector_options.map.refinement.smoothing = options.map_refine_smoothing;
+  if (options.map_top_boxes >= 0) detector_options.map.top_boxes = options.map_top_boxes;
   PairingOptions common_pairing = detector_options.pairing;
   common_pairing.min_travel_m = options.common_pair_travel_m;
   detector_options.variant = ScoringVariant::kAR;  // scoring variants are chosen per call
@@ -441,7 +443,9 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"map_min_blob_share", detector_options.map.min_blob_share},
                      {"map_refinement", detect::MapRefinementToString(detector_options.map.refinement.method)},
                      {"map_refinement_gamma", detector_options.map.refinement.gamma},
-                     {"map_refinement_min_weight", detector_options.map.refinement.min_weight}};
+                     {"map_refinement_min_weight", detector_options.map.refinement.min_weight},
+                     {"map_refinement_smoothing", detector_options.map.refinement.smoothing},
+                     {"map_top_boxes", detector_options.map.top_boxes}};
   report.frames = jobs.size();
   report.frames_with_pair = frames_with_pair;
   report.analysis_ms_mean = analysis_ms / jobs.size();

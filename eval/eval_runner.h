@@ -76,6 +76,8 @@ struct EvalOptions {
   std::string map_refine;
   double map_refine_gamma = -1;
   double map_refine_min_weight = -1;
+  double map_refine_smoothing = -1;  // < 0: the default (MapRefinementOptions::smoothing)
+  int map_top_boxes = -1;            // < 0: the default tau_b (50)
   // Where instances are lost and false blobs lie (miss_diagnosis.h), for
   // `variant` (or AGR+AR with `variants`), at its operating point.
   bool diagnose = false;
