@@ -87,6 +87,7 @@ void AddTrainCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> roots;
     std::string output, edges = "gradient", edge_model, target = "box-iou";
+    std::vector<std::string> excluded_features;
     detect::TrainOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -181,6 +182,12 @@ void AddTrainCommand(CLI::App& root) {
   cmd->add_option("--hard-negatives", o.hard_negatives.per_frame,
                   "Hard-negative mining: boxes added per frame and round (> 0 with --hard-negative-rounds)")
       ->capture_default_str();
+  std::vector<std::string> feature_names(detect::BoxFeatureNames().begin(), detect::BoxFeatureNames().end());
+  cmd->add_option("--exclude-features", args->excluded_features,
+                  "Box features left out of every forest, by name, comma-separated (an ablation, e.g.\n"
+                  "centre_x,centre_y; detect/box_features.h; the model records what each forest reads)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(feature_names));
   AddTrainEdgesCommand(*cmd);
   cmd->callback([args, cmd] {
     if (cmd->got_subcommand("edges")) return;
@@ -194,6 +201,10 @@ void AddTrainCommand(CLI::App& root) {
       throw UsageError("train: --edge-model is only used with --edges structured-forest");
     }
     args->options.samples.target = detect::SampleTargetFromString(args->target);
+    for (const std::string& name : args->excluded_features) {
+      const auto& names = detect::BoxFeatureNames();
+      args->options.excluded_features.push_back(static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
+    }
     // `--hard-negative-rounds 0` alone turns mining off (the per-frame default goes with it).
     if (args->options.hard_negatives.rounds == 0 && cmd->count("--hard-negatives") == 0) {
       args->options.hard_negatives.per_frame = 0;

@@ -1,5 +1,6 @@
 #include "detect/trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <iomanip>
 #include <ostream>
@@ -76,7 +77,23 @@ bool TrainOptions::Check(std::string* why) const {
     if (why) *why = "max_frames must be >= 0";
     return false;
   }
+  for (int i : excluded_features) {
+    if (i < 0 || i >= kNumBoxFeatures) {
+      if (why) *why = "excluded feature index " + std::to_string(i) + " not in [0, " + std::to_string(kNumBoxFeatures) + ")";
+      return false;
+    }
+  }
+  if (ForestFeatures(kForestAR, excluded_features).empty()) {
+    if (why) *why = "the excluded features leave the AR forest none";
+    return false;
+  }
   return true;
+}
+
+std::vector<int> ForestFeatures(const std::string& forest_name, const std::vector<int>& excluded) {
+  std::vector<int> indices = FeatureIndicesOf(forest_name);
+  std::erase_if(indices, [&](int i) { return std::find(excluded.begin(), excluded.end(), i) != excluded.end(); });
+  return indices;
 }
 
 TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, const TrainOptions& options) {
@@ -188,6 +205,11 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
                               ? options.detector.edges.model_path
                               : std::string();
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
+  if (!options.excluded_features.empty()) {
+    std::string names;
+    for (int i : options.excluded_features) names += (names.empty() ? "" : ",") + BoxFeatureNames()[i];
+    model.info.notes += "; excluded features: " + names;
+  }
   model.info.proposal_kappa = options.detector.proposals.kappa;
   model.info.proposal_refine_at_least_max_boxes = options.detector.proposals.refine_at_least_max_boxes;
   model.info.proposal_refine_best_direction = options.detector.proposals.refine_best_direction;
@@ -212,7 +234,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   for (size_t k = 0; k < names.size(); ++k) {
     const std::string& name = names[k];
     NamedForest f;
-    f.feature_indices = FeatureIndicesOf(name);
+    f.feature_indices = ForestFeatures(name, options.excluded_features);
     const bool geometry = name != kForestAR;
     const RegressionData data = Project(set, f.feature_indices, geometry);
     if (geometry) s.samples_agr = data.num_samples();

@@ -37,11 +37,19 @@ struct TrainOptions {
   ForestOptions forest;              // 50 trees, mtry floor(D/3), node size 5
   std::string split = "train";       // "" = every split
   bool variants = false;             // also the two ablation forests
+  // Box features (box_features.h indices) left out of every forest, for
+  // ablations (e.g. the position features 6..9); the model records which
+  // features each forest reads, so detection needs nothing else.
+  std::vector<int> excluded_features;
   int max_frames = 0;                // stop after this many frames (0 = all; for quick runs)
   uint64_t seed = 1;                 // sample selection and forests
   bool quiet = false;                // no progress lines
   bool Check(std::string* why) const;
 };
+
+// The features forest `forest_name` reads (FeatureIndicesOf) without the
+// `excluded` ones.
+std::vector<int> ForestFeatures(const std::string& forest_name, const std::vector<int>& excluded);
 
 struct ForestReport {
   std::string name;

@@ -1,5 +1,7 @@
 #include "detect/trainer.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 namespace org::detect {
@@ -42,6 +44,41 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
   EXPECT_EQ(summary.samples_agr, 20u);
   EXPECT_TRUE(model.Has(kForestAR));
   EXPECT_TRUE(model.Has(kForestAGR));
+}
+
+// Excluded features are read by no forest, the model says which, and the
+// forests still train on the rest; an exclusion that leaves AR nothing, or
+// an index out of range, is refused.
+TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
+  TrainingSet set;
+  set.all.num_features = kNumBoxFeatures;
+  BoxFeatureVector x{};
+  for (int i = 0; i < 40; ++i) {
+    x[0] = static_cast<float>(i);
+    x[7] = static_cast<float>(i % 3);
+    set.all.Add(x.data(), i < 20 ? 0.0f : 0.8f);
+    set.has_geometry.push_back(i % 2);
+  }
+  TrainOptions options;
+  options.forest.num_trees = 3;
+  options.quiet = true;
+  options.excluded_features = {6, 7, 8, 9};
+  TrainSummary summary;
+  const ObstacleModel model = TrainFromSet(set, options, &summary);
+  for (const std::string name : {kForestAR, kForestAGR}) {
+    const std::vector<int>& f = model.Forest(name).feature_indices;
+    for (int excluded : {6, 7, 8, 9}) EXPECT_EQ(std::count(f.begin(), f.end(), excluded), 0) << name;
+  }
+  EXPECT_EQ(model.Forest(kForestAR).feature_indices.size(), static_cast<size_t>(kNumAppearanceFeatures - 4));
+  EXPECT_EQ(model.Forest(kForestAGR).feature_indices.size(), static_cast<size_t>(kNumBoxFeatures - 4));
+  EXPECT_NE(model.info.notes.find("excluded features: centre_x,centre_y,width,height"), std::string::npos);
+  std::string why;
+  options.excluded_features = {19};
+  EXPECT_FALSE(options.Check(&why));
+  options.excluded_features.clear();
+  for (int i = 0; i < kNumAppearanceFeatures; ++i) options.excluded_features.push_back(i);
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("AR"), std::string::npos);
 }
 
 // Mining rounds grow the set by what each round added, retrain, and name the
