@@ -25,16 +25,24 @@ TEST(Trainer, GeometryForestsTrainOnTheBoxesTheyScore) {
   EXPECT_TRUE(TrainsGeometryForest(Geometry(5, 0.05f), 0.0));
 }
 
-// TrainFromSet trains AGR on the flagged samples only and AR on all.
-TEST(Trainer, TrainFromSetSplitsTheSamples) {
+// 40 samples, the upper half positive, every second one with geometry;
+// feature 0 counts them, feature 7 cycles 0, 1, 2.
+TrainingSet SmallSet() {
   TrainingSet set;
   set.all.num_features = kNumBoxFeatures;
   BoxFeatureVector x{};
   for (int i = 0; i < 40; ++i) {
     x[0] = static_cast<float>(i);
+    x[7] = static_cast<float>(i % 3);
     set.all.Add(x.data(), i < 20 ? 0.0f : 0.8f);
     set.has_geometry.push_back(i % 2);
   }
+  return set;
+}
+
+// TrainFromSet trains AGR on the flagged samples only and AR on all.
+TEST(Trainer, TrainFromSetSplitsTheSamples) {
+  const TrainingSet set = SmallSet();
   TrainOptions options;
   options.forest.num_trees = 3;
   options.quiet = true;
@@ -50,15 +58,7 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
 // forests still train on the rest; an exclusion that leaves AR nothing, or
 // an index out of range, is refused.
 TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
-  TrainingSet set;
-  set.all.num_features = kNumBoxFeatures;
-  BoxFeatureVector x{};
-  for (int i = 0; i < 40; ++i) {
-    x[0] = static_cast<float>(i);
-    x[7] = static_cast<float>(i % 3);
-    set.all.Add(x.data(), i < 20 ? 0.0f : 0.8f);
-    set.has_geometry.push_back(i % 2);
-  }
+  const TrainingSet set = SmallSet();
   TrainOptions options;
   options.forest.num_trees = 3;
   options.quiet = true;
