@@ -12,7 +12,6 @@
 #include "core/logging.h"
 #include "core/progress.h"
 #include "core/stopwatch.h"
-#include "detect/area_opening.h"
 
 namespace org::detect {
 namespace {
@@ -298,15 +297,7 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
     weights.resize(kept_boxes.size());
     tbb::parallel_for(size_t(0), kept_boxes.size(), [&](size_t i) { weights[i] = contrast.Weights(kept_boxes[i].box); });
   }
-  cv::Mat work_map = WeightDecayedMap(kept_boxes, analysis.work_size, options_.map.normalisation,
-                                      weights.empty() ? nullptr : &weights);
-  if (options_.map.min_blob_share > 0) {
-    work_map = AreaOpening(work_map, static_cast<int>(std::lround(options_.map.min_blob_share * work_map.total())));
-    // A peak narrower than the area is flattened: the paper's map peaks at 1 again.
-    double max_value = 0;
-    cv::minMaxLoc(work_map, nullptr, &max_value);
-    if (options_.map.normalisation == MapNormalisation::kFrameMaximum && max_value > 0) work_map *= 1.0 / max_value;
-  }
+  const cv::Mat work_map = ObstacleMap(kept_boxes, analysis.work_size, options_.map, weights.empty() ? nullptr : &weights);
   if (analysis.work_size != analysis.full_size) {
     cv::resize(work_map, r.probability, analysis.full_size, 0, 0, cv::INTER_LINEAR);
   } else {

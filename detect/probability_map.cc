@@ -1,9 +1,11 @@
 #include "detect/probability_map.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/error.h"
+#include "detect/area_opening.h"
 
 namespace org::detect {
 
@@ -108,6 +110,19 @@ cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNorm
       }
       break;
     }
+  }
+  return map;
+}
+
+cv::Mat ObstacleMap(const std::vector<MapBox>& kept, cv::Size size, const MapOptions& options,
+                    const std::vector<cv::Mat>* weights) {
+  cv::Mat map = WeightDecayedMap(kept, size, options.normalisation, weights);
+  if (options.min_blob_share <= 0) return map;
+  map = AreaOpening(map, static_cast<int>(std::lround(options.min_blob_share * static_cast<double>(map.total()))));
+  if (options.normalisation == MapNormalisation::kFrameMaximum) {
+    double max_value = 0;
+    cv::minMaxLoc(map, nullptr, &max_value);
+    if (max_value > 0) map *= 1.0 / max_value;
   }
   return map;
 }

@@ -65,4 +65,11 @@ cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size,
                          MapNormalisation normalisation = MapNormalisation::kFrameMaximum,
                          const std::vector<cv::Mat>* weights = nullptr);
 
+// The detector's map: WeightDecayedMap with `options.normalisation`, then
+// the area opening of `options.min_blob_share` of the map's pixels
+// (area_opening.h) and, for the frame maximum, the division by the maximum
+// again (a peak narrower than the area is flattened).
+cv::Mat ObstacleMap(const std::vector<MapBox>& kept, cv::Size size, const MapOptions& options,
+                    const std::vector<cv::Mat>* weights = nullptr);
+
 }  // namespace org::detect

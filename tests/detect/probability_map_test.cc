@@ -26,6 +26,20 @@ TEST(ProbabilityMap, WeightDecayOnThreeBoxesAsFig6) {
   EXPECT_EQ(at(0, 9), 0.0f);                               // none
 }
 
+// The detector's map: a 2 x 2 box (4 of 2500 px) is below the opening's
+// area at every level and goes; the map peaks at 1 again.
+TEST(ProbabilityMap, ObstacleMapOpensAndRenormalises) {
+  const std::vector<MapBox> boxes = {{cv::Rect(40, 40, 2, 2), 0.9f}, {cv::Rect(0, 0, 20, 20), 0.6f}};
+  MapOptions options;
+  options.min_blob_share = 0.004;  // 10 px
+  const cv::Mat map = ObstacleMap(boxes, cv::Size(50, 50), options);
+  EXPECT_EQ(map.at<float>(40, 40), 0.0f);
+  EXPECT_NEAR(map.at<float>(10, 10), 1.0f, 1e-6);
+  options.min_blob_share = 0;
+  const cv::Mat plain = ObstacleMap(boxes, cv::Size(50, 50), options);
+  EXPECT_EQ(cv::countNonZero(plain != WeightDecayedMap(boxes, cv::Size(50, 50))), 0);
+}
+
 TEST(ProbabilityMap, SelectionThresholdNmsAndTopK) {
   const std::vector<MapBox> boxes = {{cv::Rect(0, 0, 10, 10), 0.5f},
                                      {cv::Rect(0, 0, 10, 9), 0.8f},   // IoU 0.9 with the first
