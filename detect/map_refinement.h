@@ -52,7 +52,7 @@ struct MapRefinementOptions {
   // Colour by default; kNone is the paper's whole boxes. On a validation
   // render (issue 15 note, session 7) with the mined model, the colour map,
   // one region per box and the map's area opening (probability_map.h) find
-  // 66.9% of the obstacles at FPR 2% with 1.00 false blobs per frame; the
+  // 66.9% of the obstacles at FPR 2% with 0.98 false blobs per frame; the
   // paper's map 51.8% and 0.95 (colour alone: 67.1% and 1.51).
   MapRefinement method = MapRefinement::kColour;
   int bins = 8;                 // colour levels per channel (8^3 histogram bins)
