@@ -83,11 +83,18 @@ void AddTrainEdgesCommand(CLI::App& train) {
   });
 }
 
+// TrainOptions' default exclusions by name, for the help text.
+std::string DefaultExclusions() {
+  std::string names;
+  for (int i : detect::TrainOptions().excluded_features) names += (names.empty() ? "" : ",") + detect::BoxFeatureNames()[i];
+  return names;
+}
+
 void AddTrainCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> roots;
     std::string output, edges = "gradient", edge_model, target = "box-iou";
-    std::vector<std::string> excluded_features;
+    std::vector<std::string> excluded_features;  // default: detect::kRigDependentFeatures
     detect::TrainOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -104,9 +111,10 @@ void AddTrainCommand(CLI::App& root) {
       "train",
       "Train the obstacle model (the paper's AGR and AR regression forests) on labelled frames.\n"
       "For every labelled frame with a partner frame at least --min-travel metres away: box\n"
-      "proposals, their 19 features (appearance + parallax against the odometry ground\n"
-      "homography), training samples and IoU targets as the authors select them; then AR (17\n"
-      "features, all samples) and AGR (19 features, samples with tracked edge points), 50 trees\n"
+      "proposals, their 23 features (the paper's 19: appearance + parallax against the odometry\n"
+      "ground homography; and where the box stands on the calibrated floor), training samples\n"
+      "and IoU targets as the authors select them; then AR (all but the parallax features, all\n"
+      "samples) and AGR (all, samples with tracked edge points), less --exclude-features, 50 trees\n"
       "each. Prints samples, out-of-bag errors and a feature importance table. The model records\n"
       "the edges it was trained on (--edges, --edge-model); detection runs the same.\n"
       "`org train edges` trains the learned edge model (see its --help).\n"
@@ -183,11 +191,16 @@ void AddTrainCommand(CLI::App& root) {
                   "Hard-negative mining: boxes added per frame and round (> 0 with --hard-negative-rounds)")
       ->capture_default_str();
   std::vector<std::string> feature_names(detect::BoxFeatureNames().begin(), detect::BoxFeatureNames().end());
+  feature_names.push_back("none");
   cmd->add_option("--exclude-features", args->excluded_features,
-                  "Box features left out of every forest, by name, comma-separated (an ablation, e.g.\n"
-                  "centre_x,centre_y; detect/box_features.h; the model records what each forest reads)")
+                  "Box features left out of every forest, by name, comma-separated, or none (detect/\n"
+                  "box_features.h; the model records what each forest reads). The default leaves out the\n"
+                  "box's position and size as shares of the image, a prior of the training rig's camera\n"
+                  "pose and field of view, in favour of where it stands on the floor (floor_distance,\n"
+                  "floor_bearing, metric_width, metric_height); `none` gives the forests all 23 features")
       ->delimiter(',')
-      ->check(CLI::IsMember(feature_names));
+      ->check(CLI::IsMember(feature_names))
+      ->default_str(DefaultExclusions());
   AddTrainEdgesCommand(*cmd);
   cmd->callback([args, cmd] {
     if (cmd->got_subcommand("edges")) return;
@@ -201,7 +214,9 @@ void AddTrainCommand(CLI::App& root) {
       throw UsageError("train: --edge-model is only used with --edges structured-forest");
     }
     args->options.samples.target = detect::SampleTargetFromString(args->target);
+    if (cmd->count("--exclude-features") > 0) args->options.excluded_features.clear();
     for (const std::string& name : args->excluded_features) {
+      if (name == "none") continue;
       const auto& names = detect::BoxFeatureNames();
       args->options.excluded_features.push_back(static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin()));
     }

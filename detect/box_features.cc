@@ -60,7 +60,8 @@ const std::array<std::string, kNumBoxFeatures>& BoxFeatureNames() {
       "max_edge",       "edge_level_share", "centre_edge_mean", "box_edge_mean", "area",
       "aspect_ratio",   "centre_x",         "centre_y",         "width",         "height",
       "objectness",     "hue_std",          "saturation_std",   "value_std",     "hue_contrast",
-      "saturation_contrast", "value_contrast", "homography_error", "deviation_angle"};
+      "saturation_contrast", "value_contrast", "homography_error", "deviation_angle", "floor_distance",
+      "floor_bearing",  "metric_width",     "metric_height"};
   return names;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 
-// The 19 features of a box proposal (the paper's Table 1 and appendix D, in
-// the order the authors' code computes them, reference_notes item 6).
+// The 23 features of a box proposal: the paper's 19 (its Table 1 and
+// appendix D, in the order the authors' code computes them, reference_notes
+// item 6) and 4 of where the box stands on the floor (floor_position.h).
 // W x H is the working image size; (x, y, w, h) the box; ucm the edge map's
 // strength in [0, 1]; HSV in [0, 1].
 //
@@ -20,8 +21,14 @@
 //      empty, as the authors' code, whose 0/0 = NaN becomes 0)
 //  17  homography error (mean |a - g| over the edge points in the box, px)
 //  18  deviation angle (mean gamma asin((a_y - g_y) / |a - g|), radians)
+//  19..22  floor distance, bearing, metric width and height of the box's
+//      bottom centre through the ground plane (floor_position.h)
 //
-// AR uses features 0..16, AGR all 19.
+// AR uses every feature but 17, 18; AGR all 23. Features 4, 6..9 (the box's
+// position and size as shares of the image) are a prior of the rig the model
+// was trained on: where its camera sees the floor, and how large an obstacle
+// looks in its field of view. `org train` leaves them out by default in
+// favour of 19..22 (TrainOptions; issue 15 note, session 8).
 //
 // How a box is computed (per frame O(W H), per box O(h log + edge pixels
 // inside), about 35 MB of buffers leased from a pool and reused from frame
@@ -48,15 +55,20 @@
 
 namespace org::detect {
 
-inline constexpr int kNumBoxFeatures = 19;
-inline constexpr int kNumAppearanceFeatures = 17;
+inline constexpr int kNumBoxFeatures = 23;
+inline constexpr int kNumPaperFeatures = 19;       // 0..18, the paper's
+inline constexpr int kFeatureCentreX = 6;
+inline constexpr int kFeatureCentreY = 7;
+// area, centre_x, centre_y, width, height (not the aspect ratio).
+inline constexpr std::array<int, 5> kRigDependentFeatures = {4, 6, 7, 8, 9};
 inline constexpr int kFeatureHomographyError = 17;
 inline constexpr int kFeatureDeviationAngle = 18;
+inline constexpr int kFirstFloorPositionFeature = 19;  // 19..22
 inline constexpr int kColourHistogramBins = 16;
 
 using BoxFeatureVector = std::array<float, kNumBoxFeatures>;
 
-// Short names, for importance tables and JSON ("max_edge", ..., "deviation_angle").
+// Short names, for importance tables and JSON ("max_edge", ..., "metric_height").
 const std::array<std::string, kNumBoxFeatures>& BoxFeatureNames();
 
 // Precomputed per-frame structures of one frame (working resolution).
@@ -67,7 +79,8 @@ class BoxFeatureExtractor {
   BoxFeatureExtractor(const cv::Mat& bgr, const cv::Mat& ucm);
 
   // Features 0..16 of `box` (working pixels; clipped to the image). The
-  // geometry features 17, 18 are set to 0; the caller fills them in.
+  // geometry features 17, 18 and the floor position 19..22 are set to 0;
+  // the caller fills them in.
   BoxFeatureVector Appearance(const cv::Rect& box, float objectness) const;
 
   cv::Size size() const { return size_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
@@ -12,6 +13,7 @@
 #include "core/logging.h"
 #include "core/progress.h"
 #include "core/stopwatch.h"
+#include "detect/floor_position.h"
 
 namespace org::detect {
 namespace {
@@ -110,6 +112,10 @@ Detector::Detector(DetectorOptions options, CalibrationBundle calibration, Obsta
   if (!analysis_only && model_.info.tracking_width != options_.tracking_width) {
     Log().info("detector: tracking width {} differs from the model's {} (0 = the working width)",
                options_.tracking_width, model_.info.tracking_width);
+  }
+  if (!analysis_only && !calibration_.has_ground && model_.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1)) {
+    throw Error("detector: the model reads the floor-position features (floor_distance, ...; box_features.h) "
+                "and the calibration has no ground plane (run `org calib ground`)");
   }
   edge_detector_ = CreateEdgeDetector(options_.edges);
 }
@@ -215,6 +221,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   t = Clock::now();
   const BoxFeatureExtractor extractor(current.bgr, a.edges.strength);
   const BoxGeometryIndex geometry(a.parallax, a.work_size);
+  std::optional<FloorPosition> floor;
+  if (calibration_.has_ground) floor.emplace(WorkingCamera(a.full_size), calibration_.ground);
   std::vector<std::pair<BoxProposal, int>> boxes;  // (box, extra index)
   for (const BoxProposal& p : proposals) boxes.push_back({p, -1});
   if (extra_work_boxes) {
@@ -242,6 +250,10 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
                        static_cast<float>(b.work_box.width / f), static_cast<float>(b.work_box.height / f));
     b.objectness = p.objectness;
     b.features = extractor.Appearance(b.work_box, p.objectness);
+    if (floor) {
+      const FloorPositionFeatures at = floor->Of(b.work_box);
+      std::copy(at.begin(), at.end(), b.features.begin() + kFirstFloorPositionFeature);
+    }
     if (a.has_pair) {
       b.geometry = geometry.Of(b.work_box);
       b.features[kFeatureHomographyError] = b.geometry.homography_error;

@@ -8,7 +8,7 @@
 //        \-> forward-backward LK of the edge points --> parallax vs. the
 //            ground homography H (odometry + calibration, or external)
 //            --> per-box homography error, deviation angle, confidence
-//   --> 19 box features --> forest scores (AGR when the box has geometry and
+//   --> box features (+ floor position) --> forest scores (AGR when the box has geometry and
 //   confidence >= tau_gc, else AR) --> weight-decayed probability map (boxes
 //   > 0.25, NMS 0.7, top 50) --> mask (map > threshold) --> obstacle
 //   instances (8-connected) with their floor footprint in the base frame.

@@ -51,7 +51,7 @@ std::vector<size_t> SelectHardNegatives(const std::vector<float>& scores, const 
 
 // One frame's mining candidates: its eligible proposals that are not samples.
 struct HardNegativeCandidates {
-  std::vector<BoxFeatureVector> features;  // the 19 box features
+  std::vector<BoxFeatureVector> features;  // all box features
   std::vector<uint8_t> geometry;           // 1: scored (and trained) by the geometry forest
   std::vector<uint8_t> sampled;            // 1: added by an earlier round
   size_t size() const { return features.size(); }

@@ -103,7 +103,10 @@ std::vector<int> FeatureIndicesOf(const std::string& name) {
   std::vector<int> all(kNumBoxFeatures);
   for (int i = 0; i < kNumBoxFeatures; ++i) all[i] = i;
   if (name == kForestAGR) return all;
-  if (name == kForestAR) return std::vector<int>(all.begin(), all.begin() + kNumAppearanceFeatures);
+  if (name == kForestAR) {
+    all.erase(all.begin() + kFeatureHomographyError, all.begin() + kFeatureDeviationAngle + 1);
+    return all;
+  }
   if (name == kForestAGRNoHomographyError) {
     all.erase(all.begin() + kFeatureHomographyError);
     return all;
@@ -130,6 +133,15 @@ const NamedForest& ObstacleModel::Forest(const std::string& name) const {
                 "); train it with `org train --variants`");
   }
   return it->second;
+}
+
+bool ObstacleModel::ReadsFeatures(int first, int last) const {
+  for (const auto& [name, f] : forests_) {
+    for (int i : f.feature_indices) {
+      if (i >= first && i <= last) return true;
+    }
+  }
+  return false;
 }
 
 std::vector<std::string> ObstacleModel::ForestNames() const {

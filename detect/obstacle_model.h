@@ -4,13 +4,16 @@
 // (AGFM) as named regression forests that score a box by its predicted IoU
 // with an obstacle, plus the settings the training used.
 //
-//   "AGR"                       19 features (appearance + geometry)
-//   "AR"                        features 0..16 (appearance only)
-//   "AGR-no-homography-error"   the 19 minus feature 17 (ablation, optional)
-//   "AGR-no-deviation-angle"    the 19 minus feature 18 (ablation, optional)
+//   "AGR"                       all 23 box features (appearance + geometry)
+//   "AR"                        all but the parallax features 17, 18
+//   "AGR-no-homography-error"   all but feature 17 (ablation, optional)
+//   "AGR-no-deviation-angle"    all but feature 18 (ablation, optional)
+// less the features the training left out (TrainOptions::excluded_features).
 //
-// Each forest records which of the 19 box features (box_features.h) it reads,
-// in order, so Predict() takes the full 19-vector for every forest.
+// Each forest records which of the box features (box_features.h) it reads,
+// in order, so Predict() takes the full feature vector for every forest;
+// models trained before the floor-position features 19..22 existed read
+// only indices below 19 and load unchanged.
 //
 // File (`*.orgmodel`, little-endian binary, a few MB at most):
 //   magic "ORGMODEL", uint32 version (1), uint32 length + YAML text of the
@@ -68,7 +71,7 @@ struct ObstacleModelInfo {
 };
 
 struct NamedForest {
-  std::vector<int> feature_indices;  // into the 19 box features
+  std::vector<int> feature_indices;  // into the box features (box_features.h)
   RegressionForest forest;
   ForestSummary summary;             // training summary (not saved, except oob_mse)
 };
@@ -82,8 +85,10 @@ class ObstacleModel {
   // Throws org::Error naming the forest and the ones the model has.
   const NamedForest& Forest(const std::string& name) const;
   std::vector<std::string> ForestNames() const;
+  // Whether some forest reads a box feature in [first, last].
+  bool ReadsFeatures(int first, int last) const;
 
-  // The forest's score for a box from its full 19-feature vector.
+  // The forest's score for a box from its full feature vector.
   float Predict(const std::string& name, const BoxFeatureVector& features) const;
 
   void Save(const std::filesystem::path& path) const;  // atomic write

@@ -90,6 +90,13 @@ bool TrainOptions::Check(std::string* why) const {
   return true;
 }
 
+bool ReadsFloorPosition(const std::vector<int>& excluded) {
+  for (int i = kFirstFloorPositionFeature; i < kNumBoxFeatures; ++i) {
+    if (std::find(excluded.begin(), excluded.end(), i) == excluded.end()) return true;
+  }
+  return false;
+}
+
 std::vector<int> ForestFeatures(const std::string& forest_name, const std::vector<int>& excluded) {
   std::vector<int> indices = FeatureIndicesOf(forest_name);
   std::erase_if(indices, [&](int i) { return std::find(excluded.begin(), excluded.end(), i) != excluded.end(); });
@@ -123,8 +130,14 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
     if (options.max_frames > 0 && set.frames_used >= static_cast<size_t>(options.max_frames)) break;
     if (!detector || job.root != current_root) {
       current_root = job.root;
-      detector = std::make_unique<Detector>(options.detector, CalibrationBundle::Read(job.root / "calibration.yaml"),
-                                            ObstacleModel{});
+      const std::filesystem::path calibration_path = job.root / "calibration.yaml";
+      CalibrationBundle calibration = CalibrationBundle::Read(calibration_path);
+      if (!calibration.has_ground && ReadsFloorPosition(options.excluded_features)) {
+        throw Error(calibration_path.string() + ": no ground plane, and the floor-position features (floor_distance, "
+                    "floor_bearing, metric_width, metric_height) need one: run `org calib ground`, or leave them "
+                    "out with --exclude-features");
+      }
+      detector = std::make_unique<Detector>(options.detector, std::move(calibration), ObstacleModel{});
     }
     const Sequence sequence = Sequence::Open(job.root, job.id);
     ++set.sequences;

@@ -37,10 +37,14 @@ struct TrainOptions {
   ForestOptions forest;              // 50 trees, mtry floor(D/3), node size 5
   std::string split = "train";       // "" = every split
   bool variants = false;             // also the two ablation forests
-  // Box features (box_features.h indices) left out of every forest, for
-  // ablations (e.g. the position features 6..9); the model records which
-  // features each forest reads, so detection needs nothing else.
-  std::vector<int> excluded_features;
+  // Box features (box_features.h indices) left out of every forest; the
+  // model records which features each forest reads, so detection needs
+  // nothing else. By default the box's position and size as shares of the
+  // image (kRigDependentFeatures): a prior of the training rig's camera pose
+  // and field of view that misses obstacles where a camera pitched otherwise
+  // sees them; the floor position 19..22 says the same rig-independently
+  // (issue 15 note, session 8).
+  std::vector<int> excluded_features{kRigDependentFeatures.begin(), kRigDependentFeatures.end()};
   int max_frames = 0;                // stop after this many frames (0 = all; for quick runs)
   uint64_t seed = 1;                 // sample selection and forests
   bool quiet = false;                // no progress lines
@@ -50,6 +54,9 @@ struct TrainOptions {
 // The features forest `forest_name` reads (FeatureIndicesOf) without the
 // `excluded` ones.
 std::vector<int> ForestFeatures(const std::string& forest_name, const std::vector<int>& excluded);
+// Whether some floor-position feature (19..22) is not `excluded` (then the
+// training roots need a ground plane).
+bool ReadsFloorPosition(const std::vector<int>& excluded);
 
 struct ForestReport {
   std::string name;
@@ -90,7 +97,7 @@ bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc);
 
 // The samples of all frames, before training (exposed for tests and tools).
 struct TrainingSet {
-  RegressionData all;                // 19 features, every sample
+  RegressionData all;                // all box features, every sample
   std::vector<uint8_t> has_geometry; // per sample: TrainsGeometryForest (geometry and confidence >= tau_gc)
   // Per used frame, only with hard_negatives.rounds > 0: the boxes mining may add.
   std::vector<HardNegativeCandidates> candidates;

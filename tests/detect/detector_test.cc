@@ -107,6 +107,53 @@ TEST(Detector, TrackingWidthComesFromTheModelAndIsChecked) {
   EXPECT_NE(why.find("tracking_width"), std::string::npos);
 }
 
+// A model with AR only, reading `indices`, on a trivial forest.
+ObstacleModel ModelReading(const std::vector<int>& indices) {
+  NamedForest f;
+  f.feature_indices = indices;
+  RegressionData d;
+  d.num_features = static_cast<int>(indices.size());
+  std::vector<float> row(indices.size());
+  for (int i = 0; i < 20; ++i) {
+    std::fill(row.begin(), row.end(), 0.05f * i);
+    d.Add(row.data(), 0.05f * i);
+  }
+  ForestOptions options;
+  options.num_trees = 2;
+  f.forest = RegressionForest::Train(d, options, &f.summary);
+  ObstacleModel model;
+  model.SetForest(kForestAR, std::move(f));
+  return model;
+}
+
+// Boxes get their floor position from the calibration's ground plane (lower
+// in the image: nearer); a model that reads it refuses a calibration
+// without one, a model of the paper's features does not.
+TEST(Detector, FloorPositionComesFromTheGroundPlane) {
+  sim::SimSequenceSpec spec;
+  spec.frames = 1;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  DetectorOptions options;
+  options.variant = ScoringVariant::kAR;
+  const Detector detector(options, seq.calibration, ObstacleModel());
+  const FrameAnalysis a = detector.Analyze(detector.Prepare(seq.images[0], seq.odom_from_base[0]), nullptr);
+  ASSERT_FALSE(a.boxes.empty());
+  const ScoredBox* lowest = &a.boxes[0];
+  const ScoredBox* highest = &a.boxes[0];
+  for (const ScoredBox& b : a.boxes) {
+    if (b.work_box.br().y > lowest->work_box.br().y) lowest = &b;
+    if (b.work_box.br().y < highest->work_box.br().y) highest = &b;
+  }
+  ASSERT_LT(highest->work_box.br().y, lowest->work_box.br().y);
+  EXPECT_GT(lowest->features[kFirstFloorPositionFeature], 0.f);
+  EXPECT_LT(lowest->features[kFirstFloorPositionFeature], highest->features[kFirstFloorPositionFeature]);
+
+  CalibrationBundle no_ground = seq.calibration;
+  no_ground.has_ground = false;
+  EXPECT_THROW(Detector(options, no_ground, ModelReading({0, 1, kFirstFloorPositionFeature})), Error);
+  EXPECT_NO_THROW(Detector(options, no_ground, ModelReading({0, 1, kFeatureCentreY})));
+}
+
 TEST(FramePairing, MostRecentFrameFarEnough) {
   std::vector<Rigid3> poses;
   for (int i = 0; i < 20; ++i) poses.push_back(PlanarPose(0.01 * i, 0, 0));

@@ -32,13 +32,17 @@ NamedForest TrainOn(const std::string& name, uint64_t seed) {
 }
 
 TEST(ObstacleModel, FeatureIndicesOfTheNamedForests) {
-  EXPECT_EQ(FeatureIndicesOf(kForestAGR).size(), 19u);
-  EXPECT_EQ(FeatureIndicesOf(kForestAR).size(), 17u);
+  EXPECT_EQ(FeatureIndicesOf(kForestAGR).size(), 23u);
+  // AR: everything but the parallax features 17, 18 (the floor position 19..22 included).
+  const auto ar = FeatureIndicesOf(kForestAR);
+  ASSERT_EQ(ar.size(), 21u);
+  EXPECT_EQ(ar[16], 16);
+  EXPECT_EQ(ar[17], kFirstFloorPositionFeature);
   const auto no_he = FeatureIndicesOf(kForestAGRNoHomographyError);
-  ASSERT_EQ(no_he.size(), 18u);
+  ASSERT_EQ(no_he.size(), 22u);
   EXPECT_EQ(no_he[17], kFeatureDeviationAngle);
   const auto no_da = FeatureIndicesOf(kForestAGRNoDeviationAngle);
-  ASSERT_EQ(no_da.size(), 18u);
+  ASSERT_EQ(no_da.size(), 22u);
   EXPECT_EQ(no_da[17], kFeatureHomographyError);
   EXPECT_THROW(FeatureIndicesOf("XYZ"), Error);
 }

@@ -69,16 +69,37 @@ TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
     const std::vector<int>& f = model.Forest(name).feature_indices;
     for (int excluded : {6, 7, 8, 9}) EXPECT_EQ(std::count(f.begin(), f.end(), excluded), 0) << name;
   }
-  EXPECT_EQ(model.Forest(kForestAR).feature_indices.size(), static_cast<size_t>(kNumAppearanceFeatures - 4));
+  EXPECT_EQ(model.Forest(kForestAR).feature_indices.size(), static_cast<size_t>(kNumBoxFeatures - 2 - 4));
   EXPECT_EQ(model.Forest(kForestAGR).feature_indices.size(), static_cast<size_t>(kNumBoxFeatures - 4));
   EXPECT_NE(model.info.notes.find("excluded features: centre_x,centre_y,width,height"), std::string::npos);
   std::string why;
-  options.excluded_features = {19};
+  options.excluded_features = {kNumBoxFeatures};
   EXPECT_FALSE(options.Check(&why));
   options.excluded_features.clear();
-  for (int i = 0; i < kNumAppearanceFeatures; ++i) options.excluded_features.push_back(i);
+  for (int i = 0; i < kNumBoxFeatures; ++i) {
+    if (i != kFeatureHomographyError && i != kFeatureDeviationAngle) options.excluded_features.push_back(i);
+  }
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("AR"), std::string::npos);
+}
+
+// By default the forests read the box's floor position and not its image
+// position (a prior of the training rig's camera pose).
+TEST(Trainer, DefaultForestsReadTheFloorPositionNotTheImagePosition) {
+  const TrainingSet set = SmallSet();
+  TrainOptions options;
+  options.forest.num_trees = 3;
+  options.quiet = true;
+  TrainSummary summary;
+  const ObstacleModel model = TrainFromSet(set, options, &summary);
+  for (const std::string name : {kForestAR, kForestAGR}) {
+    const std::vector<int>& f = model.Forest(name).feature_indices;
+    for (int i : kRigDependentFeatures) EXPECT_EQ(std::count(f.begin(), f.end(), i), 0) << name;
+    EXPECT_EQ(std::count(f.begin(), f.end(), 5), 1) << name << ": the aspect ratio stays";
+    for (int i = kFirstFloorPositionFeature; i < kNumBoxFeatures; ++i) EXPECT_EQ(std::count(f.begin(), f.end(), i), 1) << name;
+  }
+  EXPECT_TRUE(model.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1));
+  EXPECT_FALSE(model.ReadsFeatures(kFeatureCentreX, 9));
 }
 
 // Mining rounds grow the set by what each round added, retrain, and name the
