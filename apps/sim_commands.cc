@@ -148,6 +148,14 @@ void AddDatasetCommand(CLI::App& sim) {
   cmd->add_option("--distortion", o->rig.distortion,
                   "Lens: none (pinhole-radtan, zero distortion), radtan or equidistant (random mild distortion)")
       ->capture_default_str();
+  // The rig is drawn once per root, uniformly in these ranges (sim/rig.h).
+  cmd->add_option("--camera-height-min", o->rig.min_height, "Lowest camera height above the floor (m) a root's rig is drawn from...")
+      ->capture_default_str();
+  cmd->add_option("--camera-height-max", o->rig.max_height, "...highest (ORG's robot: 0.16)")->capture_default_str();
+  cmd->add_option("--camera-pitch-min", o->rig.min_pitch_deg, "Least downward camera pitch (deg)...")->capture_default_str();
+  cmd->add_option("--camera-pitch-max", o->rig.max_pitch_deg, "...most (ORG's robot: about 3)")->capture_default_str();
+  cmd->add_option("--fov-min", o->rig.min_fov_deg, "Narrowest horizontal field of view (deg)...")->capture_default_str();
+  cmd->add_option("--fov-max", o->rig.max_fov_deg, "...widest (ORG's camera: 68)")->capture_default_str();
   cmd->add_option("--label-first", o->label_first,
                   "First labelled frame (1-based); later frames have a partner frame for the geometry")
       ->capture_default_str();

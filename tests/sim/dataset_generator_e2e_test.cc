@@ -2,6 +2,7 @@
 
 #include "sim/dataset_generator.h"
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -108,6 +109,28 @@ TEST(SimDataset, SecondSplitReusesTheRootsRig) {
   SimDatasetOptions other_size = test;
   other_size.rig.width = 320;
   EXPECT_THROW(GenerateDataset(other_size), UsageError);
+}
+
+// The rig is drawn inside the mount ranges given (`org sim dataset
+// --camera-height-min ...`): an ORG-like low, level camera.
+TEST(SimDataset, RigDrawnInsideTheGivenMountRanges) {
+  testing::TestDir dir;
+  SimDatasetOptions o = Tiny(dir.path(), 5);
+  o.scenes = 1;
+  o.rig.min_height = 0.15;
+  o.rig.max_height = 0.17;
+  o.rig.min_pitch_deg = 1;
+  o.rig.max_pitch_deg = 3;
+  o.rig.min_fov_deg = o.rig.max_fov_deg = 68;
+  GenerateDataset(o);
+  const CalibrationBundle rig = CalibrationBundle::Read(dir / "calibration.yaml");
+  EXPECT_GE(rig.ground.distance, 0.15);
+  EXPECT_LE(rig.ground.distance, 0.17);
+  // The floor's normal in the camera frame is (0, -cos p, -sin p) up to the roll.
+  const double pitch_deg = std::asin(-rig.ground.normal.z()) * 180 / M_PI;
+  EXPECT_GE(pitch_deg, 0.9);
+  EXPECT_LE(pitch_deg, 3.1);
+  EXPECT_NEAR(2 * std::atan(0.5 * rig.camera.width / rig.camera.fx) * 180 / M_PI, 68, 0.5);
 }
 
 TEST(SimDataset, ObjectIdsBesideEveryLabel) {
