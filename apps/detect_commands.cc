@@ -160,6 +160,10 @@ void AddTrainCommand(CLI::App& root) {
                 "Proposals: each refinement step moves a box side to the better of its two trial positions\n"
                 "(out or in), not the first that raises the objectness; the model records it and detection\n"
                 "uses the same");
+  cmd->add_flag("--unpaired-frames,!--no-unpaired-frames", o.unpaired_frames,
+               "Labelled frames without a partner frame (stops, turns) also train the AR forest, which\n"
+               "scores such frames at detection (off: skipped, as the authors)")
+      ->capture_default_str();
   cmd->add_option("--target", args->target,
                   "Training target of a box: 'box-iou' (its IoU with the obstacle's bounding box: thin and\n"
                   "hollow shapes, whose pixels fill a fraction of any box, still get targets near 1) or\n"

@@ -155,17 +155,17 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
       ++set.labelled_frames;
       if (!pairs[t]) {
         ++set.frames_without_pair;
-        continue;
+        if (!options.unpaired_frames) continue;
       }
       if (options.max_frames > 0 && set.frames_used >= static_cast<size_t>(options.max_frames)) break;
-      const FrameContext& previous = context(*pairs[t]);
+      const FrameContext* previous = pairs[t] ? &context(*pairs[t]) : nullptr;
       const FrameContext& current = context(t);
       cv::Mat label = *sequence.ReadLabel(t);
       if (label.size() != current.bgr.size()) {
         cv::resize(label, label, current.bgr.size(), 0, 0, cv::INTER_NEAREST);
       }
       const ObstacleInstancesOfLabel instances = LabelInstances(label);
-      const FrameAnalysis analysis = detector->Analyze(current, &previous, nullptr, &instances.boxes);
+      const FrameAnalysis analysis = detector->Analyze(current, previous, nullptr, &instances.boxes);
       std::vector<cv::Rect> proposal_boxes;
       std::vector<float> objectness;
       std::vector<size_t> proposal_slot, extra_slot(instances.boxes.size(), SIZE_MAX);
@@ -192,8 +192,9 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
         set.candidates.push_back(MiningCandidates(analysis, proposal_boxes, proposal_slot, samples, label, options));
       }
       ++set.frames_used;
-      // Frames before the partner are not needed again.
-      while (!cache.empty() && cache.begin()->first < *pairs[t]) cache.erase(cache.begin());
+      // Frames before the partner (or this frame, without one) are not needed again.
+      const size_t oldest_needed = pairs[t] ? *pairs[t] : t;
+      while (!cache.empty() && cache.begin()->first < oldest_needed) cache.erase(cache.begin());
     }
     progress.Add(1, std::to_string(set.all.num_samples()) + " samples");
   }
@@ -218,6 +219,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
                               ? options.detector.edges.model_path
                               : std::string();
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
+  if (options.unpaired_frames) model.info.notes += "; unpaired frames train AR";
   if (!options.excluded_features.empty()) {
     std::string names;
     for (int i : options.excluded_features) names += (names.empty() ? "" : ",") + BoxFeatureNames()[i];
@@ -239,6 +241,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   s.labelled_frames = set.labelled_frames;
   s.frames_used = set.frames_used;
   s.frames_without_pair = set.frames_without_pair;
+  s.unpaired_frames = options.unpaired_frames;
   s.samples_ar = set.all.num_samples();
   size_t positives = 0;
   for (float y : set.all.y) positives += y > 0 ? 1 : 0;
@@ -357,7 +360,8 @@ void PrintMiningSummary(const TrainSummary& s, std::ostream& out) {
 
 void PrintTrainSummary(const TrainSummary& s, std::ostream& out) {
   out << "sequences: " << s.sequences << ", labelled frames: " << s.labelled_frames << ", used: " << s.frames_used
-      << " (without a partner frame: " << s.frames_without_pair << ")\n";
+      << " (without a partner frame: " << s.frames_without_pair << (s.unpaired_frames ? ", used for AR" : ", skipped")
+      << ")\n";
   out << "samples: " << s.samples_ar << " (AR), " << s.samples_agr << " with geometry (AGR); "
       << std::fixed << std::setprecision(1) << 100.0 * s.positive_share << "% with IoU target > 0\n";
   out << "time: features " << std::setprecision(1) << s.extract_seconds << " s, forests " << s.train_seconds

@@ -45,6 +45,10 @@ struct TrainOptions {
   // sees them; the floor position 19..22 says the same rig-independently
   // (issue 15 note, session 8).
   std::vector<int> excluded_features{kRigDependentFeatures.begin(), kRigDependentFeatures.end()};
+  // Labelled frames without a partner frame (stops, turns in place) train
+  // the AR forest, which scores every box of such frames at detection; off:
+  // they are skipped (the authors' training uses paired frames only).
+  bool unpaired_frames = false;
   int max_frames = 0;                // stop after this many frames (0 = all; for quick runs)
   uint64_t seed = 1;                 // sample selection and forests
   bool quiet = false;                // no progress lines
@@ -78,6 +82,7 @@ struct TrainSummary {
   size_t labelled_frames = 0;
   size_t frames_used = 0;
   size_t frames_without_pair = 0;
+  bool unpaired_frames = false;      // frames_without_pair are in frames_used (AR only)
   size_t samples_ar = 0;
   size_t samples_agr = 0;
   double positive_share = 0;         // of AR samples with target > 0

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include "core/logging.h"
+#include "sim/sim_sequence.h"
+#include "tests/support/test_dir.h"
+
 namespace org::detect {
 namespace {
 
@@ -100,6 +104,35 @@ TEST(Trainer, DefaultForestsReadTheFloorPositionNotTheImagePosition) {
   }
   EXPECT_TRUE(model.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1));
   EXPECT_FALSE(model.ReadsFeatures(kFeatureCentreX, 9));
+}
+
+// A labelled frame without a partner (here the first, 0 m travelled) is
+// skipped by default; with unpaired_frames it adds samples for AR only, and
+// the paired frames' samples stay exactly the same.
+TEST(Trainer, UnpairedFramesTrainOnlyTheAppearanceForest) {
+  SetVerbosity(Verbosity::kQuiet);
+  testing::TestDir dir;
+  sim::SimSequenceSpec spec;
+  spec.width = 256;
+  spec.height = 144;
+  spec.frames = 4;
+  spec.step = 0.06;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  sim::WriteSimSequence(seq, dir.path(), {"train", seq.scene_name, "001"});
+  TrainOptions options;
+  options.detector.working_width = 256;
+  options.detector.pairing.min_travel_m = 0.05;
+  options.quiet = true;
+  const TrainingSet paired_only = CollectTrainingSet({dir.path()}, options);
+  options.unpaired_frames = true;
+  const TrainingSet all = CollectTrainingSet({dir.path()}, options);
+  EXPECT_EQ(paired_only.frames_without_pair, 1u);
+  EXPECT_EQ(paired_only.frames_used, 3u);
+  EXPECT_EQ(all.frames_used, 4u);
+  EXPECT_GT(all.all.num_samples(), paired_only.all.num_samples());
+  const auto with_geometry = [](const TrainingSet& set) { return std::count(set.has_geometry.begin(), set.has_geometry.end(), 1); };
+  EXPECT_EQ(with_geometry(all), with_geometry(paired_only));
+  EXPECT_GT(with_geometry(paired_only), 0);
 }
 
 // Mining rounds grow the set by what each round added, retrain, and name the
