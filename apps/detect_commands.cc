@@ -265,13 +265,13 @@ void AddDetectCommand(CLI::App& root) {
   cmd->add_option("--min-travel", o.min_travel_m, "Pairing distance in m (0 = the model's)")->capture_default_str();
   cmd->add_option("--max-frames", o.max_frames, "At most this many frames per sequence (0 = all)")
       ->capture_default_str();
-  cmd->add_option("--map-refine", o.map_refine,
+  cmd->add_option("--map-refine", o.map.refine,
                   "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
                   "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
                   "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
                   "detect/map_refinement.h. Empty = the detector's default, colour")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
-  cmd->add_option("--map-min-blob", o.map_min_blob,
+  cmd->add_option("--map-min-blob", o.map.min_blob,
                   "Area opening of the map: blobs smaller than this share of the image are removed at every\n"
                   "threshold (detect/area_opening.h; 0 = off; < 0 = the detector's default, 3e-4)")
       ->capture_default_str();
@@ -297,8 +297,7 @@ void AddBenchCommand(CLI::App& root) {
     std::string model = "data/models/default.orgmodel", root;
     int width = 1920, height = 1080, repeats = 5, working_width = 0, tracking_width = 0, max_proposals = -1;
     int tracker_points = -1, tracker_window = -1, tracker_iterations = -1;
-    std::string map_refine;
-    double map_min_blob = -1;
+    detect::MapOverrides map;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = root.add_subcommand(
@@ -327,9 +326,9 @@ void AddBenchCommand(CLI::App& root) {
   cmd->add_option("--tracker-iterations", args->tracker_iterations,
                   "LK iterations per pyramid level (-1 = the default)")
       ->capture_default_str();
-  cmd->add_option("--map-refine", args->map_refine, "Map refinement: none, colour or tight-box ('' = the default, colour)")
+  cmd->add_option("--map-refine", args->map.refine, "Map refinement: none, colour or tight-box ('' = the default, colour)")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
-  cmd->add_option("--map-min-blob", args->map_min_blob,
+  cmd->add_option("--map-min-blob", args->map.min_blob,
                   "Area opening of the map, as a share of the image (0 = off; < 0 = the default, 3e-4)")
       ->capture_default_str();
   cmd->callback([args] {
@@ -341,8 +340,9 @@ void AddBenchCommand(CLI::App& root) {
     if (args->tracker_points >= 0) options.tracker.max_points = args->tracker_points;
     if (args->tracker_window >= 0) options.tracker.window = args->tracker_window;
     if (args->tracker_iterations >= 0) options.tracker.max_iterations = args->tracker_iterations;
-    if (!args->map_refine.empty()) options.map.refinement.method = detect::MapRefinementFromString(args->map_refine);
-    if (args->map_min_blob >= 0) options.map.min_blob_share = args->map_min_blob;
+    std::string why;
+    if (!args->map.Check(&why)) throw UsageError("bench: " + why);
+    args->map.ApplyTo(&options.map);
     cv::Mat image_s, image_t;
     Rigid3 pose_s, pose_t;
     CalibrationBundle calibration;

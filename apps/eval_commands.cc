@@ -136,23 +136,23 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--map-min-score", o.map_min_score,
                    "Boxes scoring at or below this are left out of the map (< 0 = the paper's 0.25; 0 = no cut)")
       ->capture_default_str();
-  eval->add_option("--map-min-blob", o.map_min_blob,
+  eval->add_option("--map-min-blob", o.map_overrides.min_blob,
                    "Area opening of the map: blobs smaller than this share of the image are removed at every\n"
                    "threshold (detect/area_opening.h; 0 = off; < 0 = the detector's default, 3e-4)")
       ->capture_default_str();
-  eval->add_option("--map-refine", o.map_refine,
+  eval->add_option("--map-refine", o.map_overrides.refine,
                    "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
                    "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
                    "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
                    "detect/map_refinement.h. Empty = the detector's default, colour")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
-  eval->add_option("--map-refine-gamma", o.map_refine_gamma,
+  eval->add_option("--map-refine-gamma", o.map_overrides.refine_gamma,
                    "Exponent of the colour refinement's weight P^gamma (< 0 = the default, 2)")
       ->capture_default_str();
-  eval->add_option("--map-refine-min-weight", o.map_refine_min_weight,
+  eval->add_option("--map-refine-min-weight", o.map_overrides.refine_min_weight,
                    "Least weight a refined box gives a pixel of its own (< 0 = the default, 0.3)")
       ->capture_default_str();
-  eval->add_option("--map-refine-smoothing", o.map_refine_smoothing,
+  eval->add_option("--map-refine-smoothing", o.map_overrides.refine_smoothing,
                    "Gaussian sigma of the colour weights, as a share of the box's shorter side (< 0 = the default, 0.06)")
       ->capture_default_str();
   eval->add_option("--map-top-boxes", o.map_top_boxes, "Boxes painted into the map, best first (tau_b; < 0 = the default, 50)")

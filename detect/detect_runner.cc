@@ -42,8 +42,7 @@ bool DetectRunOptions::Check(std::string* why) const {
   if (!(mask_threshold >= 0 && mask_threshold < 1)) return fail("--mask-threshold must be in [0, 1)");
   if (min_travel_m < 0) return fail("--min-travel must be >= 0");
   if (max_frames < 0) return fail("--max-frames must be >= 0");
-  if (!(map_min_blob < 0.1)) return fail("--map-min-blob must be < 0.1 (a share of the image; < 0 = the default)");
-  return true;
+  return map.Check(why);
 }
 
 cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat& label) {
@@ -155,8 +154,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   if (options.tracking_width > 0) detector_options.tracking_width = options.tracking_width;
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
   detector_options.instances.mask_threshold = options.mask_threshold;
-  if (!options.map_refine.empty()) detector_options.map.refinement.method = MapRefinementFromString(options.map_refine);
-  if (options.map_min_blob >= 0) detector_options.map.min_blob_share = options.map_min_blob;
+  options.map.ApplyTo(&detector_options.map);
   detector_options.variant = ScoringVariantFromString(options.variant);
 
   DetectRunSummary summary;

@@ -40,8 +40,7 @@ struct DetectRunOptions {
   int tracking_width = 0;             // 0 = the model's
   float mask_threshold = 0.515f;
   double min_travel_m = 0;            // 0 = the model's
-  std::string map_refine;             // "" = the detector's default, "none" or "colour" (map_refinement.h)
-  double map_min_blob = -1;           // < 0: the detector's default (MapOptions::min_blob_share; 0 = off)
+  MapOverrides map;                   // the map's options (empty / < 0: the detector's defaults)
   bool write_images = true;           // prob/mask/overlay PNGs
   bool write_proposals = false;       // <frame>_proposals.csv
   int max_frames = 0;                 // per sequence, 0 = all

@@ -25,6 +25,26 @@ MapNormalisation MapNormalisationFromString(const std::string& name) {
   throw UsageError("unknown map variant '" + name + "' (expected paper, unnormalised or weighted-mean)");
 }
 
+bool MapOverrides::Check(std::string* why) const {
+  if (!(min_blob < 0.1)) {
+    if (why) *why = "--map-min-blob must be < 0.1 (a share of the image; < 0 = the default)";
+    return false;
+  }
+  if (!refine.empty() && refine != "none" && refine != "colour" && refine != "tight-box") {
+    if (why) *why = "--map-refine must be none, colour or tight-box, not '" + refine + "'";
+    return false;
+  }
+  return true;
+}
+
+void MapOverrides::ApplyTo(MapOptions* map) const {
+  if (!refine.empty()) map->refinement.method = MapRefinementFromString(refine);
+  if (min_blob >= 0) map->min_blob_share = min_blob;
+  if (refine_gamma >= 0) map->refinement.gamma = refine_gamma;
+  if (refine_min_weight >= 0) map->refinement.min_weight = refine_min_weight;
+  if (refine_smoothing >= 0) map->refinement.smoothing = refine_smoothing;
+}
+
 bool MapOptions::Check(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;

@@ -47,6 +47,19 @@ struct MapOptions {
   bool Check(std::string* why) const;
 };
 
+// Overrides of the detector's map options from a command line (`org detect`,
+// `org eval`, `org bench`): an empty string or a negative number keeps the
+// default.
+struct MapOverrides {
+  std::string refine;          // "none", "colour" or "tight-box" (map_refinement.h)
+  double min_blob = -1;        // MapOptions::min_blob_share (0 = off; < 0.1)
+  double refine_gamma = -1;    // MapRefinementOptions::gamma
+  double refine_min_weight = -1;
+  double refine_smoothing = -1;
+  bool Check(std::string* why) const;  // names the bad option
+  void ApplyTo(MapOptions* map) const;  // throws UsageError for an unknown refinement
+};
+
 struct MapBox {
   cv::Rect box;      // pixels of the map's grid
   float score = 0;

@@ -210,7 +210,7 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
-  else if (!(map_min_blob < 0.1)) *why = "map min blob must be < 0.1 (a share of the image; < 0 = the default)";
+  else if (!map_overrides.Check(why)) return false;
   else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
     *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
   else if (!perturbation.Check(why)) return false;
@@ -239,11 +239,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
   if (options.map_min_score >= 0) detector_options.map.min_score = static_cast<float>(options.map_min_score);
-  if (options.map_min_blob >= 0) detector_options.map.min_blob_share = options.map_min_blob;
-  if (!options.map_refine.empty()) detector_options.map.refinement.method = detect::MapRefinementFromString(options.map_refine);
-  if (options.map_refine_gamma >= 0) detector_options.map.refinement.gamma = options.map_refine_gamma;
-  if (options.map_refine_min_weight >= 0) detector_options.map.refinement.min_weight = options.map_refine_min_weight;
-  if (options.map_refine_smoothing >= 0) detector_options.map.refinement.smoothing = options.map_refine_smoothing;
+  options.map_overrides.ApplyTo(&detector_options.map);
   if (options.map_top_boxes >= 0) detector_options.map.top_boxes = options.map_top_boxes;
   PairingOptions common_pairing = detector_options.pairing;
   common_pairing.min_travel_m = options.common_pair_travel_m;

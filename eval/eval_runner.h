@@ -70,13 +70,9 @@ struct EvalOptions {
   // (< 0 = the paper's 0.25).
   std::string map = "paper";
   double map_min_score = -1;
-  double map_min_blob = -1;  // < 0: the detector's default (MapOptions::min_blob_share)
-  // The map's refinement (map_refinement.h): "" = the detector's default,
-  // "none" (whole boxes, the paper's) or "colour"; its gamma (< 0 = default).
-  std::string map_refine;
-  double map_refine_gamma = -1;
-  double map_refine_min_weight = -1;
-  double map_refine_smoothing = -1;  // < 0: the default (MapRefinementOptions::smoothing)
+  // The map's area opening and refinement (map_refinement.h): "" / < 0 =
+  // the detector's defaults; refine "none" is the paper's whole boxes.
+  detect::MapOverrides map_overrides;
   int map_top_boxes = -1;            // < 0: the default tau_b (50)
   // Where instances are lost and false blobs lie (miss_diagnosis.h), for
   // `variant` (or AGR+AR with `variants`), at its operating point.

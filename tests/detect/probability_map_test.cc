@@ -97,3 +97,41 @@ TEST(ProbabilityMap, VariantNames) {
 
 }  // namespace
 }  // namespace org::detect
+
+namespace org::detect {
+namespace {
+
+// The command line's map overrides: empty / negative keep the detector's
+// defaults, the rest replace them; bad values are named.
+TEST(MapOverrides, KeepDefaultsUnlessGivenAndNameBadValues) {
+  const MapOptions defaults;
+  MapOptions map = defaults;
+  MapOverrides none;
+  std::string why;
+  EXPECT_TRUE(none.Check(&why));
+  none.ApplyTo(&map);
+  EXPECT_EQ(map.refinement.method, defaults.refinement.method);
+  EXPECT_EQ(map.min_blob_share, defaults.min_blob_share);
+  EXPECT_EQ(map.refinement.gamma, defaults.refinement.gamma);
+
+  MapOverrides paper;
+  paper.refine = "none";
+  paper.min_blob = 0;
+  paper.refine_gamma = 1.5;
+  paper.ApplyTo(&map);
+  EXPECT_EQ(map.refinement.method, MapRefinement::kNone);
+  EXPECT_EQ(map.min_blob_share, 0.0);
+  EXPECT_EQ(map.refinement.gamma, 1.5);
+
+  MapOverrides bad;
+  bad.min_blob = 0.2;
+  EXPECT_FALSE(bad.Check(&why));
+  EXPECT_NE(why.find("--map-min-blob"), std::string::npos);
+  bad.min_blob = -1;
+  bad.refine = "sharpen";
+  EXPECT_FALSE(bad.Check(&why));
+  EXPECT_NE(why.find("sharpen"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace org::detect
