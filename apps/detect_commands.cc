@@ -156,6 +156,10 @@ void AddTrainCommand(CLI::App& root) {
                 "instead of the best 1000, so that no kept box is an unrefined window (finds the boxes of\n"
                 "large straight-sided obstacles; about twice the proposal time); the model records it and\n"
                 "detection uses the same");
+  cmd->add_flag("--floor-start,!--no-floor-start", o.detector.tracker.start_at_floor_prediction,
+               "Tracking: start each edge point's LK search at the floor homography's prediction H x\n"
+               "(points below the horizon) instead of at x; the model records it and detection does the same")
+      ->capture_default_str();
   cmd->add_flag("--refine-best-direction", o.detector.proposals.refine_best_direction,
                 "Proposals: each refinement step moves a box side to the better of its two trial positions\n"
                 "(out or in), not the first that raises the objectness; the model records it and detection\n"

@@ -92,6 +92,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.proposals.kappa = model.info.proposal_kappa;
   options.proposals.refine_at_least_max_boxes = model.info.proposal_refine_at_least_max_boxes;
   options.proposals.refine_best_direction = model.info.proposal_refine_best_direction;
+  options.tracker.start_at_floor_prediction = model.info.tracker_starts_at_floor_prediction;
   return options;
 }
 
@@ -210,8 +211,13 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     points.reserve(keep.size());
     for (size_t i : keep) points.push_back(a.edge_points[i].pixel);
     // Edge points are in working pixels; tracking may run finer and gives them back in working pixels.
-    const std::vector<TrackedPoint> tracks =
-        TrackPointsAtScale(current.tracking, previous->tracking, points, a.work_size, options_.tracker);
+    std::vector<cv::Point2f> starts;
+    if (options_.tracker.start_at_floor_prediction && calibration_.has_ground) {
+      starts = FloorPredictions(points, WorkingCamera(a.full_size), a.homography, calibration_.ground, a.work_size);
+    }
+    const std::vector<TrackedPoint> tracks = TrackPointsAtScale(current.tracking, previous->tracking, points,
+                                                                a.work_size, options_.tracker,
+                                                                starts.empty() ? nullptr : &starts);
     a.timings.tracking = MillisecondsSince(t);
     t = Clock::now();
     a.parallax = ComputeParallax(tracks, WorkingCamera(a.full_size), a.homography, a.gamma, options_.parallax);

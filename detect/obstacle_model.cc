@@ -57,6 +57,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "proposal_kappa" << YAML::Value << info.proposal_kappa;
   e << YAML::Key << "proposal_refine_at_least_max_boxes" << YAML::Value << info.proposal_refine_at_least_max_boxes;
   e << YAML::Key << "proposal_refine_best_direction" << YAML::Value << info.proposal_refine_best_direction;
+  e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -80,6 +81,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.proposal_kappa = n["proposal_kappa"].as<float>(1.7f);
     info.proposal_refine_at_least_max_boxes = n["proposal_refine_at_least_max_boxes"].as<bool>(false);
     info.proposal_refine_best_direction = n["proposal_refine_best_direction"].as<bool>(false);
+    info.tracker_starts_at_floor_prediction = n["tracker_starts_at_floor_prediction"].as<bool>(false);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }

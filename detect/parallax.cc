@@ -22,6 +22,30 @@ bool ParallaxOptions::Check(std::string* why) const {
   return true;
 }
 
+std::vector<cv::Point2f> FloorPredictions(const std::vector<cv::Point2f>& points, const CameraModel& camera,
+                                          const Eigen::Matrix3d& H, const GroundPlane& ground, cv::Size size) {
+  const Eigen::Matrix3d K_inv = camera.K().inverse();
+  const double margin_x = 0.25 * size.width, margin_y = 0.25 * size.height;
+  std::vector<cv::Point2f> out;
+  out.reserve(points.size());
+  for (const cv::Point2f& p : points) {
+    const Eigen::Vector2d u = camera.UndistortPixel(Eigen::Vector2d(p.x, p.y));
+    const Eigen::Vector3d ray = K_inv * u.homogeneous();
+    cv::Point2f start = p;
+    if (ground.normal.dot(ray) < 0) {
+      const Eigen::Vector3d h = H * u.homogeneous();
+      if (h.z() > 0) {
+        const Eigen::Vector2d g = camera.DistortPixel(h.hnormalized());
+        if (g.x() > -margin_x && g.x() < size.width + margin_x && g.y() > -margin_y && g.y() < size.height + margin_y) {
+          start = cv::Point2f(static_cast<float>(g.x()), static_cast<float>(g.y()));
+        }
+      }
+    }
+    out.push_back(start);
+  }
+  return out;
+}
+
 std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& tracks,
                                            const CameraModel& camera, const Eigen::Matrix3d& H,
                                            int gamma, const ParallaxOptions& options) {

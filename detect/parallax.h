@@ -32,6 +32,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/camera_model.h"
+#include "core/ground_plane.h"
 #include "detect/point_tracker.h"
 #include "detect/row_buckets.h"
 
@@ -55,6 +56,14 @@ struct ParallaxOptions {
 // Per-point parallax. `camera` is the camera at the working resolution (its
 // undistortion is applied to x and a); H maps undistorted working pixels of
 // t to s; gamma is +1 / -1.
+// Where each edge point x of frame t would be in frame s if it lay on the
+// floor: g = H x (undistorted through `camera`, distorted back), for the
+// tracker to start from (TrackerOptions::start_at_floor_prediction). A point
+// whose ray does not meet the floor (at or above the horizon), or whose g
+// falls more than a quarter of the image outside it, starts at x itself.
+std::vector<cv::Point2f> FloorPredictions(const std::vector<cv::Point2f>& points, const CameraModel& camera,
+                                          const Eigen::Matrix3d& H, const GroundPlane& ground, cv::Size size);
+
 std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& tracks,
                                            const CameraModel& camera, const Eigen::Matrix3d& H,
                                            int gamma, const ParallaxOptions& options = {});

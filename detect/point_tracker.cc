@@ -46,18 +46,26 @@ std::vector<size_t> SubsampleIndices(size_t n, int max_points) {
 
 std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const TrackingImage& image_s,
                                       const std::vector<cv::Point2f>& points_t,
-                                      const TrackerOptions& options) {
+                                      const TrackerOptions& options,
+                                      const std::vector<cv::Point2f>* start_s) {
   std::vector<TrackedPoint> out(points_t.size());
   if (points_t.empty()) return out;
   ORG_CHECK(image_t.size == image_s.size) << "tracked frames differ in size";
+  ORG_CHECK(start_s == nullptr || start_s->size() == points_t.size()) << "tracking: one start per point";
   const cv::Size win(options.window, options.window);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.max_iterations,
                                   options.epsilon);
   std::vector<cv::Point2f> forward;
   std::vector<uchar> status_f, status_b;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
-                           options.max_level, criteria);
+  if (start_s != nullptr) {
+    forward = *start_s;
+    cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
+                             options.max_level, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+  } else {
+    cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
+                             options.max_level, criteria);
+  }
   // The way back only for the points found forward (each point's track
   // depends on its own window alone), starting from where they came from.
   std::vector<size_t> found;
@@ -88,16 +96,21 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
 
 std::vector<TrackedPoint> TrackPointsAtScale(const TrackingImage& image_t, const TrackingImage& image_s,
                                              const std::vector<cv::Point2f>& points_t, cv::Size points_size,
-                                             const TrackerOptions& options) {
-  if (image_t.size == points_size) return TrackPoints(image_t, image_s, points_t, options);
+                                             const TrackerOptions& options,
+                                             const std::vector<cv::Point2f>* start_s) {
+  if (image_t.size == points_size) return TrackPoints(image_t, image_s, points_t, options, start_s);
   ORG_CHECK(points_size.width > 0 && points_size.height > 0) << "tracking: the points' image size is empty";
   const float sx = static_cast<float>(image_t.size.width) / points_size.width;
   const float sy = static_cast<float>(image_t.size.height) / points_size.height;
   const float fb_scale = 1.f / std::sqrt(sx * sy);
-  std::vector<cv::Point2f> scaled;
-  scaled.reserve(points_t.size());
-  for (const cv::Point2f& p : points_t) scaled.emplace_back(sx * (p.x + 0.5f) - 0.5f, sy * (p.y + 0.5f) - 0.5f);
-  std::vector<TrackedPoint> tracks = TrackPoints(image_t, image_s, scaled, options);
+  const auto up = [&](const std::vector<cv::Point2f>& in) {
+    std::vector<cv::Point2f> scaled;
+    scaled.reserve(in.size());
+    for (const cv::Point2f& p : in) scaled.emplace_back(sx * (p.x + 0.5f) - 0.5f, sy * (p.y + 0.5f) - 0.5f);
+    return scaled;
+  };
+  const std::vector<cv::Point2f> scaled_start = start_s ? up(*start_s) : std::vector<cv::Point2f>();
+  std::vector<TrackedPoint> tracks = TrackPoints(image_t, image_s, up(points_t), options, start_s ? &scaled_start : nullptr);
   for (size_t i = 0; i < tracks.size(); ++i) {
     TrackedPoint& p = tracks[i];
     p.x = points_t[i];

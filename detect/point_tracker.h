@@ -26,6 +26,13 @@ struct TrackerOptions {
   int max_iterations = 30; // per level (OpenCV default)
   double epsilon = 0.01;   // (OpenCV default)
   int max_points = 3000;   // subsample evenly to at most this many points (0 = all)
+  // Start each point's forward search at the floor homography's prediction
+  // g = H x (the detector passes it for points whose ray meets the floor)
+  // instead of at x. LK then only has to find the parallax a - g, not the
+  // whole floor motion: a low camera sees the near floor move tens of px per
+  // pair, beyond what the pyramid recovers, and a point caught halfway is
+  // lost or, worse, reads as parallax. Models record it (old ones: off).
+  bool start_at_floor_prediction = true;
   bool Check(std::string* why) const;
 };
 
@@ -43,9 +50,13 @@ struct TrackingImage {
 };
 TrackingImage BuildTrackingImage(const cv::Mat& gray, const TrackerOptions& options);
 
+// `start_s` (optional, one per point, in I_s's pixels): where the forward
+// search of each point starts (cv::OPTFLOW_USE_INITIAL_FLOW); without it,
+// at the point itself. The way back always starts at x.
 std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const TrackingImage& image_s,
                                       const std::vector<cv::Point2f>& points_t,
-                                      const TrackerOptions& options);
+                                      const TrackerOptions& options,
+                                      const std::vector<cv::Point2f>* start_s = nullptr);
 
 // TrackPoints for points given in the pixels of an image of `points_size`
 // while the tracking images have another size (tracking at a finer
@@ -56,10 +67,12 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
 //   u_track + 0.5 = s_x (u + 0.5),  v_track + 0.5 = s_y (v + 0.5)
 // each point is tracked at the tracking size and its correspondence a is
 // mapped back the same way; fb_error is divided by sqrt(s_x s_y). So x, a
-// and fb_error are in the points' pixels. Equal sizes: TrackPoints itself.
+// and fb_error are in the points' pixels (`start_s` too). Equal sizes:
+// TrackPoints itself.
 std::vector<TrackedPoint> TrackPointsAtScale(const TrackingImage& image_t, const TrackingImage& image_s,
                                              const std::vector<cv::Point2f>& points_t, cv::Size points_size,
-                                             const TrackerOptions& options);
+                                             const TrackerOptions& options,
+                                             const std::vector<cv::Point2f>* start_s = nullptr);
 
 // Evenly spaced subset of indices 0..n-1 of at most max_points (all when 0).
 std::vector<size_t> SubsampleIndices(size_t n, int max_points);

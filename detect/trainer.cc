@@ -228,6 +228,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.proposal_kappa = options.detector.proposals.kappa;
   model.info.proposal_refine_at_least_max_boxes = options.detector.proposals.refine_at_least_max_boxes;
   model.info.proposal_refine_best_direction = options.detector.proposals.refine_best_direction;
+  model.info.tracker_starts_at_floor_prediction = options.detector.tracker.start_at_floor_prediction;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

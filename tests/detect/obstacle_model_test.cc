@@ -98,6 +98,21 @@ TEST(ObstacleModel, ProposalRefinementRoundTripAndDetectorOptions) {
   EXPECT_TRUE(on.proposals.refine_best_direction);
 }
 
+// The tracker's start at the floor prediction travels with the model: new
+// training turns it on, a model without it (older files) tracks from x.
+TEST(ObstacleModel, TrackerStartRoundTripAndDetectorOptions) {
+  EXPECT_TRUE(TrackerOptions().start_at_floor_prediction);
+  testing::TestDir dir;
+  ObstacleModel model;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  EXPECT_FALSE(DetectorOptions::FromModel(model).tracker.start_at_floor_prediction);
+  model.info.tracker_starts_at_floor_prediction = true;
+  model.Save(dir / "on.orgmodel");
+  const ObstacleModel back = ObstacleModel::Load(dir / "on.orgmodel");
+  EXPECT_TRUE(back.info.tracker_starts_at_floor_prediction);
+  EXPECT_TRUE(DetectorOptions::FromModel(back).tracker.start_at_floor_prediction);
+}
+
 TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {
   ObstacleModel model;
   model.info.tracking_width = 1280;

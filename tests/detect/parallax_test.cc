@@ -37,6 +37,25 @@ struct Rig {
   }
 };
 
+// The tracker's start: a floor point's prediction is where it is seen in s;
+// a point above the horizon (a wall far ahead) starts where it is.
+TEST(Parallax, FloorPredictionsForTheTrackerStart) {
+  const Rig rig;
+  const Rigid3 odom_s;                                                       // identity
+  const Rigid3 odom_t(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.2, 0, 0));  // 20 cm ahead
+  const Eigen::Vector3d floor_point(1.8, 0.3, 0.0);
+  const Eigen::Vector2d x = rig.See(odom_t, floor_point), a = rig.See(odom_s, floor_point);
+  const cv::Point2f sky(320.f, 10.f);  // 20 deg pitch: the horizon is ~182 px above the centre
+  const Eigen::Matrix3d H = GroundHomographyFromOdometry(rig.camera.K(), odom_t, odom_s, rig.base_from_camera, rig.ground);
+  const std::vector<cv::Point2f> starts = FloorPredictions({cv::Point2f(x.x(), x.y()), sky}, rig.camera, H, rig.ground,
+                                                           cv::Size(640, 480));
+  ASSERT_EQ(starts.size(), 2u);
+  EXPECT_NEAR(starts[0].x, a.x(), 1e-3);
+  EXPECT_NEAR(starts[0].y, a.y(), 1e-3);
+  EXPECT_GT(std::hypot(a.x() - x.x(), a.y() - x.y()), 5.0);  // the motion is not trivial
+  EXPECT_EQ(starts[1], sky);
+}
+
 TEST(Parallax, FloorPointsHaveZeroHomographyErrorWithExactOdometry) {
   const Rig rig;
   const Rigid3 s = PlanarPose(0, 0, 0), t = PlanarPose(0.1, 0.02, 0.05);

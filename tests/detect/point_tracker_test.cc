@@ -46,6 +46,38 @@ TEST(PointTracker, FollowsAShiftBothWays) {
   }
 }
 
+// A motion beyond what the pyramid recovers (25 px with one level above the
+// base) is found when the search starts near it (the floor homography's
+// prediction, TrackerOptions::start_at_floor_prediction), and not from x.
+TEST(PointTracker, StartingAtAPredictionRecoversALargeMotion) {
+  TrackerOptions options;
+  options.max_level = 1;
+  const cv::Mat t = Texture(3);
+  const cv::Mat s = Shifted(t, 25.f, -8.f);
+  std::vector<cv::Point2f> points, starts;
+  for (int y = 40; y < 120; y += 10) {
+    for (int x = 40; x < 180; x += 10) {
+      points.emplace_back(static_cast<float>(x), static_cast<float>(y));
+      starts.emplace_back(x + 23.5f, y - 7.f);  // the prediction, 1-2 px off
+    }
+  }
+  const TrackingImage image_t = BuildTrackingImage(t, options), image_s = BuildTrackingImage(s, options);
+  const auto accurate = [&](const std::vector<TrackedPoint>& tracks) {
+    int n = 0;
+    for (size_t i = 0; i < tracks.size(); ++i) {
+      n += tracks[i].ok && std::abs(tracks[i].a.x - points[i].x - 25.f) < 0.2f &&
+           std::abs(tracks[i].a.y - points[i].y + 8.f) < 0.2f && tracks[i].fb_error < 0.2f;
+    }
+    return n;
+  };
+  const int from_x = accurate(TrackPoints(image_t, image_s, points, options));
+  const int from_start = accurate(TrackPoints(image_t, image_s, points, options, &starts));
+  EXPECT_EQ(from_start, static_cast<int>(points.size()));
+  EXPECT_LT(from_x, static_cast<int>(points.size()) / 2);
+  // The same through the scaled entry point (equal sizes: TrackPoints itself).
+  EXPECT_EQ(accurate(TrackPointsAtScale(image_t, image_s, points, t.size(), options, &starts)), from_start);
+}
+
 TEST(PointTracker, LostPointsAreFlaggedWithInfiniteError) {
   const TrackerOptions options;
   const cv::Mat t = Texture(2);
