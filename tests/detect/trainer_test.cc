@@ -44,7 +44,9 @@ TrainingSet SmallSet() {
   return set;
 }
 
-// TrainFromSet trains AGR on the flagged samples only and AR on all.
+// TrainFromSet trains AGR on the flagged samples only and AR on all; by
+// default the forests read the box's floor position and not its image
+// position (a prior of the training rig's camera pose).
 TEST(Trainer, TrainFromSetSplitsTheSamples) {
   const TrainingSet set = SmallSet();
   TrainOptions options;
@@ -56,6 +58,14 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
   EXPECT_EQ(summary.samples_agr, 20u);
   EXPECT_TRUE(model.Has(kForestAR));
   EXPECT_TRUE(model.Has(kForestAGR));
+  for (const std::string name : {kForestAR, kForestAGR}) {
+    const std::vector<int>& f = model.Forest(name).feature_indices;
+    for (int i : kRigDependentFeatures) EXPECT_EQ(std::count(f.begin(), f.end(), i), 0) << name;
+    EXPECT_EQ(std::count(f.begin(), f.end(), 5), 1) << name << ": the aspect ratio stays";
+    for (int i = kFirstFloorPositionFeature; i < kNumBoxFeatures; ++i) EXPECT_EQ(std::count(f.begin(), f.end(), i), 1) << name;
+  }
+  EXPECT_TRUE(model.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1));
+  EXPECT_FALSE(model.ReadsFeatures(kFeatureCentreX, 9));
 }
 
 // Excluded features are read by no forest, the model says which, and the
@@ -85,25 +95,6 @@ TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
   }
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("AR"), std::string::npos);
-}
-
-// By default the forests read the box's floor position and not its image
-// position (a prior of the training rig's camera pose).
-TEST(Trainer, DefaultForestsReadTheFloorPositionNotTheImagePosition) {
-  const TrainingSet set = SmallSet();
-  TrainOptions options;
-  options.forest.num_trees = 3;
-  options.quiet = true;
-  TrainSummary summary;
-  const ObstacleModel model = TrainFromSet(set, options, &summary);
-  for (const std::string name : {kForestAR, kForestAGR}) {
-    const std::vector<int>& f = model.Forest(name).feature_indices;
-    for (int i : kRigDependentFeatures) EXPECT_EQ(std::count(f.begin(), f.end(), i), 0) << name;
-    EXPECT_EQ(std::count(f.begin(), f.end(), 5), 1) << name << ": the aspect ratio stays";
-    for (int i = kFirstFloorPositionFeature; i < kNumBoxFeatures; ++i) EXPECT_EQ(std::count(f.begin(), f.end(), i), 1) << name;
-  }
-  EXPECT_TRUE(model.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1));
-  EXPECT_FALSE(model.ReadsFeatures(kFeatureCentreX, 9));
 }
 
 // A labelled frame without a partner (here the first, 0 m travelled) is
