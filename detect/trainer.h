@@ -5,13 +5,14 @@
 // analysis (proposals, features, geometry) at the working resolution, the
 // training samples of training_samples.h against the label (resized to the
 // working resolution, nearest neighbour), then the forests:
-//   AR  on features 0..16 of every sample,
-//   AGR on all 19 of the samples that AGR+AR would score with it: a tracked
+//   AR  on every feature but the parallax (17, 18) of every sample,
+//   AGR on all features of the samples that AGR+AR would score with it: a tracked
 //   edge point inside and confidence >= tau_gc (TrainsGeometryForest; the
 //   authors' code selects them so), the forest learns the boxes it scores,
 //   with `variants` also AGR-no-homography-error / AGR-no-deviation-angle
 //   on the AGR samples without feature 17 / 18.
-// Frames without a partner are skipped (reference_notes item 3).
+// (both less TrainOptions::excluded_features). Frames without a partner are
+// skipped (reference_notes item 3), or train AR only (unpaired_frames).
 // Optionally (hard_negatives.rounds > 0; hard_negative_mining.h) the forests
 // are trained again, each round with the K highest-scoring target-0 boxes
 // per frame that are not samples yet added as negatives; the frames'
