@@ -83,13 +83,6 @@ void AddTrainEdgesCommand(CLI::App& train) {
   });
 }
 
-// TrainOptions' default exclusions by name, for the help text.
-std::string DefaultExclusions() {
-  std::string names;
-  for (int i : detect::TrainOptions().excluded_features) names += (names.empty() ? "" : ",") + detect::BoxFeatureNames()[i];
-  return names;
-}
-
 void AddTrainCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> roots;
@@ -208,7 +201,7 @@ void AddTrainCommand(CLI::App& root) {
                   "floor_bearing, metric_width, metric_height); `none` gives the forests all 23 features")
       ->delimiter(',')
       ->check(CLI::IsMember(feature_names))
-      ->default_str(DefaultExclusions());
+      ->default_str(detect::BoxFeatureNamesOf(detect::TrainOptions().excluded_features));
   AddTrainEdgesCommand(*cmd);
   cmd->callback([args, cmd] {
     if (cmd->got_subcommand("edges")) return;

@@ -65,6 +65,12 @@ const std::array<std::string, kNumBoxFeatures>& BoxFeatureNames() {
   return names;
 }
 
+std::string BoxFeatureNamesOf(const std::vector<int>& indices) {
+  std::string names;
+  for (int i : indices) names += (names.empty() ? "" : ",") + BoxFeatureNames().at(i);
+  return names;
+}
+
 cv::Rect ToPixelRect(const cv::Rect2f& box, cv::Size size) {
   const int x0 = std::clamp(static_cast<int>(std::lround(box.x)), 0, size.width);
   const int y0 = std::clamp(static_cast<int>(std::lround(box.y)), 0, size.height);

@@ -70,6 +70,8 @@ using BoxFeatureVector = std::array<float, kNumBoxFeatures>;
 
 // Short names, for importance tables and JSON ("max_edge", ..., "metric_height").
 const std::array<std::string, kNumBoxFeatures>& BoxFeatureNames();
+// The names of `indices` (each in [0, kNumBoxFeatures)), comma-separated.
+std::string BoxFeatureNamesOf(const std::vector<int>& indices);
 
 // Precomputed per-frame structures of one frame (working resolution).
 // Appearance() is const and thread safe.

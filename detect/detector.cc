@@ -192,6 +192,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, proposal_options);
   a.timings.proposals = MillisecondsSince(t);
 
+  const CameraModel camera = WorkingCamera(a.full_size);
   a.has_pair = previous != nullptr;
   if (a.has_pair) {
     ORG_CHECK(previous->bgr.size() == current.bgr.size()) << "paired frames differ in size";
@@ -201,7 +202,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
       const Eigen::Matrix3d S = PixelScaling(f);
       a.homography = S * *external_homography * S.inverse();
     } else {
-      a.homography = GroundHomographyFromOdometry(WorkingCamera(a.full_size).K(), current.odom_from_base,
+      a.homography = GroundHomographyFromOdometry(camera.K(), current.odom_from_base,
                                                   previous->odom_from_base, calibration_.base_from_camera,
                                                   calibration_.ground);
     }
@@ -213,14 +214,14 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     // Edge points are in working pixels; tracking may run finer and gives them back in working pixels.
     std::vector<cv::Point2f> starts;
     if (options_.tracker.start_at_floor_prediction && calibration_.has_ground) {
-      starts = FloorPredictions(points, WorkingCamera(a.full_size), a.homography, calibration_.ground, a.work_size);
+      starts = FloorPredictions(points, camera, a.homography, calibration_.ground, a.work_size);
     }
     const std::vector<TrackedPoint> tracks = TrackPointsAtScale(current.tracking, previous->tracking, points,
                                                                 a.work_size, options_.tracker,
                                                                 starts.empty() ? nullptr : &starts);
     a.timings.tracking = MillisecondsSince(t);
     t = Clock::now();
-    a.parallax = ComputeParallax(tracks, WorkingCamera(a.full_size), a.homography, a.gamma, options_.parallax);
+    a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, options_.parallax);
     a.timings.parallax = MillisecondsSince(t);
   }
 
@@ -228,7 +229,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   const BoxFeatureExtractor extractor(current.bgr, a.edges.strength);
   const BoxGeometryIndex geometry(a.parallax, a.work_size);
   std::optional<FloorPosition> floor;
-  if (calibration_.has_ground) floor.emplace(WorkingCamera(a.full_size), calibration_.ground);
+  if (calibration_.has_ground) floor.emplace(camera, calibration_.ground);
   std::vector<std::pair<BoxProposal, int>> boxes;  // (box, extra index)
   for (const BoxProposal& p : proposals) boxes.push_back({p, -1});
   if (extra_work_boxes) {

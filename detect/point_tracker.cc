@@ -58,14 +58,9 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
   std::vector<cv::Point2f> forward;
   std::vector<uchar> status_f, status_b;
   std::vector<float> err;
-  if (start_s != nullptr) {
-    forward = *start_s;
-    cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
-                             options.max_level, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
-  } else {
-    cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
-                             options.max_level, criteria);
-  }
+  if (start_s != nullptr) forward = *start_s;
+  cv::calcOpticalFlowPyrLK(image_t.pyramid, image_s.pyramid, points_t, forward, status_f, err, win,
+                           options.max_level, criteria, start_s != nullptr ? cv::OPTFLOW_USE_INITIAL_FLOW : 0);
   // The way back only for the points found forward (each point's track
   // depends on its own window alone), starting from where they came from.
   std::vector<size_t> found;

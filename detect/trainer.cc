@@ -221,9 +221,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
   if (options.unpaired_frames) model.info.notes += "; unpaired frames train AR";
   if (!options.excluded_features.empty()) {
-    std::string names;
-    for (int i : options.excluded_features) names += (names.empty() ? "" : ",") + BoxFeatureNames()[i];
-    model.info.notes += "; excluded features: " + names;
+    model.info.notes += "; excluded features: " + BoxFeatureNamesOf(options.excluded_features);
   }
   model.info.proposal_kappa = options.detector.proposals.kappa;
   model.info.proposal_refine_at_least_max_boxes = options.detector.proposals.refine_at_least_max_boxes;
