@@ -157,6 +157,12 @@ void AddTrainCommand(CLI::App& root) {
                 "Proposals: each refinement step moves a box side to the better of its two trial positions\n"
                 "(out or in), not the first that raises the objectness; the model records it and detection\n"
                 "uses the same");
+  cmd->add_option("--mirror-splits", o.detector.proposals.mirror_splits,
+                  "Proposals: the upper half of each of this many best boxes is proposed too (an obstacle\n"
+                  "and its reflection on a glossy floor form one outline, which EdgeBoxes proposes as one\n"
+                  "box; detect/mirror_splits.h); 0 = off. The model records it and detection uses the same.\n"
+                  "The default splits every scored proposal (--max-proposals)")
+      ->capture_default_str();
   cmd->add_flag("--unpaired-frames,!--no-unpaired-frames", o.unpaired_frames,
                "Labelled frames without a partner frame (stops, turns) also train the AR forest, which\n"
                "scores such frames at detection (off: skipped, as the authors)")

@@ -17,7 +17,7 @@
 //    (from ROOT/sim_<split>.json when the root was rendered);
 //  - milliseconds per frame of the edges and of the proposals.
 // --opencv: run the models through cv::ximgproc::StructuredEdgeDetection.
-// --kappa K, --alpha A, --beta B, --no-tighten, --refine-top N,
+// --kappa K, --alpha A, --beta B, --max-aspect R, --mirror-splits K, --no-tighten, --refine-top N,
 // --refine-max-boxes, --refine-best-direction: proposal options
 // (box_proposals.h).
 // --gain G (default 2, EdgeOptions::forest_gain), --fragments W (the
@@ -246,6 +246,8 @@ int main(int argc, char** argv) {
     else if (a == "--kappa" && i + 1 < argc) proposal_options.kappa = std::stof(argv[++i]);
     else if (a == "--alpha" && i + 1 < argc) proposal_options.alpha = std::stof(argv[++i]);
     else if (a == "--beta" && i + 1 < argc) proposal_options.beta = std::stof(argv[++i]);
+    else if (a == "--max-aspect" && i + 1 < argc) proposal_options.max_aspect_ratio = std::stof(argv[++i]);
+    else if (a == "--mirror-splits" && i + 1 < argc) proposal_options.mirror_splits = std::stoi(argv[++i]);
     else if (a == "--no-tighten") proposal_options.tighten = false;
     else if (a == "--refine-top" && i + 1 < argc) proposal_options.refine_top = std::stoi(argv[++i]);
     else if (a == "--refine-max-boxes") proposal_options.refine_at_least_max_boxes = true;

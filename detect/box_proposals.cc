@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/stopwatch.h"
 #include "detect/edge_groups.h"
+#include "detect/mirror_splits.h"
 
 namespace org::detect {
 
@@ -25,6 +26,7 @@ bool ProposalOptions::Check(std::string* why) const {
   if (!(min_score >= 0.f)) out << "proposals.min_score must be >= 0, got " << min_score << "; ";
   if (max_boxes < 1) out << "proposals.max_boxes must be >= 1, got " << max_boxes << "; ";
   if (refine_top < 0) out << "proposals.refine_top must be >= 0, got " << refine_top << "; ";
+  if (mirror_splits < 0) out << "proposals.mirror_splits must be >= 0, got " << mirror_splits << "; ";
   if (tighten_inset_px < 0) out << "proposals.tighten_inset_px must be >= 0, got " << tighten_inset_px << "; ";
   if (!(edge_min_mag >= 0.f && edge_min_mag < 1.f)) out << "proposals.edge_min_mag must be in [0, 1), got " << edge_min_mag << "; ";
   if (!(edge_merge_thr > 0.f)) out << "proposals.edge_merge_thr must be > 0, got " << edge_merge_thr << "; ";
@@ -739,6 +741,7 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
                               static_cast<float>(b.Height())),
                    b.score});
   }
+  if (o.mirror_splits > 0) out = AddMirrorSplits(*this, o, cv::Size(s.cols, s.rows), std::move(out), o.mirror_splits);
   return out;
 }
 

@@ -86,6 +86,11 @@ struct ProposalOptions {
   // retrained with it found fewer of them (ITPR 14.4% against 17.4% at 0,
   // within noise), so it is off.
   int tighten_inset_px = 0;
+  // Mirror splits (detect/mirror_splits.h): the upper part of each of this
+  // many best boxes is proposed too, for an obstacle that EdgeBoxes sees
+  // together with its reflection as one object; they come on top of
+  // max_boxes. 0 = off (the models record the value they were trained with).
+  int mirror_splits = 0;
   bool Check(std::string* why) const;
 };
 

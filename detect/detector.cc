@@ -92,6 +92,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.proposals.kappa = model.info.proposal_kappa;
   options.proposals.refine_at_least_max_boxes = model.info.proposal_refine_at_least_max_boxes;
   options.proposals.refine_best_direction = model.info.proposal_refine_best_direction;
+  options.proposals.mirror_splits = model.info.proposal_mirror_splits;
   options.tracker.start_at_floor_prediction = model.info.tracker_starts_at_floor_prediction;
   return options;
 }

@@ -57,6 +57,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "proposal_kappa" << YAML::Value << info.proposal_kappa;
   e << YAML::Key << "proposal_refine_at_least_max_boxes" << YAML::Value << info.proposal_refine_at_least_max_boxes;
   e << YAML::Key << "proposal_refine_best_direction" << YAML::Value << info.proposal_refine_best_direction;
+  e << YAML::Key << "proposal_mirror_splits" << YAML::Value << info.proposal_mirror_splits;
   e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
   e << YAML::EndMap;
   return e.c_str();
@@ -81,6 +82,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.proposal_kappa = n["proposal_kappa"].as<float>(1.7f);
     info.proposal_refine_at_least_max_boxes = n["proposal_refine_at_least_max_boxes"].as<bool>(false);
     info.proposal_refine_best_direction = n["proposal_refine_best_direction"].as<bool>(false);
+    info.proposal_mirror_splits = n["proposal_mirror_splits"].as<int>(0);
     info.tracker_starts_at_floor_prediction = n["tracker_starts_at_floor_prediction"].as<bool>(false);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
@@ -88,6 +90,9 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
   if (info.working_width < 0) throw FormatError(source, "info.working_width", "expected >= 0");
   if (!(info.proposal_kappa > 0 && info.proposal_kappa < 10)) {
     throw FormatError(source, "info.proposal_kappa", "expected a value in (0, 10)");
+  }
+  if (info.proposal_mirror_splits < 0) {
+    throw FormatError(source, "info.proposal_mirror_splits", "expected >= 0 (0 = none)");
   }
   if (info.tracking_width < 0) throw FormatError(source, "info.tracking_width", "expected >= 0 (0 = the working width)");
   if (info.edge_method != "gradient" && info.edge_method != "structured-forest") {

@@ -68,6 +68,8 @@ struct ObstacleModelInfo {
   // (files without them: false, the proposals before issue 14/15).
   bool proposal_refine_at_least_max_boxes = false;
   bool proposal_refine_best_direction = false;
+  // ProposalOptions::mirror_splits (files without it: 0, none).
+  int proposal_mirror_splits = 0;
   // TrackerOptions::start_at_floor_prediction of the training (false for
   // models written before it existed: they were trained without it).
   bool tracker_starts_at_floor_prediction = false;

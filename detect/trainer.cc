@@ -16,6 +16,12 @@
 #include "core/progress.h"
 
 namespace org::detect {
+
+DetectorOptions TrainingDetectorDefaults() {
+  DetectorOptions options;
+  options.proposals.mirror_splits = options.max_proposals;
+  return options;
+}
 namespace {
 
 uint64_t HashString(const std::string& s, uint64_t seed) {
@@ -226,6 +232,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.proposal_kappa = options.detector.proposals.kappa;
   model.info.proposal_refine_at_least_max_boxes = options.detector.proposals.refine_at_least_max_boxes;
   model.info.proposal_refine_best_direction = options.detector.proposals.refine_best_direction;
+  model.info.proposal_mirror_splits = options.detector.proposals.mirror_splits;
   model.info.tracker_starts_at_floor_prediction = options.detector.tracker.start_at_floor_prediction;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};

@@ -31,8 +31,15 @@
 
 namespace org::detect {
 
+// The detector's defaults for training a new model: those of
+// DetectorOptions, with the upper half of every scored proposal proposed too
+// (ProposalOptions::mirror_splits = max_proposals, detect/mirror_splits.h):
+// on the ORG-like low-rig validation render it found 45.6% of the obstacles
+// against 41.5%, and the same share elsewhere (issue 15 note, session 9).
+DetectorOptions TrainingDetectorDefaults();
+
 struct TrainOptions {
-  DetectorOptions detector;          // working width, edges, proposals, pairing, tracker
+  DetectorOptions detector = TrainingDetectorDefaults();  // working width, edges, proposals, pairing, tracker
   TrainingSampleOptions samples;
   HardNegativeOptions hard_negatives;  // rounds 0 (default): train once, as the authors
   ForestOptions forest;              // 50 trees, mtry floor(D/3), node size 5

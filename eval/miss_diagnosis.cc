@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "detect/box_features.h"
+#include "detect/probability_map.h"
 #include "detect/training_samples.h"
 
 namespace org::eval {
@@ -141,6 +142,9 @@ void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label, co
     size_t j = 0;
     for (const ScoredBox& b : result.boxes) {
       if (b.extra_index >= 0) continue;
+      const double box_iou = detect::BoxIoU(cv::Rect2f(boxes[j]), cv::Rect2f(rec.box));
+      rec.best_box_iou = std::max(rec.best_box_iou, box_iou);
+      if (box_iou >= options_.good_iou) rec.best_box_score = std::max(rec.best_box_score, b.score);
       const double iou = overlap.IoU(boxes[j++], static_cast<int>(k));
       rec.best_proposal_iou = std::max(rec.best_proposal_iou, iou);
       if (iou >= options_.good_iou && b.score > rec.best_score) {
@@ -233,6 +237,8 @@ nlohmann::json DiagnosisSummary::ToJson() const {
                     {"fill", r.fill},
                     {"best_proposal_iou", r.best_proposal_iou},
                     {"best_possible_iou", r.best_possible_iou},
+                    {"best_box_iou", r.best_box_iou},
+                    {"best_box_score", r.best_box_score},
                     {"best_score", r.best_score},
                     {"good_box_has_geometry", r.good_box_has_geometry},
                     {"in_map", r.in_map},

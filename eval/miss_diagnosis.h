@@ -14,6 +14,12 @@
 //                      grid of max(1, ceil(side / 48)) px for large instances
 //                      (then a lower bound);
 //   best_score         max forest score of the proposals with IoU >= good_iou;
+//   best_box_iou       max over the proposals of the box IoU with the
+//                      instance's bounding box (the default training target,
+//                      which a thin shape can reach);
+//   best_box_score     max forest score of the proposals with box IoU >=
+//                      good_iou (-1: none), so that a missed thin shape
+//                      shows whether the forest or the map lost it;
 //   in_map             a box kept for the map (score > 0.25, NMS, top tau_b)
 //                      has IoU >= good_iou with it;
 //   fill               area / bounding-box area: a thin or sparse shape
@@ -73,6 +79,8 @@ struct InstanceRecord {
   double best_proposal_iou = 0;
   double best_possible_iou = 0;  // of any box (see above)
   float best_score = -1;      // -1: no proposal with IoU >= good_iou
+  double best_box_iou = 0;    // box IoU with the instance's bounding box
+  float best_box_score = -1;  // -1: no proposal with box IoU >= good_iou
   bool good_box_has_geometry = false;  // the best-scored good box had geometry
   bool in_map = false;
   float map_median = 0;

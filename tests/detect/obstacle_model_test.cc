@@ -81,7 +81,8 @@ TEST(ObstacleModel, ProposalKappaRoundTripAndDetectorOptions) {
   EXPECT_FLOAT_EQ(DetectorOptions::FromModel(back).proposals.kappa, 1.5f);
 }
 
-// So do the refinement options of issue 14/15 (off in files without them).
+// So do the refinement options of issue 14/15 and the mirror splits (off in
+// files without them).
 TEST(ObstacleModel, ProposalRefinementRoundTripAndDetectorOptions) {
   testing::TestDir dir;
   ObstacleModel model;
@@ -90,12 +91,15 @@ TEST(ObstacleModel, ProposalRefinementRoundTripAndDetectorOptions) {
   const ObstacleModel off = ObstacleModel::Load(dir / "off.orgmodel");
   EXPECT_FALSE(off.info.proposal_refine_at_least_max_boxes);
   EXPECT_FALSE(off.info.proposal_refine_best_direction);
+  EXPECT_EQ(off.info.proposal_mirror_splits, 0);
   model.info.proposal_refine_at_least_max_boxes = true;
   model.info.proposal_refine_best_direction = true;
+  model.info.proposal_mirror_splits = 700;
   model.Save(dir / "on.orgmodel");
   const DetectorOptions on = DetectorOptions::FromModel(ObstacleModel::Load(dir / "on.orgmodel"));
   EXPECT_TRUE(on.proposals.refine_at_least_max_boxes);
   EXPECT_TRUE(on.proposals.refine_best_direction);
+  EXPECT_EQ(on.proposals.mirror_splits, 700);
 }
 
 // The tracker's start at the floor prediction travels with the model: new

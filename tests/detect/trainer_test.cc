@@ -66,6 +66,11 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
   }
   EXPECT_TRUE(model.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1));
   EXPECT_FALSE(model.ReadsFeatures(kFeatureCentreX, 9));
+  // New models split every scored proposal for the reflections, and say so;
+  // the detector on its own does not (older models: none).
+  EXPECT_EQ(options.detector.proposals.mirror_splits, options.detector.max_proposals);
+  EXPECT_EQ(model.info.proposal_mirror_splits, options.detector.max_proposals);
+  EXPECT_EQ(DetectorOptions().proposals.mirror_splits, 0);
 }
 
 // Excluded features are read by no forest, the model says which, and the

@@ -117,6 +117,27 @@ TEST(MissDiagnosis, ThinShapesThatNoBoxFitsAreToldApart) {
   EXPECT_NEAR(BestPossibleBoxIoU(l_shape, cv::Rect(0, 0, 10, 10)), 10.0 / 19.0, 1e-9);
 }
 
+// The box-IoU target's view of a thin shape: a proposal on the cable's
+// bounding box has pixel IoU 41 / 1681 with it (no good box by pixels) but
+// box IoU 1, and its score is what the forest gave the cable.
+TEST(MissDiagnosis, BoxIoUOfTheBestProposalOnAThinShape) {
+  cv::Mat label(100, 200, CV_8U, cv::Scalar(1));
+  cv::line(label, cv::Point(20, 20), cv::Point(60, 60), cv::Scalar(2), 1);
+  FrameResult result;
+  result.probability = cv::Mat(100, 200, CV_32F, cv::Scalar(0));
+  result.boxes = {Box(20, 20, 41, 41, 0.35f), Box(22, 22, 41, 41, 0.6f), Box(150, 60, 10, 10, 0.9f)};
+  MissDiagnosis diagnosis;
+  diagnosis.AddFrame(result, label);
+  const DiagnosisSummary s = diagnosis.Finish(0.5);
+  ASSERT_EQ(s.instances.size(), 1u);
+  EXPECT_EQ(s.causes[0], MissCause::kNoBoxFits);
+  EXPECT_FLOAT_EQ(s.instances[0].best_score, -1.0f);
+  EXPECT_DOUBLE_EQ(s.instances[0].best_box_iou, 1.0);
+  // Both cable boxes have box IoU >= 0.5 (the second 39^2 / (2 41^2 - 39^2)); the better score counts.
+  EXPECT_FLOAT_EQ(s.instances[0].best_box_score, 0.6f);
+  EXPECT_FLOAT_EQ(s.ToJson()["instances"][0]["best_box_score"].get<float>(), 0.6f);
+}
+
 TEST(MissDiagnosis, RejectsBadOptionsAndSizes) {
   DiagnosisOptions bad;
   bad.good_iou = 0;
