@@ -153,6 +153,12 @@ void AddTrainCommand(CLI::App& root) {
                "Tracking: start each edge point's LK search at the floor homography's prediction H x\n"
                "(points below the horizon) instead of at x; the model records it and detection does the same")
       ->capture_default_str();
+  cmd->add_option("--retry-from-x", o.detector.tracker.retry_from_x_fb_px,
+                  "Tracking: a point tracked from the floor prediction that is lost or comes back more than\n"
+                  "this many px off (forward-backward error) is tracked again from x, and the better track is\n"
+                  "kept (a point on an obstacle near a low camera is far from the floor prediction); 0 = off.\n"
+                  "The model records it and detection does the same")
+      ->capture_default_str();
   cmd->add_flag("--refine-best-direction", o.detector.proposals.refine_best_direction,
                 "Proposals: each refinement step moves a box side to the better of its two trial positions\n"
                 "(out or in), not the first that raises the objectness; the model records it and detection\n"
@@ -161,7 +167,7 @@ void AddTrainCommand(CLI::App& root) {
                   "Proposals: the upper half of each of this many best boxes is proposed too (an obstacle\n"
                   "and its reflection on a glossy floor form one outline, which EdgeBoxes proposes as one\n"
                   "box; detect/mirror_splits.h); 0 = off. The model records it and detection uses the same.\n"
-                  "The default splits every scored proposal (--max-proposals)")
+                  "The default, 3000, splits every proposal scored at the default --max-proposals")
       ->capture_default_str();
   cmd->add_flag("--unpaired-frames,!--no-unpaired-frames", o.unpaired_frames,
                "Labelled frames without a partner frame (stops, turns) also train the AR forest, which\n"

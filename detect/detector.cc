@@ -94,6 +94,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.proposals.refine_best_direction = model.info.proposal_refine_best_direction;
   options.proposals.mirror_splits = model.info.proposal_mirror_splits;
   options.tracker.start_at_floor_prediction = model.info.tracker_starts_at_floor_prediction;
+  options.tracker.retry_from_x_fb_px = model.info.tracker_retry_from_x_fb_px;
   return options;
 }
 

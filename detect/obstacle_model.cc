@@ -59,6 +59,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "proposal_refine_best_direction" << YAML::Value << info.proposal_refine_best_direction;
   e << YAML::Key << "proposal_mirror_splits" << YAML::Value << info.proposal_mirror_splits;
   e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
+  e << YAML::Key << "tracker_retry_from_x_fb_px" << YAML::Value << info.tracker_retry_from_x_fb_px;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -84,12 +85,16 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.proposal_refine_best_direction = n["proposal_refine_best_direction"].as<bool>(false);
     info.proposal_mirror_splits = n["proposal_mirror_splits"].as<int>(0);
     info.tracker_starts_at_floor_prediction = n["tracker_starts_at_floor_prediction"].as<bool>(false);
+    info.tracker_retry_from_x_fb_px = n["tracker_retry_from_x_fb_px"].as<float>(0.f);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
   if (info.working_width < 0) throw FormatError(source, "info.working_width", "expected >= 0");
   if (!(info.proposal_kappa > 0 && info.proposal_kappa < 10)) {
     throw FormatError(source, "info.proposal_kappa", "expected a value in (0, 10)");
+  }
+  if (!(info.tracker_retry_from_x_fb_px >= 0.f)) {
+    throw FormatError(source, "info.tracker_retry_from_x_fb_px", "expected >= 0 (0 = off)");
   }
   if (info.proposal_mirror_splits < 0) {
     throw FormatError(source, "info.proposal_mirror_splits", "expected >= 0 (0 = none)");

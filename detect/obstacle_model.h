@@ -73,6 +73,8 @@ struct ObstacleModelInfo {
   // TrackerOptions::start_at_floor_prediction of the training (false for
   // models written before it existed: they were trained without it).
   bool tracker_starts_at_floor_prediction = false;
+  // TrackerOptions::retry_from_x_fb_px of the training (0 in older files).
+  float tracker_retry_from_x_fb_px = 0.f;
 };
 
 struct NamedForest {

@@ -19,6 +19,7 @@ bool TrackerOptions::Check(std::string* why) const {
   if (max_iterations < 1) return fail("tracker.max_iterations must be >= 1");
   if (!(epsilon > 0)) return fail("tracker.epsilon must be > 0");
   if (max_points < 0) return fail("tracker.max_points must be >= 0 (0 = all)");
+  if (!(retry_from_x_fb_px >= 0.f)) return fail("tracker.retry_from_x_fb_px must be >= 0 (0 = off)");
   return true;
 }
 
@@ -42,6 +43,27 @@ std::vector<size_t> SubsampleIndices(size_t n, int max_points) {
   const double step = static_cast<double>(n) / max_points;
   for (int k = 0; k < max_points; ++k) out.push_back(static_cast<size_t>(k * step));
   return out;
+}
+
+// TrackerOptions::retry_from_x_fb_px: the points lost or above it, tracked
+// again from x; the smaller fb error wins.
+static void RetryFromThePoints(const TrackingImage& image_t, const TrackingImage& image_s,
+                               const TrackerOptions& options, std::vector<TrackedPoint>* tracks) {
+  std::vector<size_t> retry;
+  std::vector<cv::Point2f> points;
+  for (size_t i = 0; i < tracks->size(); ++i) {
+    const TrackedPoint& p = (*tracks)[i];
+    if (!p.ok || !(p.fb_error <= options.retry_from_x_fb_px)) {
+      retry.push_back(i);
+      points.push_back(p.x);
+    }
+  }
+  if (retry.empty()) return;
+  const std::vector<TrackedPoint> again = TrackPoints(image_t, image_s, points, options, nullptr);
+  for (size_t k = 0; k < retry.size(); ++k) {
+    TrackedPoint& p = (*tracks)[retry[k]];
+    if (again[k].ok && !(p.ok && p.fb_error <= again[k].fb_error)) p = again[k];
+  }
 }
 
 std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const TrackingImage& image_s,
@@ -86,6 +108,7 @@ std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const Tracki
     p.ok = status_b[k] && std::isfinite(back[k].x);
     if (p.ok) p.fb_error = static_cast<float>(cv::norm(p.x - back[k]));
   }
+  if (start_s != nullptr && options.retry_from_x_fb_px > 0.f) RetryFromThePoints(image_t, image_s, options, &out);
   return out;
 }
 

@@ -33,6 +33,13 @@ struct TrackerOptions {
   // pair, beyond what the pyramid recovers, and a point caught halfway is
   // lost or, worse, reads as parallax. Models record it (old ones: off).
   bool start_at_floor_prediction = true;
+  // Second chance: a point tracked from a given start (start_s) that is lost
+  // or comes back more than this many px off (fb error) is tracked again
+  // from x, and the track with the smaller fb error is kept. The floor
+  // prediction is the wrong start for a point on an obstacle close to a low
+  // camera (its parallax, the signal, can be tens of px). 0 = off; models
+  // record it (old ones: off).
+  float retry_from_x_fb_px = 0.f;
   bool Check(std::string* why) const;
 };
 
@@ -52,7 +59,9 @@ TrackingImage BuildTrackingImage(const cv::Mat& gray, const TrackerOptions& opti
 
 // `start_s` (optional, one per point, in I_s's pixels): where the forward
 // search of each point starts (cv::OPTFLOW_USE_INITIAL_FLOW); without it,
-// at the point itself. The way back always starts at x.
+// at the point itself (and with it, again at the point itself for the
+// points that retry_from_x_fb_px gives a second chance). The way back
+// always starts at x.
 std::vector<TrackedPoint> TrackPoints(const TrackingImage& image_t, const TrackingImage& image_s,
                                       const std::vector<cv::Point2f>& points_t,
                                       const TrackerOptions& options,

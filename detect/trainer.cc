@@ -234,6 +234,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.proposal_refine_best_direction = options.detector.proposals.refine_best_direction;
   model.info.proposal_mirror_splits = options.detector.proposals.mirror_splits;
   model.info.tracker_starts_at_floor_prediction = options.detector.tracker.start_at_floor_prediction;
+  model.info.tracker_retry_from_x_fb_px = options.detector.tracker.retry_from_x_fb_px;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

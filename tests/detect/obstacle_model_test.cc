@@ -102,19 +102,23 @@ TEST(ObstacleModel, ProposalRefinementRoundTripAndDetectorOptions) {
   EXPECT_EQ(on.proposals.mirror_splits, 700);
 }
 
-// The tracker's start at the floor prediction travels with the model: new
-// training turns it on, a model without it (older files) tracks from x.
+// The tracker's start at the floor prediction and its retry from x travel
+// with the model: new training turns the start on, a model without them
+// (older files) tracks from x, without retries.
 TEST(ObstacleModel, TrackerStartRoundTripAndDetectorOptions) {
   EXPECT_TRUE(TrackerOptions().start_at_floor_prediction);
   testing::TestDir dir;
   ObstacleModel model;
   model.SetForest(kForestAR, TrainOn(kForestAR, 1));
   EXPECT_FALSE(DetectorOptions::FromModel(model).tracker.start_at_floor_prediction);
+  EXPECT_EQ(DetectorOptions::FromModel(model).tracker.retry_from_x_fb_px, 0.f);
   model.info.tracker_starts_at_floor_prediction = true;
+  model.info.tracker_retry_from_x_fb_px = 1.5f;
   model.Save(dir / "on.orgmodel");
   const ObstacleModel back = ObstacleModel::Load(dir / "on.orgmodel");
   EXPECT_TRUE(back.info.tracker_starts_at_floor_prediction);
   EXPECT_TRUE(DetectorOptions::FromModel(back).tracker.start_at_floor_prediction);
+  EXPECT_FLOAT_EQ(DetectorOptions::FromModel(back).tracker.retry_from_x_fb_px, 1.5f);
 }
 
 TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {

@@ -78,6 +78,49 @@ TEST(PointTracker, StartingAtAPredictionRecoversALargeMotion) {
   EXPECT_EQ(accurate(TrackPointsAtScale(image_t, image_s, points, t.size(), options, &starts)), from_start);
 }
 
+// A start that is far off (the floor prediction of a point on an obstacle:
+// its parallax) loses the point or finds a wrong match; with
+// retry_from_x_fb_px such a point is tracked again from x, where the true
+// small motion is found; points whose start was good keep their track.
+TEST(PointTracker, RetryFromXRecoversPointsWithABadStart) {
+  TrackerOptions options;
+  options.max_level = 1;
+  const cv::Mat t = Texture(4);
+  const cv::Mat s = Shifted(t, 2.f, 1.f);
+  std::vector<cv::Point2f> points, starts;
+  for (int y = 40; y < 120; y += 10) {
+    for (int x = 40; x < 180; x += 10) {
+      points.emplace_back(static_cast<float>(x), static_cast<float>(y));
+      const bool bad = (x / 10) % 2 == 0;  // every other column starts 30 px off
+      starts.emplace_back(x + (bad ? 32.f : 2.3f), y + (bad ? -29.f : 1.2f));
+    }
+  }
+  const TrackingImage image_t = BuildTrackingImage(t, options), image_s = BuildTrackingImage(s, options);
+  const auto accurate = [&](const std::vector<TrackedPoint>& tracks) {
+    int n = 0;
+    for (size_t i = 0; i < tracks.size(); ++i) {
+      n += tracks[i].ok && std::abs(tracks[i].a.x - points[i].x - 2.f) < 0.2f &&
+           std::abs(tracks[i].a.y - points[i].y - 1.f) < 0.2f && tracks[i].fb_error < 0.2f;
+    }
+    return n;
+  };
+  const int n = static_cast<int>(points.size());
+  const int without = accurate(TrackPoints(image_t, image_s, points, options, &starts));
+  EXPECT_LE(without, n * 3 / 4);  // the bad starts' points are lost or wrong
+  EXPECT_GE(without, n / 2 - 1);  // the good starts' are right
+  options.retry_from_x_fb_px = 1.f;
+  // A few bad starts lock onto a wrong match that is consistent both ways
+  // (fb error under 1 px on this smooth texture): no retry can tell.
+  const int with = accurate(TrackPoints(image_t, image_s, points, options, &starts));
+  EXPECT_GE(with, n * 85 / 100);
+  EXPECT_GE(with, without + n / 4);
+  TrackerOptions bad;
+  bad.retry_from_x_fb_px = -1.f;
+  std::string why;
+  EXPECT_FALSE(bad.Check(&why));
+  EXPECT_NE(why.find("retry_from_x_fb_px"), std::string::npos);
+}
+
 TEST(PointTracker, LostPointsAreFlaggedWithInfiniteError) {
   const TrackerOptions options;
   const cv::Mat t = Texture(2);
