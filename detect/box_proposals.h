@@ -94,7 +94,8 @@ struct ProposalOptions {
   bool Check(std::string* why) const;
 };
 
-// Proposals in decreasing objectness.
+// Proposals in decreasing objectness (with mirror_splits > 0, the upper
+// halves of detect/mirror_splits.h among them).
 std::vector<BoxProposal> ProposeBoxes(const EdgeMap& edges, const ProposalOptions& options = {});
 
 // The number of best windows refined: refine_top, at least max_boxes with

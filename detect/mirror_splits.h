@@ -23,7 +23,9 @@
 // the height and keeping the one of highest objectness found no more
 // obstacles on the ORG-like validation render: the contact line is a weak
 // edge at best, and any such box cuts the obstacle's sides, which go on
-// into the reflection.) Its objectness is the scorer's. The forests then
+// into the reflection.) Its objectness is the scorer's (0 below min_score:
+// a split is kept all the same, its lower side cutting the obstacle's
+// outline is what lowers it). The forests then
 // tell the obstacle (above the floor) from the reflection (the union's
 // lower half, below it), as for any other box.
 

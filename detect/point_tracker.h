@@ -34,11 +34,11 @@ struct TrackerOptions {
   // lost or, worse, reads as parallax. Models record it (old ones: off).
   bool start_at_floor_prediction = true;
   // Second chance: a point tracked from a given start (start_s) that is lost
-  // or comes back more than this many px off (fb error) is tracked again
-  // from x, and the track with the smaller fb error is kept. The floor
-  // prediction is the wrong start for a point on an obstacle close to a low
-  // camera (its parallax, the signal, can be tens of px). 0 = off; models
-  // record it (old ones: off).
+  // or comes back more than this many px off (fb error, in the tracking
+  // images' pixels) is tracked again from x, and the track with the smaller
+  // fb error is kept. The floor prediction is the wrong start for a point on
+  // an obstacle close to a low camera (its parallax, the signal, can be tens
+  // of px). 0 = off; models record it (old ones: off).
   float retry_from_x_fb_px = 0.f;
   bool Check(std::string* why) const;
 };
