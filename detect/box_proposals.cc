@@ -48,6 +48,10 @@ float MinBoxArea(const ProposalOptions& options, cv::Size image_size) {
   return options.min_box_area_1080p * static_cast<float>(image_size.area()) / (1920.f * 1080.f);
 }
 
+bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area) {
+  return width * height >= min_area && std::max(width / height, height / width) <= options.max_aspect_ratio;
+}
+
 namespace {
 
 // Inclusive pixel box: columns c0..c1, rows r0..r1.
@@ -614,8 +618,7 @@ static std::vector<Box> GreedyNms(const std::vector<Box>& boxes, const ProposalO
 }
 
 static bool WithinSizeLimits(const Box& b, const ProposalOptions& o, float min_area) {
-  const float w = static_cast<float>(b.Width()), h = static_cast<float>(b.Height());
-  return w * h >= min_area && std::max(w / h, h / w) <= o.max_aspect_ratio;
+  return WithinSizeLimits(static_cast<float>(b.Width()), static_cast<float>(b.Height()), o, min_area);
 }
 
 // ProposalOptions::tighten on the boxes NMS kept (in decreasing score): each

@@ -105,6 +105,10 @@ int RefineCount(const ProposalOptions& options);
 // min_box_area_1080p scaled to an image of `image_size` (px).
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
 
+// Whether a width x height px box meets the size limits: area >= min_area
+// (MinBoxArea) and aspect ratio <= max_aspect_ratio.
+bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area);
+
 struct ProposalStats {
   size_t candidates = 0;  // sliding-window boxes looked at (twice when retried)
   size_t bounded = 0;     // of them with O(1) upper bounds >= their threshold (searched)
