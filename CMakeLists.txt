@@ -22,6 +22,9 @@ if(ORG_CCACHE)
 endif()
 
 option(ORG_BUILD_TESTS "Build the unit and end-to-end tests" ON)
+# The sanitizer run leaves the end-to-end tests out (they render and train);
+# not building them keeps its build to a few GB of disk instead of ~11.
+option(ORG_BUILD_E2E_TESTS "Build the end-to-end tests (*_e2e_test.cc) too" ON)
 option(ORG_BUILD_BENCH "Build the benchmarks" ON)
 option(ORG_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
