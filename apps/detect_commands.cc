@@ -104,8 +104,9 @@ void AddTrainCommand(CLI::App& root) {
       "train",
       "Train the obstacle model (the paper's AGR and AR regression forests) on labelled frames.\n"
       "For every labelled frame with a partner frame at least --min-travel metres away: box\n"
-      "proposals, their 23 features (the paper's 19: appearance + parallax against the odometry\n"
-      "ground homography; and where the box stands on the calibrated floor), training samples\n"
+      "proposals, their 24 features (the paper's 19: appearance + parallax against the odometry\n"
+      "ground homography; where the box stands on the calibrated floor; and the height above it\n"
+      "that the parallax gives), training samples\n"
       "and IoU targets as the authors select them; then AR (all but the parallax features, all\n"
       "samples) and AGR (all, samples with tracked edge points), less --exclude-features, 50 trees\n"
       "each. Prints samples, out-of-bag errors and a feature importance table. The model records\n"
@@ -159,6 +160,12 @@ void AddTrainCommand(CLI::App& root) {
                   "kept (a point on an obstacle near a low camera is far from the floor prediction); 0 = off.\n"
                   "The model records it and detection does the same")
       ->capture_default_str();
+  cmd->add_option("--tracker-points", o.detector.tracker.max_points,
+                  "Tracking: at most this many edge points per frame, evenly subsampled (0 = all); more\n"
+                  "points give more boxes parallax and less noisy box means, for about 8 ms per 1000 on\n"
+                  "this 2-core machine. The model records it and detection does the same")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--refine-best-direction", o.detector.proposals.refine_best_direction,
                 "Proposals: each refinement step moves a box side to the better of its two trial positions\n"
                 "(out or in), not the first that raises the objectness; the model records it and detection\n"
@@ -210,7 +217,7 @@ void AddTrainCommand(CLI::App& root) {
                   "box_features.h; the model records what each forest reads). The default leaves out the\n"
                   "box's position and size as shares of the image, a prior of the training rig's camera\n"
                   "pose and field of view, in favour of where it stands on the floor (floor_distance,\n"
-                  "floor_bearing, metric_width, metric_height); `none` gives the forests all 23 features")
+                  "floor_bearing, metric_width, metric_height); `none` gives the forests all 24 features")
       ->delimiter(',')
       ->check(CLI::IsMember(feature_names))
       ->default_str(detect::BoxFeatureNamesOf(detect::TrainOptions().excluded_features));

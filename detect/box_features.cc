@@ -61,7 +61,7 @@ const std::array<std::string, kNumBoxFeatures>& BoxFeatureNames() {
       "aspect_ratio",   "centre_x",         "centre_y",         "width",         "height",
       "objectness",     "hue_std",          "saturation_std",   "value_std",     "hue_contrast",
       "saturation_contrast", "value_contrast", "homography_error", "deviation_angle", "floor_distance",
-      "floor_bearing",  "metric_width",     "metric_height"};
+      "floor_bearing",  "metric_width",     "metric_height",    "parallax_height"};
   return names;
 }
 

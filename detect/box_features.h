@@ -1,8 +1,9 @@
 #pragma once
 
-// The 23 features of a box proposal: the paper's 19 (its Table 1 and
+// The 24 features of a box proposal: the paper's 19 (its Table 1 and
 // appendix D, in the order the authors' code computes them, reference_notes
-// item 6) and 4 of where the box stands on the floor (floor_position.h).
+// item 6), 4 of where the box stands on the floor (floor_position.h) and
+// the height above the floor that the box's parallax gives (parallax.h).
 // W x H is the working image size; (x, y, w, h) the box; ucm the edge map's
 // strength in [0, 1]; HSV in [0, 1].
 //
@@ -23,8 +24,11 @@
 //  18  deviation angle (mean gamma asin((a_y - g_y) / |a - g|), radians)
 //  19..22  floor distance, bearing, metric width and height of the box's
 //      bottom centre through the ground plane (floor_position.h)
+//  23  parallax height: c r / (1 + r) for the box's parallax ratio r (m; >0
+//      above the floor, <0 below it; 0 without parallax; parallax.h). Unlike
+//      17, it does not grow with the baseline, the depth or the resolution.
 //
-// AR uses every feature but 17, 18; AGR all 23. Features 4, 6..9 (the box's
+// AR uses every feature but the parallax ones 17, 18, 23; AGR all 24. Features 4, 6..9 (the box's
 // position and size as shares of the image) are a prior of the rig the model
 // was trained on: where its camera sees the floor, and how large an obstacle
 // looks in its field of view. `org train` leaves them out by default in
@@ -55,7 +59,7 @@
 
 namespace org::detect {
 
-inline constexpr int kNumBoxFeatures = 23;
+inline constexpr int kNumBoxFeatures = 24;
 inline constexpr int kNumPaperFeatures = 19;       // 0..18, the paper's
 inline constexpr int kFeatureCentreX = 6;
 inline constexpr int kFeatureCentreY = 7;
@@ -64,6 +68,8 @@ inline constexpr std::array<int, 5> kRigDependentFeatures = {4, 6, 7, 8, 9};
 inline constexpr int kFeatureHomographyError = 17;
 inline constexpr int kFeatureDeviationAngle = 18;
 inline constexpr int kFirstFloorPositionFeature = 19;  // 19..22
+inline constexpr int kLastFloorPositionFeature = 22;
+inline constexpr int kFeatureParallaxHeight = 23;
 inline constexpr int kColourHistogramBins = 16;
 
 using BoxFeatureVector = std::array<float, kNumBoxFeatures>;
@@ -81,7 +87,7 @@ class BoxFeatureExtractor {
   BoxFeatureExtractor(const cv::Mat& bgr, const cv::Mat& ucm);
 
   // Features 0..16 of `box` (working pixels; clipped to the image). The
-  // geometry features 17, 18 and the floor position 19..22 are set to 0;
+  // geometry features 17, 18, 23 and the floor position 19..22 are set to 0;
   // the caller fills them in.
   BoxFeatureVector Appearance(const cv::Rect& box, float objectness) const;
 

@@ -95,6 +95,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.proposals.mirror_splits = model.info.proposal_mirror_splits;
   options.tracker.start_at_floor_prediction = model.info.tracker_starts_at_floor_prediction;
   options.tracker.retry_from_x_fb_px = model.info.tracker_retry_from_x_fb_px;
+  options.tracker.max_points = model.info.tracker_max_points;
   return options;
 }
 
@@ -117,8 +118,8 @@ Detector::Detector(DetectorOptions options, CalibrationBundle calibration, Obsta
                options_.tracking_width, model_.info.tracking_width);
   }
   if (!analysis_only && !calibration_.has_ground && model_.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1)) {
-    throw Error("detector: the model reads the floor-position features (floor_distance, ...; box_features.h) "
-                "and the calibration has no ground plane (run `org calib ground`)");
+    throw Error("detector: the model reads the floor-position or parallax-height features (floor_distance, ..., "
+                "parallax_height; box_features.h) and the calibration has no ground plane (run `org calib ground`)");
   }
   edge_detector_ = CreateEdgeDetector(options_.edges);
 }
@@ -203,7 +204,11 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
       ORG_CHECK(external_homography != nullptr) << "HomographySource::kExternal needs a homography per pair";
       const Eigen::Matrix3d S = PixelScaling(f);
       a.homography = S * *external_homography * S.inverse();
+      a.rotation_homography = Eigen::Matrix3d::Identity();  // unknown: the parallax ratio reads the whole floor motion
     } else {
+      const Rigid3 motion = RelativeCameraMotion(current.odom_from_base, previous->odom_from_base,
+                                                 calibration_.base_from_camera);
+      a.rotation_homography = camera.K() * motion.RotationMatrix() * camera.K().inverse();
       a.homography = GroundHomographyFromOdometry(camera.K(), current.odom_from_base,
                                                   previous->odom_from_base, calibration_.base_from_camera,
                                                   calibration_.ground);
@@ -223,7 +228,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
                                                                 starts.empty() ? nullptr : &starts);
     a.timings.tracking = MillisecondsSince(t);
     t = Clock::now();
-    a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, options_.parallax);
+    a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, options_.parallax);
     a.timings.parallax = MillisecondsSince(t);
   }
 
@@ -267,6 +272,9 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
       b.geometry = geometry.Of(b.work_box);
       b.features[kFeatureHomographyError] = b.geometry.homography_error;
       b.features[kFeatureDeviationAngle] = b.geometry.deviation_angle;
+      if (calibration_.has_ground) {
+        b.features[kFeatureParallaxHeight] = ParallaxHeight(b.geometry.parallax_ratio, calibration_.ground.distance);
+      }
     }
   });
   a.boxes.reserve(all.size());

@@ -7,7 +7,7 @@
 //   image s (earlier frame, paired by travelled distance)         v
 //        \-> forward-backward LK of the edge points --> parallax vs. the
 //            ground homography H (odometry + calibration, or external)
-//            --> per-box homography error, deviation angle, confidence
+//            --> per-box homography error, deviation angle, parallax height, confidence
 //   --> box features (+ floor position) --> forest scores (AGR when the box has geometry and
 //   confidence >= tau_gc, else AR) --> weight-decayed probability map (boxes
 //   > 0.25, NMS 0.7, top 50) --> mask (map > threshold) --> obstacle
@@ -146,6 +146,7 @@ struct FrameAnalysis {
   bool has_pair = false;        // geometry available
   int gamma = 1;                // travel direction
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();  // working undistorted px, t -> s
+  Eigen::Matrix3d rotation_homography = Eigen::Matrix3d::Identity();  // K dR K^-1, the same pixels
   cv::Mat bgr;                  // the working image (the map's refinement reads its colours)
   EdgeMap edges;
   std::vector<EdgePoint> edge_points;

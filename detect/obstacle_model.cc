@@ -1,5 +1,6 @@
 #include "detect/obstacle_model.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -60,6 +61,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "proposal_mirror_splits" << YAML::Value << info.proposal_mirror_splits;
   e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
   e << YAML::Key << "tracker_retry_from_x_fb_px" << YAML::Value << info.tracker_retry_from_x_fb_px;
+  e << YAML::Key << "tracker_max_points" << YAML::Value << info.tracker_max_points;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -86,6 +88,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.proposal_mirror_splits = n["proposal_mirror_splits"].as<int>(0);
     info.tracker_starts_at_floor_prediction = n["tracker_starts_at_floor_prediction"].as<bool>(false);
     info.tracker_retry_from_x_fb_px = n["tracker_retry_from_x_fb_px"].as<float>(0.f);
+    info.tracker_max_points = n["tracker_max_points"].as<int>(3000);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
@@ -95,6 +98,9 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
   }
   if (!(info.tracker_retry_from_x_fb_px >= 0.f)) {
     throw FormatError(source, "info.tracker_retry_from_x_fb_px", "expected >= 0 (0 = off)");
+  }
+  if (info.tracker_max_points < 0) {
+    throw FormatError(source, "info.tracker_max_points", "expected >= 0 (0 = every edge point)");
   }
   if (info.proposal_mirror_splits < 0) {
     throw FormatError(source, "info.proposal_mirror_splits", "expected >= 0 (0 = none)");
@@ -115,18 +121,14 @@ std::vector<int> FeatureIndicesOf(const std::string& name) {
   std::vector<int> all(kNumBoxFeatures);
   for (int i = 0; i < kNumBoxFeatures; ++i) all[i] = i;
   if (name == kForestAGR) return all;
-  if (name == kForestAR) {
-    all.erase(all.begin() + kFeatureHomographyError, all.begin() + kFeatureDeviationAngle + 1);
+  auto drop = [&all](std::initializer_list<int> features) {
+    std::erase_if(all, [&](int i) { return std::find(features.begin(), features.end(), i) != features.end(); });
     return all;
-  }
-  if (name == kForestAGRNoHomographyError) {
-    all.erase(all.begin() + kFeatureHomographyError);
-    return all;
-  }
-  if (name == kForestAGRNoDeviationAngle) {
-    all.erase(all.begin() + kFeatureDeviationAngle);
-    return all;
-  }
+  };
+  if (name == kForestAR) return drop({kFeatureHomographyError, kFeatureDeviationAngle, kFeatureParallaxHeight});
+  // Without the parallax's size: the pixel error and the height it gives.
+  if (name == kForestAGRNoHomographyError) return drop({kFeatureHomographyError, kFeatureParallaxHeight});
+  if (name == kForestAGRNoDeviationAngle) return drop({kFeatureDeviationAngle});
   throw Error("unknown forest '" + name + "' (known: AGR, AR, AGR-no-homography-error, AGR-no-deviation-angle)");
 }
 

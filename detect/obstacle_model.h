@@ -4,16 +4,16 @@
 // (AGFM) as named regression forests that score a box by its predicted IoU
 // with an obstacle, plus the settings the training used.
 //
-//   "AGR"                       all 23 box features (appearance + geometry)
-//   "AR"                        all but the parallax features 17, 18
-//   "AGR-no-homography-error"   all but feature 17 (ablation, optional)
+//   "AGR"                       all 24 box features (appearance + geometry)
+//   "AR"                        all but the parallax features 17, 18, 23
+//   "AGR-no-homography-error"   all but the parallax's size 17, 23 (ablation, optional)
 //   "AGR-no-deviation-angle"    all but feature 18 (ablation, optional)
 // less the features the training left out (TrainOptions::excluded_features).
 //
 // Each forest records which of the box features (box_features.h) it reads,
 // in order, so Predict() takes the full feature vector for every forest;
-// models trained before the floor-position features 19..22 existed read
-// only indices below 19 and load unchanged.
+// models trained before the floor-position features 19..22 (or the parallax
+// height 23) existed read only the indices they knew and load unchanged.
 //
 // File (`*.orgmodel`, little-endian binary, a few MB at most):
 //   magic "ORGMODEL", uint32 version (1), uint32 length + YAML text of the
@@ -75,6 +75,9 @@ struct ObstacleModelInfo {
   bool tracker_starts_at_floor_prediction = false;
   // TrackerOptions::retry_from_x_fb_px of the training (0 in older files).
   float tracker_retry_from_x_fb_px = 0.f;
+  // TrackerOptions::max_points of the training (3000 in older files, the
+  // only value there was).
+  int tracker_max_points = 3000;
 };
 
 struct NamedForest {

@@ -48,7 +48,8 @@ std::vector<cv::Point2f> FloorPredictions(const std::vector<cv::Point2f>& points
 
 std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& tracks,
                                            const CameraModel& camera, const Eigen::Matrix3d& H,
-                                           int gamma, const ParallaxOptions& options) {
+                                           int gamma, const Eigen::Matrix3d& H_inf,
+                                           const ParallaxOptions& options) {
   ORG_CHECK(gamma == 1 || gamma == -1) << "gamma = " << gamma;
   ORG_CHECK(camera.width > 0) << "the working camera has no width";
   const bool distorted = camera.HasDistortion();
@@ -75,9 +76,21 @@ std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& trac
       p.tracked = false;
       p.error = 0;
       p.angle = 0;
+      continue;
+    }
+    const Eigen::Vector2d v = g - ApplyHomography(H_inf, x);
+    const double w = v.squaredNorm();
+    if (w > 1e-12 && std::isfinite(w)) {
+      p.ratio = static_cast<float>(std::clamp(d.dot(v) / w, double{kMinParallaxRatio}, double{kMaxParallaxRatio}));
+      p.ratio_weight = static_cast<float>(w);
     }
   }
   return out;
+}
+
+float ParallaxHeight(float ratio, double camera_height) {
+  const double r = std::clamp(double{ratio}, double{kMinParallaxRatio}, double{kMaxParallaxRatio});
+  return static_cast<float>(camera_height * r / (1.0 + r));
 }
 
 BoxGeometryIndex::BoxGeometryIndex(const std::vector<PointParallax>& points, cv::Size image_size)
@@ -85,7 +98,7 @@ BoxGeometryIndex::BoxGeometryIndex(const std::vector<PointParallax>& points, cv:
   for (const PointParallax& p : points) {
     const int c = static_cast<int>(std::lround(p.x.x)), r = static_cast<int>(std::lround(p.x.y));
     if (c < 0 || r < 0 || c >= image_size.width || r >= image_size.height) continue;
-    points_.Add(r, c, Point{p.error, p.angle, p.fb_error, p.tracked});
+    points_.Add(r, c, Point{p.error, p.angle, p.fb_error, p.ratio, p.ratio_weight, p.tracked});
   }
   points_.Finish();
 }
@@ -94,7 +107,7 @@ BoxGeometry BoxGeometryIndex::Of(const cv::Rect& box_in) const {
   BoxGeometry g;
   const cv::Rect r = box_in & cv::Rect(0, 0, size_.width, size_.height);
   if (r.area() <= 0) return g;
-  double error = 0, angle = 0, fb = 0;
+  double error = 0, angle = 0, fb = 0, ratio = 0, weight = 0;
   points_.ForEachIn(r, [&](int, int, const Point& p) {
     ++g.num_points;
     fb += p.fb_error;
@@ -102,7 +115,10 @@ BoxGeometry BoxGeometryIndex::Of(const cv::Rect& box_in) const {
     ++g.num_tracked;
     error += p.error;
     angle += p.angle;
+    ratio += double{p.ratio_weight} * p.ratio;
+    weight += p.ratio_weight;
   });
+  if (weight > 0) g.parallax_ratio = static_cast<float>(ratio / weight);
   if (g.num_points > 0) {
     g.mean_fb_error = static_cast<float>(fb / g.num_points);
     g.confidence = g.mean_fb_error > 1e-12f ? 1.f / std::sqrt(g.mean_fb_error) : 1e6f;

@@ -10,7 +10,22 @@
 //   angle = gamma asin((a_y - g_y) / err)   deviation angle (theta; 0 if err = 0)
 //   fb = forward-backward error (lambda), in pixels of a reference_width-wide
 //        image (fb_working * reference_width / working width)
-// gamma = +1 moving forward, -1 backward. A box's geometry is the mean of
+// gamma = +1 moving forward, -1 backward.
+//
+// Parallax ratio (the box feature parallax_height): with H_inf = K dR K^-1
+// the homography of the plane at infinity (the rotation alone), a_inf =
+// H_inf x is where a point infinitely far along x's ray would go, and
+// v = g - a_inf is the floor point's own translational image motion. Points
+// on the ray of x move along v in proportion to their inverse depth (to
+// first order in the motion), so
+//   ratio = (a - g) . v / |v|^2 = Z_floor / Z_point - 1 = h / (c - h)
+// for a point at height h above the floor and a camera at height c: the
+// depth, the baseline, the focal length and the image size cancel. A box's
+// ratio is the least-squares one over its tracked points (weights |v|^2,
+// each point's ratio clipped to [-0.5, 4]), its height c r / (1 + r)
+// (ParallaxHeight): > 0 above the floor, < 0 for a reflection, metres.
+//
+// A box's geometry is the mean of
 // err and angle over the tracked points inside it; its confidence is
 // Lambda = 1 / sqrt(mean fb) (points lost by the tracker count as fb =
 // lost_fb_error). Boxes with no tracked point inside have no geometry.
@@ -44,7 +59,12 @@ struct PointParallax {
   float angle = 0;        // radians in [-pi/2, pi/2]
   float fb_error = 0;     // reference px (see above), lost_fb_error for lost points
   bool tracked = false;   // LK succeeded both ways
+  float ratio = 0;        // (a - g) . v / |v|^2, clipped to [kMinParallaxRatio, kMaxParallaxRatio]
+  float ratio_weight = 0; // |v|^2 (px^2); 0 when untracked or v = 0
 };
+
+inline constexpr float kMinParallaxRatio = -0.5f;  // h = -c: a reflection as deep as the camera is high
+inline constexpr float kMaxParallaxRatio = 4.0f;   // h = 0.8 c
 
 struct ParallaxOptions {
   float reference_width = 1920.f;  // fb errors are measured in pixels of an image this wide
@@ -55,7 +75,9 @@ struct ParallaxOptions {
 
 // Per-point parallax. `camera` is the camera at the working resolution (its
 // undistortion is applied to x and a); H maps undistorted working pixels of
-// t to s; gamma is +1 / -1.
+// t to s; gamma is +1 / -1; H_inf is the rotation's homography K dR K^-1 of
+// the same pixels (the identity where the rotation is unknown: then v is
+// the floor's whole image motion g - x).
 // Where each edge point x of frame t would be in frame s if it lay on the
 // floor: g = H x (undistorted through `camera`, distorted back), for the
 // tracker to start from (TrackerOptions::start_at_floor_prediction). A point
@@ -66,13 +88,19 @@ std::vector<cv::Point2f> FloorPredictions(const std::vector<cv::Point2f>& points
 
 std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& tracks,
                                            const CameraModel& camera, const Eigen::Matrix3d& H,
-                                           int gamma, const ParallaxOptions& options = {});
+                                           int gamma, const Eigen::Matrix3d& H_inf,
+                                           const ParallaxOptions& options = {});
+
+// The height above the floor (m) of a parallax ratio r for a camera c metres
+// above it: c r / (1 + r), r clipped as the points' ratios.
+float ParallaxHeight(float ratio, double camera_height);
 
 struct BoxGeometry {
   int num_points = 0;          // edge points inside (tracked or not)
   int num_tracked = 0;         // of which tracked
   float homography_error = 0;  // mean over tracked points
   float deviation_angle = 0;   // mean over tracked points
+  float parallax_ratio = 0;    // least squares over tracked points (weights |v|^2); 0 without weight
   float mean_fb_error = 0;     // over all points inside
   float confidence = 0;        // 1 / sqrt(mean fb); +inf-safe: capped at 1e6
   bool valid() const { return num_tracked > 0; }
@@ -90,7 +118,7 @@ class BoxGeometryIndex {
 
  private:
   struct Point {
-    float error, angle, fb_error;
+    float error, angle, fb_error, ratio, ratio_weight;
     bool tracked;
   };
   cv::Size size_;

@@ -97,7 +97,7 @@ bool TrainOptions::Check(std::string* why) const {
 }
 
 bool ReadsFloorPosition(const std::vector<int>& excluded) {
-  for (int i = kFirstFloorPositionFeature; i < kNumBoxFeatures; ++i) {
+  for (int i = kFirstFloorPositionFeature; i <= kLastFloorPositionFeature; ++i) {
     if (std::find(excluded.begin(), excluded.end(), i) == excluded.end()) return true;
   }
   return false;
@@ -235,6 +235,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   model.info.proposal_mirror_splits = options.detector.proposals.mirror_splits;
   model.info.tracker_starts_at_floor_prediction = options.detector.tracker.start_at_floor_prediction;
   model.info.tracker_retry_from_x_fb_px = options.detector.tracker.retry_from_x_fb_px;
+  model.info.tracker_max_points = options.detector.tracker.max_points;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

@@ -38,10 +38,13 @@ void DeviationSeparability::Add(const detect::FrameAnalysis& analysis, const cv:
     const cv::Rect box = detect::ToPixelRect(b.box, label.size());
     if (box.area() <= 0) continue;
     const double iou = overlap.Best(box).second;
+    const float height = b.features[detect::kFeatureParallaxHeight];
     if (iou >= 0.5) {
       obstacle_.push_back(b.geometry.deviation_angle);
+      obstacle_height_.push_back(height);
     } else if (iou < 0.01 && overlap.LabelledFraction(box) > 0.5) {
       floor_.push_back(b.geometry.deviation_angle);
+      floor_height_.push_back(height);
     }
   }
 }
@@ -53,12 +56,17 @@ double DeviationSeparability::Auc() const {
   return RocAuc(obstacle, floor);
 }
 
+double DeviationSeparability::ParallaxHeightAuc() const { return RocAuc(obstacle_height_, floor_height_); }
+
 nlohmann::json DeviationSeparability::ToJson() const {
   return {{"auc", Auc()},
           {"obstacle_boxes", obstacle_.size()},
           {"floor_boxes", floor_.size()},
           {"obstacle_median_rad", MedianOf(obstacle_)},
-          {"floor_median_rad", MedianOf(floor_)}};
+          {"floor_median_rad", MedianOf(floor_)},
+          {"parallax_height_auc", ParallaxHeightAuc()},
+          {"obstacle_median_height_m", MedianOf(obstacle_height_)},
+          {"floor_median_height_m", MedianOf(floor_height_)}};
 }
 
 }  // namespace org::eval

@@ -12,7 +12,9 @@
 //                    half of it is labelled (label >= 1; on the floor: the
 //                    floor itself, its texture and the reflections in it).
 // Other boxes are not counted. The lead sweeps tracker resolution and
-// pairing distance against this number.
+// pairing distance against this number. The same boxes also give the AUC
+// of the parallax height (box feature 23, parallax.h; an obstacle's is
+// positive) as the score.
 
 #include <vector>
 
@@ -34,11 +36,14 @@ class DeviationSeparability {
   size_t obstacle_boxes() const { return obstacle_.size(); }
   size_t floor_boxes() const { return floor_.size(); }
   double Auc() const;
-  // {"auc", "obstacle_boxes", "floor_boxes", "obstacle_median_rad", "floor_median_rad"}
+  double ParallaxHeightAuc() const;
+  // {"auc", "obstacle_boxes", "floor_boxes", "obstacle_median_rad", "floor_median_rad",
+  //  "parallax_height_auc", "obstacle_median_height_m", "floor_median_height_m"}
   nlohmann::json ToJson() const;
 
  private:
-  std::vector<float> obstacle_, floor_;  // deviation angles
+  std::vector<float> obstacle_, floor_;                // deviation angles
+  std::vector<float> obstacle_height_, floor_height_;  // parallax heights
 };
 
 }  // namespace org::eval

@@ -151,6 +151,7 @@ TEST(Detector, FloorPositionComesFromTheGroundPlane) {
   CalibrationBundle no_ground = seq.calibration;
   no_ground.has_ground = false;
   EXPECT_THROW(Detector(options, no_ground, ModelReading({0, 1, kFirstFloorPositionFeature})), Error);
+  EXPECT_THROW(Detector(options, no_ground, ModelReading({0, 1, kFeatureParallaxHeight})), Error);  // needs c
   EXPECT_NO_THROW(Detector(options, no_ground, ModelReading({0, 1, kFeatureCentreY})));
 }
 

@@ -32,18 +32,22 @@ NamedForest TrainOn(const std::string& name, uint64_t seed) {
 }
 
 TEST(ObstacleModel, FeatureIndicesOfTheNamedForests) {
-  EXPECT_EQ(FeatureIndicesOf(kForestAGR).size(), 23u);
-  // AR: everything but the parallax features 17, 18 (the floor position 19..22 included).
+  EXPECT_EQ(FeatureIndicesOf(kForestAGR).size(), 24u);
+  // AR: everything but the parallax features 17, 18, 23 (the floor position 19..22 included).
   const auto ar = FeatureIndicesOf(kForestAR);
   ASSERT_EQ(ar.size(), 21u);
   EXPECT_EQ(ar[16], 16);
   EXPECT_EQ(ar[17], kFirstFloorPositionFeature);
+  EXPECT_EQ(ar.back(), kLastFloorPositionFeature);
+  // Without the parallax's size: neither the pixel error 17 nor the height 23.
   const auto no_he = FeatureIndicesOf(kForestAGRNoHomographyError);
   ASSERT_EQ(no_he.size(), 22u);
   EXPECT_EQ(no_he[17], kFeatureDeviationAngle);
+  EXPECT_EQ(no_he.back(), kLastFloorPositionFeature);
   const auto no_da = FeatureIndicesOf(kForestAGRNoDeviationAngle);
-  ASSERT_EQ(no_da.size(), 22u);
+  ASSERT_EQ(no_da.size(), 23u);
   EXPECT_EQ(no_da[17], kFeatureHomographyError);
+  EXPECT_EQ(no_da.back(), kFeatureParallaxHeight);
   EXPECT_THROW(FeatureIndicesOf("XYZ"), Error);
 }
 
@@ -119,6 +123,12 @@ TEST(ObstacleModel, TrackerStartRoundTripAndDetectorOptions) {
   EXPECT_TRUE(back.info.tracker_starts_at_floor_prediction);
   EXPECT_TRUE(DetectorOptions::FromModel(back).tracker.start_at_floor_prediction);
   EXPECT_FLOAT_EQ(DetectorOptions::FromModel(back).tracker.retry_from_x_fb_px, 1.5f);
+  // The number of tracked points: 3000 unless the model says otherwise.
+  EXPECT_EQ(DetectorOptions::FromModel(model).tracker.max_points, 3000);
+  model.info.tracker_max_points = 4500;
+  EXPECT_EQ(DetectorOptions::FromModel(ObstacleModel::Deserialize(model.Serialize(), "m")).tracker.max_points, 4500);
+  model.info.tracker_max_points = -1;
+  EXPECT_THROW(ObstacleModel::Deserialize(model.Serialize(), "m"), FormatError);
 }
 
 TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {

@@ -28,12 +28,17 @@ struct Rig {
   Eigen::Vector2d See(const Rigid3& odom_from_base, const Eigen::Vector3d& p_in_odom) const {
     return camera.Project((odom_from_base * base_from_camera).Inverse() * p_in_odom);
   }
+  // K dR K^-1 of the motion from t to s.
+  Eigen::Matrix3d RotationHomography(const Rigid3& odom_t, const Rigid3& odom_s) const {
+    const Rigid3 motion = RelativeCameraMotion(odom_t, odom_s, base_from_camera);
+    return camera.K() * motion.RotationMatrix() * camera.K().inverse();
+  }
   // Parallax of a world point seen from t (tracked exactly into s).
   PointParallax Of(const Rigid3& odom_t, const Rigid3& odom_s, const Eigen::Vector3d& p) const {
     const Eigen::Vector2d x = See(odom_t, p), a = See(odom_s, p);
     TrackedPoint track{cv::Point2f(x.x(), x.y()), cv::Point2f(a.x(), a.y()), 0.04f, true};
     const Eigen::Matrix3d H = GroundHomographyFromOdometry(camera.K(), odom_t, odom_s, base_from_camera, ground);
-    return ComputeParallax({track}, camera, H, TravelDirection(odom_t, odom_s)).front();
+    return ComputeParallax({track}, camera, H, TravelDirection(odom_t, odom_s), RotationHomography(odom_t, odom_s)).front();
   }
 };
 
@@ -76,6 +81,58 @@ TEST(Parallax, AboveTheFloorIsNegativeBelowIsPositiveMovingForward) {
   EXPECT_GT(below.angle, 0.5);
 }
 
+// The parallax ratio is h / (c - h) whatever the point's depth, the
+// baseline, the turn or the direction of travel: so the box's parallax
+// height is the point's height above the floor, in metres, and a reflection
+// (a mirror image below the floor) comes out below it.
+TEST(Parallax, RatioGivesTheHeightAboveTheFloorAtAnyDepthAndBaseline) {
+  const Rig rig;
+  const double c = rig.ground.distance;
+  ASSERT_NEAR(c, 0.6, 1e-9);
+  struct Motion {
+    Rigid3 t, s;
+  };
+  const std::vector<Motion> motions = {{PlanarPose(0.05, 0, 0), PlanarPose(0, 0, 0)},
+                                       {PlanarPose(0.2, 0.01, 0), PlanarPose(0, 0, 0)},
+                                       {PlanarPose(0.08, 0.02, 0.1), PlanarPose(0, 0, 0)},   // turning
+                                       {PlanarPose(0, 0, 0), PlanarPose(0.1, 0, 0)}};       // backward
+  for (const Motion& m : motions) {
+    for (double depth : {1.2, 2.0, 3.5}) {
+      for (double h : {0.02, 0.1, 0.25, -0.1}) {
+        const PointParallax p = rig.Of(m.t, m.s, Eigen::Vector3d(depth, 0.2, h));
+        ASSERT_TRUE(p.tracked);
+        ASSERT_GT(p.ratio_weight, 0.f);
+        // First order in the motion: off by about the baseline over the
+        // depth (17% at 20 cm from 1.2 m); the tolerance is 1% per cm.
+        const double tolerance = std::max(0.05, (m.t.translation - m.s.translation).norm());
+        EXPECT_NEAR(ParallaxHeight(p.ratio, c), h, tolerance * std::abs(h) + 0.002)
+            << "depth " << depth << " h " << h << " motion " << m.t.translation.transpose();
+      }
+      EXPECT_NEAR(rig.Of(m.t, m.s, Eigen::Vector3d(depth, 0.2, 0)).ratio, 0.0, 1e-4);  // the floor
+    }
+  }
+  // Without the rotation (H_inf = I) a turn's own image motion dilutes the ratio.
+  const Motion turn = motions[2];
+  const Eigen::Vector3d p(2.0, 0.2, 0.1);
+  const Eigen::Vector2d x = rig.See(turn.t, p), a = rig.See(turn.s, p);
+  const TrackedPoint track{cv::Point2f(x.x(), x.y()), cv::Point2f(a.x(), a.y()), 0.04f, true};
+  const Eigen::Matrix3d H = GroundHomographyFromOdometry(rig.camera.K(), turn.t, turn.s, rig.base_from_camera, rig.ground);
+  const float no_rotation = ComputeParallax({track}, rig.camera, H, 1, Eigen::Matrix3d::Identity()).front().ratio;
+  EXPECT_LT(ParallaxHeight(no_rotation, c), 0.5 * 0.1);
+}
+
+TEST(Parallax, BoxRatioIsTheWeightedLeastSquaresOne) {
+  std::vector<PointParallax> points(3);
+  points[0] = {cv::Point2f(2, 2), 1.f, 0.2f, 1.f, true, 0.5f, 4.f};
+  points[1] = {cv::Point2f(4, 4), 3.f, -0.4f, 3.f, true, -0.25f, 1.f};
+  points[2] = {cv::Point2f(5, 5), 9.f, 1.f, 100.f, false, 3.f, 0.f};  // lost: no weight
+  const BoxGeometryIndex index(points, cv::Size(10, 10));
+  EXPECT_NEAR(index.Of(cv::Rect(0, 0, 6, 6)).parallax_ratio, (4 * 0.5 - 0.25) / 5.0, 1e-6);
+  EXPECT_EQ(index.Of(cv::Rect(6, 6, 4, 4)).parallax_ratio, 0.f);
+  EXPECT_NEAR(ParallaxHeight(1.f, 0.3), 0.15, 1e-6);
+  EXPECT_NEAR(ParallaxHeight(-10.f, 0.3), 0.3 * kMinParallaxRatio / (1 + kMinParallaxRatio), 1e-6);  // clipped
+}
+
 TEST(Parallax, SignIsKeptMovingBackward) {
   const Rig rig;
   const Rigid3 s = PlanarPose(0.1, 0, 0), t = PlanarPose(0, 0, 0);
@@ -88,15 +145,15 @@ TEST(Parallax, ConstructedFlowGivesExactErrorAndAngle) {
   const Rig rig;
   CameraModel camera = rig.camera;
   const TrackedPoint track{cv::Point2f(100, 100), cv::Point2f(103, 96), 0.25f, true};
-  const auto forward = ComputeParallax({track}, camera, Eigen::Matrix3d::Identity(), 1).front();
+  const auto forward = ComputeParallax({track}, camera, Eigen::Matrix3d::Identity(), 1, Eigen::Matrix3d::Identity()).front();
   EXPECT_NEAR(forward.error, 5.0, 1e-5);
   EXPECT_NEAR(forward.angle, std::asin(-4.0 / 5.0), 1e-6);
   // fb is measured in pixels of a 1920-wide image: 0.25 working px at 640 px.
   EXPECT_NEAR(forward.fb_error, 0.25 * 1920.0 / 640.0, 1e-6);
-  const auto backward = ComputeParallax({track}, camera, Eigen::Matrix3d::Identity(), -1).front();
+  const auto backward = ComputeParallax({track}, camera, Eigen::Matrix3d::Identity(), -1, Eigen::Matrix3d::Identity()).front();
   EXPECT_NEAR(backward.angle, -std::asin(-4.0 / 5.0), 1e-6);
   const TrackedPoint lost{cv::Point2f(5, 5), cv::Point2f(0, 0), INFINITY, false};
-  const auto l = ComputeParallax({lost}, camera, Eigen::Matrix3d::Identity(), 1).front();
+  const auto l = ComputeParallax({lost}, camera, Eigen::Matrix3d::Identity(), 1, Eigen::Matrix3d::Identity()).front();
   EXPECT_FALSE(l.tracked);
   EXPECT_EQ(l.fb_error, ParallaxOptions().lost_fb_error);
 }
@@ -109,7 +166,7 @@ TEST(Parallax, LostOrDriftingBoxesFallBelowTheRoutingCut) {
   for (int i = 0; i < 4; ++i) tracks.push_back({cv::Point2f(10.f + i, 10.f), cv::Point2f(0, 0), INFINITY, false});
   for (int i = 0; i < 4; ++i) tracks.push_back({cv::Point2f(100.f + i, 100.f), cv::Point2f(100.f + i, 100.f), 34.f, true});
   for (int i = 0; i < 4; ++i) tracks.push_back({cv::Point2f(200.f + i, 200.f), cv::Point2f(200.f + i, 200.f), 0.3f, true});
-  const auto points = ComputeParallax(tracks, rig.camera, Eigen::Matrix3d::Identity(), 1);
+  const auto points = ComputeParallax(tracks, rig.camera, Eigen::Matrix3d::Identity(), 1, Eigen::Matrix3d::Identity());
   const BoxGeometryIndex index(points, cv::Size(640, 480));
   EXPECT_LT(index.Of(cv::Rect(5, 5, 20, 10)).confidence, 0.1f);
   EXPECT_LT(index.Of(cv::Rect(95, 95, 20, 10)).confidence, 0.1f);
@@ -151,19 +208,21 @@ TEST(Parallax, BoxGeometrySameAsBruteForceOnRandomBoxes) {
     p.angle = rng.uniform(-1.5f, 1.5f);
     p.fb_error = rng.uniform(0.f, 3.f);
     p.tracked = rng.uniform(0, 4) != 0;
+    p.ratio = rng.uniform(-0.5f, 4.f);
+    p.ratio_weight = p.tracked ? rng.uniform(0.f, 9.f) : 0.f;
   }
   const BoxGeometryIndex index(points, size);
   for (int k = 0; k < 200; ++k) {
     const cv::Rect box(rng.uniform(-5, 110), rng.uniform(-5, 80), rng.uniform(1, 60), rng.uniform(1, 60));
     const cv::Rect clipped = box & cv::Rect(cv::Point(0, 0), size);
     int n = 0, nt = 0;
-    double err = 0, ang = 0, fb = 0;
+    double err = 0, ang = 0, fb = 0, wr = 0, w = 0;
     for (const PointParallax& p : points) {
       const cv::Point q(static_cast<int>(std::lround(p.x.x)), static_cast<int>(std::lround(p.x.y)));
       if (!clipped.contains(q)) continue;
       ++n;
       fb += p.fb_error;
-      if (p.tracked) ++nt, err += p.error, ang += p.angle;
+      if (p.tracked) ++nt, err += p.error, ang += p.angle, wr += p.ratio_weight * p.ratio, w += p.ratio_weight;
     }
     const BoxGeometry g = index.Of(box);
     ASSERT_EQ(g.num_points, n) << box;
@@ -174,6 +233,7 @@ TEST(Parallax, BoxGeometrySameAsBruteForceOnRandomBoxes) {
     if (nt > 0) {
       EXPECT_NEAR(g.homography_error, err / nt, 1e-5);
       EXPECT_NEAR(g.deviation_angle, ang / nt, 1e-5);
+      EXPECT_NEAR(g.parallax_ratio, w > 0 ? wr / w : 0.0, 1e-4);
     }
   }
 }

@@ -62,7 +62,8 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
     const std::vector<int>& f = model.Forest(name).feature_indices;
     for (int i : kRigDependentFeatures) EXPECT_EQ(std::count(f.begin(), f.end(), i), 0) << name;
     EXPECT_EQ(std::count(f.begin(), f.end(), 5), 1) << name << ": the aspect ratio stays";
-    for (int i = kFirstFloorPositionFeature; i < kNumBoxFeatures; ++i) EXPECT_EQ(std::count(f.begin(), f.end(), i), 1) << name;
+    for (int i = kFirstFloorPositionFeature; i <= kLastFloorPositionFeature; ++i) EXPECT_EQ(std::count(f.begin(), f.end(), i), 1) << name;
+    EXPECT_EQ(std::count(f.begin(), f.end(), kFeatureParallaxHeight), name == kForestAGR ? 1 : 0) << name;
   }
   EXPECT_TRUE(model.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1));
   EXPECT_FALSE(model.ReadsFeatures(kFeatureCentreX, 9));
@@ -88,7 +89,7 @@ TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
     const std::vector<int>& f = model.Forest(name).feature_indices;
     for (int excluded : {6, 7, 8, 9}) EXPECT_EQ(std::count(f.begin(), f.end(), excluded), 0) << name;
   }
-  EXPECT_EQ(model.Forest(kForestAR).feature_indices.size(), static_cast<size_t>(kNumBoxFeatures - 2 - 4));
+  EXPECT_EQ(model.Forest(kForestAR).feature_indices.size(), static_cast<size_t>(kNumBoxFeatures - 3 - 4));
   EXPECT_EQ(model.Forest(kForestAGR).feature_indices.size(), static_cast<size_t>(kNumBoxFeatures - 4));
   EXPECT_NE(model.info.notes.find("excluded features: centre_x,centre_y,width,height"), std::string::npos);
   std::string why;
@@ -96,7 +97,9 @@ TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
   EXPECT_FALSE(options.Check(&why));
   options.excluded_features.clear();
   for (int i = 0; i < kNumBoxFeatures; ++i) {
-    if (i != kFeatureHomographyError && i != kFeatureDeviationAngle) options.excluded_features.push_back(i);
+    if (i != kFeatureHomographyError && i != kFeatureDeviationAngle && i != kFeatureParallaxHeight) {
+      options.excluded_features.push_back(i);
+    }
   }
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("AR"), std::string::npos);

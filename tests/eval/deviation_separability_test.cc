@@ -18,6 +18,7 @@ detect::ScoredBox BoxWithAngle(cv::Rect r, float angle) {
   b.box = cv::Rect2f(r);
   b.geometry.num_points = b.geometry.num_tracked = 3;
   b.geometry.deviation_angle = angle;
+  b.features[detect::kFeatureParallaxHeight] = -angle / 10;  // obstacles above the floor
   return b;
 }
 
@@ -42,6 +43,13 @@ TEST(DeviationSeparability, ObstacleAgainstFloorBoxes) {
   EXPECT_EQ(s.obstacle_boxes(), 2u);
   EXPECT_EQ(s.floor_boxes(), 2u);
   EXPECT_DOUBLE_EQ(s.Auc(), 1.0);
+  EXPECT_DOUBLE_EQ(s.ParallaxHeightAuc(), 1.0);
+  // A floor box that looks higher than one obstacle box: 3 of 4 pairs.
+  a.boxes[3].features[detect::kFeatureParallaxHeight] = 0.025f;
+  DeviationSeparability t;
+  t.Add(a, label);
+  EXPECT_DOUBLE_EQ(t.ParallaxHeightAuc(), 0.75);
+  EXPECT_DOUBLE_EQ(t.Auc(), 1.0);
   a.has_pair = false;
   s.Add(a, label);
   EXPECT_EQ(s.obstacle_boxes(), 2u);
