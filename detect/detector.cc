@@ -99,6 +99,21 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   return options;
 }
 
+void DetectorOptions::RecordIn(ObstacleModelInfo* info) const {
+  info->working_width = working_width;
+  info->tracking_width = tracking_width;
+  info->min_travel_m = pairing.min_travel_m;
+  info->edge_method = EdgeMethodName(edges.method);
+  info->edge_model = edges.method == EdgeMethod::kStructuredForest ? edges.model_path : std::string();
+  info->proposal_kappa = proposals.kappa;
+  info->proposal_refine_at_least_max_boxes = proposals.refine_at_least_max_boxes;
+  info->proposal_refine_best_direction = proposals.refine_best_direction;
+  info->proposal_mirror_splits = proposals.mirror_splits;
+  info->tracker_starts_at_floor_prediction = tracker.start_at_floor_prediction;
+  info->tracker_retry_from_x_fb_px = tracker.retry_from_x_fb_px;
+  info->tracker_max_points = tracker.max_points;
+}
+
 Detector::Detector(DetectorOptions options, CalibrationBundle calibration, ObstacleModel model)
     : options_(std::move(options)), calibration_(std::move(calibration)), model_(std::move(model)) {
   std::string why;

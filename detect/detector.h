@@ -107,8 +107,12 @@ struct DetectorOptions {
   ScoringVariant variant = ScoringVariant::kAGRPlusAR;
   HomographySource homography_source = HomographySource::kOdometry;
   bool Check(std::string* why) const;
-  // Defaults with the model's working and tracking widths and pairing distance.
+  // Defaults with what the model records of its training (widths, pairing
+  // distance, edges, proposal and tracker settings), and the reverse: the
+  // trainer records these options in the model. A setting the model keeps
+  // is added to both, here, in detector.cc.
   static DetectorOptions FromModel(const ObstacleModel& model);
+  void RecordIn(ObstacleModelInfo* info) const;
 };
 
 // One frame prepared for pairing: resized image, pyramid, pose.

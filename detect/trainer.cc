@@ -214,28 +214,15 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
                 std::to_string(options.detector.pairing.min_travel_m) + " m away");
   }
   ObstacleModel model;
-  model.info.working_width = options.detector.working_width;
-  model.info.tracking_width = options.detector.tracking_width;
-  model.info.min_travel_m = options.detector.pairing.min_travel_m;
+  options.detector.RecordIn(&model.info);
   model.info.seed = options.seed;
   model.info.num_frames = set.frames_used;
   model.info.created = IsoTimestampUtc();
-  model.info.edge_method = EdgeMethodName(options.detector.edges.method);
-  model.info.edge_model = options.detector.edges.method == EdgeMethod::kStructuredForest
-                              ? options.detector.edges.model_path
-                              : std::string();
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);
   if (options.unpaired_frames) model.info.notes += "; unpaired frames train AR";
   if (!options.excluded_features.empty()) {
     model.info.notes += "; excluded features: " + BoxFeatureNamesOf(options.excluded_features);
   }
-  model.info.proposal_kappa = options.detector.proposals.kappa;
-  model.info.proposal_refine_at_least_max_boxes = options.detector.proposals.refine_at_least_max_boxes;
-  model.info.proposal_refine_best_direction = options.detector.proposals.refine_best_direction;
-  model.info.proposal_mirror_splits = options.detector.proposals.mirror_splits;
-  model.info.tracker_starts_at_floor_prediction = options.detector.tracker.start_at_floor_prediction;
-  model.info.tracker_retry_from_x_fb_px = options.detector.tracker.retry_from_x_fb_px;
-  model.info.tracker_max_points = options.detector.tracker.max_points;
 
   std::vector<std::string> names = {kForestAR, kForestAGR};
   if (options.variants) {

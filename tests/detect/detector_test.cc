@@ -126,6 +126,41 @@ ObstacleModel ModelReading(const std::vector<int>& indices) {
   return model;
 }
 
+// What the trainer records in a model, detection reads back: every
+// setting FromModel takes, changed from its default, survives the round trip
+// through the model file.
+TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
+  DetectorOptions o;
+  o.working_width = 800;
+  o.tracking_width = 1280;
+  o.pairing.min_travel_m = 0.08;
+  o.edges.method = EdgeMethod::kStructuredForest;
+  o.edges.model_path = "edges.yml.gz";
+  o.proposals.kappa = 1.5f;
+  o.proposals.refine_at_least_max_boxes = true;
+  o.proposals.refine_best_direction = true;
+  o.proposals.mirror_splits = 123;
+  o.tracker.start_at_floor_prediction = false;
+  o.tracker.retry_from_x_fb_px = 2.5f;
+  o.tracker.max_points = 4500;
+  ObstacleModel model = ModelReading({0, 1});
+  o.RecordIn(&model.info);
+  const DetectorOptions back = DetectorOptions::FromModel(ObstacleModel::Deserialize(model.Serialize(), "m"));
+  EXPECT_EQ(back.working_width, 800);
+  EXPECT_EQ(back.tracking_width, 1280);
+  EXPECT_DOUBLE_EQ(back.pairing.min_travel_m, 0.08);
+  EXPECT_EQ(back.edges.method, EdgeMethod::kStructuredForest);
+  EXPECT_EQ(back.edges.model_path, "edges.yml.gz");
+  EXPECT_FLOAT_EQ(back.proposals.kappa, 1.5f);
+  EXPECT_TRUE(back.proposals.refine_at_least_max_boxes);
+  EXPECT_TRUE(back.proposals.refine_best_direction);
+  EXPECT_EQ(back.proposals.mirror_splits, 123);
+  EXPECT_FALSE(back.tracker.start_at_floor_prediction);
+  EXPECT_FLOAT_EQ(back.tracker.retry_from_x_fb_px, 2.5f);
+  EXPECT_EQ(back.tracker.max_points, 4500);
+}
+
+
 // Boxes get their floor position from the calibration's ground plane (lower
 // in the image: nearer); a model that reads it refuses a calibration
 // without one, a model of the paper's features does not.
