@@ -224,9 +224,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
       const Rigid3 motion = RelativeCameraMotion(current.odom_from_base, previous->odom_from_base,
                                                  calibration_.base_from_camera);
       a.rotation_homography = camera.K() * motion.RotationMatrix() * camera.K().inverse();
-      a.homography = GroundHomographyFromOdometry(camera.K(), current.odom_from_base,
-                                                  previous->odom_from_base, calibration_.base_from_camera,
-                                                  calibration_.ground);
+      a.homography = GroundHomography(camera.K(), motion, calibration_.ground);
     }
     a.gamma = TravelDirection(current.odom_from_base, previous->odom_from_base);
     const std::vector<size_t> keep = SubsampleIndices(a.edge_points.size(), options_.tracker.max_points);

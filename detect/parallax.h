@@ -73,11 +73,6 @@ struct ParallaxOptions {
   bool Check(std::string* why) const;
 };
 
-// Per-point parallax. `camera` is the camera at the working resolution (its
-// undistortion is applied to x and a); H maps undistorted working pixels of
-// t to s; gamma is +1 / -1; H_inf is the rotation's homography K dR K^-1 of
-// the same pixels (the identity where the rotation is unknown: then v is
-// the floor's whole image motion g - x).
 // Where each edge point x of frame t would be in frame s if it lay on the
 // floor: g = H x (undistorted through `camera`, distorted back), for the
 // tracker to start from (TrackerOptions::start_at_floor_prediction). A point
@@ -86,6 +81,11 @@ struct ParallaxOptions {
 std::vector<cv::Point2f> FloorPredictions(const std::vector<cv::Point2f>& points, const CameraModel& camera,
                                           const Eigen::Matrix3d& H, const GroundPlane& ground, cv::Size size);
 
+// Per-point parallax. `camera` is the camera at the working resolution (its
+// undistortion is applied to x and a); H maps undistorted working pixels of
+// t to s; gamma is +1 / -1; H_inf is the rotation's homography K dR K^-1 of
+// the same pixels (the identity where the rotation is unknown, as with an
+// external homography: then v is the floor's whole image motion g - x).
 std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& tracks,
                                            const CameraModel& camera, const Eigen::Matrix3d& H,
                                            int gamma, const Eigen::Matrix3d& H_inf,
