@@ -70,6 +70,10 @@ inline constexpr int kFeatureDeviationAngle = 18;
 inline constexpr int kFirstFloorPositionFeature = 19;  // 19..22
 inline constexpr int kLastFloorPositionFeature = 22;
 inline constexpr int kFeatureParallaxHeight = 23;
+// The features computed through the calibrated ground plane: the floor
+// position 19..22 and the parallax height 23 (the camera's height c).
+inline constexpr int kFirstGroundFeature = kFirstFloorPositionFeature;
+inline constexpr int kLastGroundFeature = kFeatureParallaxHeight;
 inline constexpr int kColourHistogramBins = 16;
 
 using BoxFeatureVector = std::array<float, kNumBoxFeatures>;

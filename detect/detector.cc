@@ -132,7 +132,7 @@ Detector::Detector(DetectorOptions options, CalibrationBundle calibration, Obsta
     Log().info("detector: tracking width {} differs from the model's {} (0 = the working width)",
                options_.tracking_width, model_.info.tracking_width);
   }
-  if (!analysis_only && !calibration_.has_ground && model_.ReadsFeatures(kFirstFloorPositionFeature, kNumBoxFeatures - 1)) {
+  if (!analysis_only && !calibration_.has_ground && model_.ReadsFeatures(kFirstGroundFeature, kLastGroundFeature)) {
     throw Error("detector: the model reads the floor-position or parallax-height features (floor_distance, ..., "
                 "parallax_height; box_features.h) and the calibration has no ground plane (run `org calib ground`)");
   }

@@ -96,8 +96,8 @@ bool TrainOptions::Check(std::string* why) const {
   return true;
 }
 
-bool ReadsFloorPosition(const std::vector<int>& excluded) {
-  for (int i = kFirstFloorPositionFeature; i <= kLastFloorPositionFeature; ++i) {
+bool ReadsGroundFeatures(const std::vector<int>& excluded) {
+  for (int i = kFirstGroundFeature; i <= kLastGroundFeature; ++i) {
     if (std::find(excluded.begin(), excluded.end(), i) == excluded.end()) return true;
   }
   return false;
@@ -138,10 +138,10 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
       current_root = job.root;
       const std::filesystem::path calibration_path = job.root / "calibration.yaml";
       CalibrationBundle calibration = CalibrationBundle::Read(calibration_path);
-      if (!calibration.has_ground && ReadsFloorPosition(options.excluded_features)) {
+      if (!calibration.has_ground && ReadsGroundFeatures(options.excluded_features)) {
         throw Error(calibration_path.string() + ": no ground plane, and the floor-position features (floor_distance, "
-                    "floor_bearing, metric_width, metric_height) need one: run `org calib ground`, or leave them "
-                    "out with --exclude-features");
+                    "floor_bearing, metric_width, metric_height) and the parallax height need one: run `org calib "
+                    "ground`, or leave them out with --exclude-features");
       }
       detector = std::make_unique<Detector>(options.detector, std::move(calibration), ObstacleModel{});
     }

@@ -66,9 +66,10 @@ struct TrainOptions {
 // The features forest `forest_name` reads (FeatureIndicesOf) without the
 // `excluded` ones.
 std::vector<int> ForestFeatures(const std::string& forest_name, const std::vector<int>& excluded);
-// Whether some floor-position feature (19..22) is not `excluded` (then the
+// Whether some feature computed through the ground plane (19..23:
+// kFirstGroundFeature..kLastGroundFeature) is not `excluded` (then the
 // training roots need a ground plane).
-bool ReadsFloorPosition(const std::vector<int>& excluded);
+bool ReadsGroundFeatures(const std::vector<int>& excluded);
 
 struct ForestReport {
   std::string name;

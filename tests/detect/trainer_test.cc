@@ -108,6 +108,18 @@ TEST(Trainer, ExcludedFeaturesAreLeftOutOfEveryForest) {
 // A labelled frame without a partner (here the first, 0 m travelled) is
 // skipped by default; with unpaired_frames it adds samples for AR only, and
 // the paired frames' samples stay exactly the same.
+// A root without a ground plane can train a model only when every feature
+// computed through it is left out: the floor position and the parallax
+// height (which would otherwise be 0 in training and real in detection).
+TEST(Trainer, GroundFeaturesNeedTheGroundPlane) {
+  std::vector<int> excluded(kRigDependentFeatures.begin(), kRigDependentFeatures.end());
+  EXPECT_TRUE(ReadsGroundFeatures(excluded));
+  for (int i = kFirstFloorPositionFeature; i <= kLastFloorPositionFeature; ++i) excluded.push_back(i);
+  EXPECT_TRUE(ReadsGroundFeatures(excluded)) << "the parallax height is still read";
+  excluded.push_back(kFeatureParallaxHeight);
+  EXPECT_FALSE(ReadsGroundFeatures(excluded));
+}
+
 TEST(Trainer, UnpairedFramesTrainOnlyTheAppearanceForest) {
   SetVerbosity(Verbosity::kQuiet);
   testing::TestDir dir;
