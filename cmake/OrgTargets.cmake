@@ -20,25 +20,26 @@ function(org_add_library name)
 endfunction()
 
 # org_add_tests(folder LIBS ...): one test binary per tests/<folder>/*_test.cc,
-# registered with ctest as <folder>/<name>_test; *_e2e_test.cc also get the label e2e.
+# registered with ctest as <folder>/<name>_test. Files named *_e2e_test.cc
+# render, train or run the CLI end to end: they get the label e2e, so the
+# sanitizer run can leave them out, and ORG_BUILD_E2E_TESTS=OFF does not
+# build them at all.
 function(org_add_tests folder)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
   foreach(test_source ${tests})
     get_filename_component(test_name ${test_source} NAME_WE)
-    if(test_name MATCHES "_e2e_test$" AND NOT ORG_BUILD_E2E_TESTS)
-      continue()
+    set(labels ${folder})
+    if(test_name MATCHES "_e2e_test$")
+      if(NOT ORG_BUILD_E2E_TESTS)
+        continue()
+      endif()
+      list(APPEND labels e2e)
     endif()
     set(target ${folder}_${test_name})
     add_executable(${target} ${test_source})
     target_link_libraries(${target} PRIVATE ${ARG_LIBS} org_test_support GTest::gtest GTest::gtest_main GTest::gmock)
     add_test(NAME ${folder}/${test_name} COMMAND ${target})
-    # Files named *_e2e_test.cc render, train or run the CLI end to end:
-    # labelled e2e so the sanitizer run can leave them out.
-    set(labels ${folder})
-    if(test_name MATCHES "_e2e_test$")
-      list(APPEND labels e2e)
-    endif()
     set_tests_properties(${folder}/${test_name} PROPERTIES
       ENVIRONMENT "ORG_BINARY=$<TARGET_FILE:org>;ORG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       LABELS "${labels}")

@@ -162,13 +162,11 @@ std::string EvalReport::Table() const {
                   deviation_separability["floor_boxes"].get<int>(),
                   deviation_separability["floor_median_rad"].get<double>());
     out += line;
-    if (deviation_separability.contains("parallax_height_auc")) {
-      std::snprintf(line, sizeof(line), "parallax height: AUC %.3f, median %.3f m on obstacle boxes, %.3f m on floor boxes\n",
-                    deviation_separability["parallax_height_auc"].get<double>(),
-                    deviation_separability["obstacle_median_height_m"].get<double>(),
-                    deviation_separability["floor_median_height_m"].get<double>());
-      out += line;
-    }
+    std::snprintf(line, sizeof(line), "parallax height: AUC %.3f, median %.3f m on obstacle boxes, %.3f m on floor boxes\n",
+                  deviation_separability["parallax_height_auc"].get<double>(),
+                  deviation_separability["obstacle_median_height_m"].get<double>(),
+                  deviation_separability["floor_median_height_m"].get<double>());
+    out += line;
   }
   std::snprintf(line, sizeof(line), "operating point: FPR nearest %.1f%%; MIFP rule: %s; perturbation: %s\n",
                 100 * target_fpr, mifp_rule.c_str(), perturbation.c_str());
