@@ -154,6 +154,11 @@ void AddTrainCommand(CLI::App& root) {
                "Tracking: start each edge point's LK search at the floor homography's prediction H x\n"
                "(points below the horizon) instead of at x; the model records it and detection does the same")
       ->capture_default_str();
+  cmd->add_flag("--yaw-refinement,!--no-yaw-refinement", o.detector.yaw_refinement.enabled,
+               "Geometry: refine the odometry step's yaw from the tracked points by the epipolar constraint\n"
+               "(the residual across each point's epipolar line does not depend on its height), so that a\n"
+               "heading error is not read as parallax; the model records it and detection does the same")
+      ->capture_default_str();
   cmd->add_option("--retry-from-x", o.detector.tracker.retry_from_x_fb_px,
                   "Tracking: a point tracked from the floor prediction that is lost or comes back more than\n"
                   "this many px off (forward-backward error) is tracked again from x, and the better track is\n"

@@ -128,6 +128,12 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--confidence-threshold", o.confidence_threshold,
                    "tau_gc: boxes with confidence below it are scored by AR in AGR+AR (< 0 = the default, 0.1)")
       ->capture_default_str();
+  eval->add_option("--yaw-refinement", o.yaw_refinement,
+                   "The odometry step's yaw refined from the tracked points by the epipolar constraint before\n"
+                   "the parallax is measured (detect/yaw_refinement.h): 'model' (as the model was trained),\n"
+                   "'on' or 'off'")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"model", "on", "off"}));
   eval->add_option("--map", o.map,
                    "Probability map: 'paper' (weight-decayed boxes divided by the frame's maximum, so a frame\n"
                    "without obstacles still peaks at 1), 'unnormalised' (the sum, clamped at 1) or\n"

@@ -104,6 +104,8 @@ std::string FrameResultJson(const FrameResult& r, const std::string& root, const
   j["frame"] = frame;
   j["index"] = index;
   j["has_pair"] = r.has_pair;
+  // The odometry step's yaw correction from the tracks (rad), null when none was applied.
+  j["yaw_correction_rad"] = r.yaw.applied ? nlohmann::json(r.yaw.correction) : nlohmann::json(nullptr);
   const StageTimings& t = r.timings;
   j["timings_ms"] = {{"prepare", t.prepare}, {"edges", t.edges}, {"edge_points", t.edge_points},
                      {"proposals", t.proposals}, {"tracking", t.tracking}, {"parallax", t.parallax},

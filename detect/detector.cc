@@ -77,7 +77,7 @@ bool DetectorOptions::Check(std::string* why) const {
   if (max_proposals < 0) return fail("max_proposals must be >= 0 (0 = all)");
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
   return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
-         tracker.Check(why) && parallax.Check(why) && map.Check(why) && instances.Check(why);
+         tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && map.Check(why) && instances.Check(why);
 }
 
 DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
@@ -96,6 +96,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.tracker.start_at_floor_prediction = model.info.tracker_starts_at_floor_prediction;
   options.tracker.retry_from_x_fb_px = model.info.tracker_retry_from_x_fb_px;
   options.tracker.max_points = model.info.tracker_max_points;
+  options.yaw_refinement.enabled = model.info.yaw_refinement;
   return options;
 }
 
@@ -112,6 +113,7 @@ void DetectorOptions::RecordIn(ObstacleModelInfo* info) const {
   info->tracker_starts_at_floor_prediction = tracker.start_at_floor_prediction;
   info->tracker_retry_from_x_fb_px = tracker.retry_from_x_fb_px;
   info->tracker_max_points = tracker.max_points;
+  info->yaw_refinement = yaw_refinement.enabled;
 }
 
 Detector::Detector(DetectorOptions options, CalibrationBundle calibration, ObstacleModel model)
@@ -241,6 +243,16 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
                                                                 starts.empty() ? nullptr : &starts);
     a.timings.tracking = MillisecondsSince(t);
     t = Clock::now();
+    if (options_.homography_source == HomographySource::kOdometry && options_.yaw_refinement.enabled) {
+      a.yaw = RefineStepYaw(tracks, camera, current.odom_from_base, previous->odom_from_base,
+                            calibration_.base_from_camera, calibration_.ground, options_.yaw_refinement);
+      if (a.yaw.applied) {
+        const Rigid3 turned = TurnStep(previous->odom_from_base, current.odom_from_base, a.yaw.correction);
+        const Rigid3 motion = RelativeCameraMotion(turned, previous->odom_from_base, calibration_.base_from_camera);
+        a.rotation_homography = camera.K() * motion.RotationMatrix() * camera.K().inverse();
+        a.homography = GroundHomography(camera.K(), motion, calibration_.ground);
+      }
+    }
     a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, options_.parallax);
     a.timings.parallax = MillisecondsSince(t);
   }
@@ -303,6 +315,7 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   const auto start = Clock::now();
   FrameResult r;
   r.has_pair = analysis.has_pair;
+  r.yaw = analysis.yaw;
   r.timings = analysis.timings;
   const std::string geometry_forest = GeometryForestOf(variant);
   if (variant != ScoringVariant::kAR) model_.Forest(geometry_forest);  // throws naming what is missing

@@ -53,6 +53,7 @@
 #include "detect/obstacle_model.h"
 #include "detect/obstacle_instances.h"
 #include "detect/parallax.h"
+#include "detect/yaw_refinement.h"
 #include "detect/point_tracker.h"
 #include "detect/probability_map.h"
 
@@ -100,6 +101,7 @@ struct DetectorOptions {
   int max_proposals = 3000;      // strongest proposals scored (0 = all)
   PairingOptions pairing;
   TrackerOptions tracker;
+  YawRefinementOptions yaw_refinement;  // the step's yaw from the tracks (odometry homography only)
   ParallaxOptions parallax;
   double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box
   MapOptions map;                     // score > 0.25, NMS 0.7, top 50 (tau_b)
@@ -151,6 +153,7 @@ struct FrameAnalysis {
   int gamma = 1;                // travel direction
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();  // working undistorted px, t -> s
   Eigen::Matrix3d rotation_homography = Eigen::Matrix3d::Identity();  // K dR K^-1, the same pixels
+  YawRefinement yaw;            // the correction applied to the odometry's step before the two above
   cv::Mat bgr;                  // the working image (the map's refinement reads its colours)
   EdgeMap edges;
   std::vector<EdgePoint> edge_points;
@@ -166,6 +169,7 @@ struct FrameResult {
   std::vector<ScoredBox> map_boxes;  // those kept for the map (after NMS, top tau_b)
   std::vector<ObstacleInstance> instances;
   bool has_pair = false;
+  YawRefinement yaw;            // the analysis's correction of the odometry step's yaw
   StageTimings timings;
 };
 

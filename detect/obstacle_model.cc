@@ -62,6 +62,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
   e << YAML::Key << "tracker_retry_from_x_fb_px" << YAML::Value << info.tracker_retry_from_x_fb_px;
   e << YAML::Key << "tracker_max_points" << YAML::Value << info.tracker_max_points;
+  e << YAML::Key << "yaw_refinement" << YAML::Value << info.yaw_refinement;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -89,6 +90,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.tracker_starts_at_floor_prediction = n["tracker_starts_at_floor_prediction"].as<bool>(false);
     info.tracker_retry_from_x_fb_px = n["tracker_retry_from_x_fb_px"].as<float>(0.f);
     info.tracker_max_points = n["tracker_max_points"].as<int>(3000);
+    info.yaw_refinement = n["yaw_refinement"].as<bool>(false);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }

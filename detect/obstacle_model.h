@@ -78,6 +78,9 @@ struct ObstacleModelInfo {
   // TrackerOptions::max_points of the training (3000 in older files, the
   // only value there was).
   int tracker_max_points = 3000;
+  // YawRefinementOptions::enabled of the training (false in older files:
+  // they were trained on the odometry's yaw as it came).
+  bool yaw_refinement = false;
 };
 
 struct NamedForest {

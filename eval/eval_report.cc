@@ -66,6 +66,13 @@ nlohmann::json EvalReport::ToJson() const {
                      {"confidence_p10", c.confidence_p10},
                      {"confidence_median", c.confidence_median},
                      {"lost_share_mean", c.lost_share_mean}};
+  const YawRefinementStats& y = yaw_refinement;
+  j["yaw_refinement"] = {{"enabled", y.enabled},
+                         {"pairs", y.pairs},
+                         {"applied", y.applied},
+                         {"abs_median_rad", y.abs_median_rad},
+                         {"abs_p90_rad", y.abs_p90_rad},
+                         {"abs_max_rad", y.abs_max_rad}};
   j["variants"] = nlohmann::json::array();
   for (const VariantResult& v : variants) {
     nlohmann::json vj;
@@ -151,6 +158,13 @@ std::string EvalReport::Table() const {
                   c.tracked, c.points, c.fb_median_px, c.fb_p90_px, c.fb_p99_px, c.boxes_with_geometry,
                   c.confidence_p01, c.confidence_p10, c.confidence_median, c.boxes_below_tau, c.tau_gc,
                   c.lost_share_mean);
+    out += line;
+  }
+  if (yaw_refinement.enabled && yaw_refinement.pairs > 0) {
+    const YawRefinementStats& y = yaw_refinement;
+    std::snprintf(line, sizeof(line),
+                  "yaw refinement: %zu of %zu pairs corrected; |correction| median %.2f, p90 %.2f, max %.2f mrad\n",
+                  y.applied, y.pairs, 1e3 * y.abs_median_rad, 1e3 * y.abs_p90_rad, 1e3 * y.abs_max_rad);
     out += line;
   }
   if (!deviation_separability.is_null()) {

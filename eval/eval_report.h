@@ -30,6 +30,8 @@
 //    confidence{tau_gc, points, tracked, boxes_with_geometry, boxes_below_tau,
 //               fb_median_px, fb_p90_px, fb_p99_px, confidence_p01,
 //               confidence_p10, confidence_median, lost_share_mean},
+//    yaw_refinement{enabled, pairs, applied, abs_median_rad, abs_p90_rad,
+//                   abs_max_rad},
 //    detector{working_width, tracking_width, min_travel_m,
 //             refine_at_least_max_boxes, refine_best_direction, map,
 //             map_min_score, ...},
@@ -81,6 +83,14 @@ struct ConfidenceStats {
   double lost_share_mean = 0;              // mean share of untracked points per box with geometry
 };
 
+// The odometry step's yaw refinement (detect/yaw_refinement.h) on the
+// evaluated pairs: how far the tracks turned the odometry's heading.
+struct YawRefinementStats {
+  bool enabled = false;
+  size_t pairs = 0, applied = 0;           // analysed pairs / those corrected
+  double abs_median_rad = 0, abs_p90_rad = 0, abs_max_rad = 0;  // |correction| of the corrected ones
+};
+
 struct VariantResult {
   std::string name;         // "AR", "AGR", ..., "AGR+AR", "AGR+AR (feature H)"
   std::string slug;         // file-name form: "ar", "agr-ar", "agr-ar-feature-h"
@@ -114,6 +124,7 @@ struct EvalReport {
   double metrics_ms_mean = 0;
   double total_seconds = 0;
   ConfidenceStats confidence;
+  YawRefinementStats yaw_refinement;
   // Per-box deviation angle, obstacle boxes against floor boxes
   // (deviation_separability.h); null without an odometry variant.
   nlohmann::json deviation_separability;

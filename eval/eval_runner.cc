@@ -130,11 +130,14 @@ double Quantile(std::vector<float>& v, double q) {
 
 // Confidence material of one analysed (odometry) frame with a partner.
 struct ConfidenceSamples {
-  std::vector<float> fb, confidence;
+  std::vector<float> fb, confidence, yaw_correction;
   double lost_share_sum = 0;
+  size_t yaw_pairs = 0;
   ConfidenceStats stats;
   void Add(const FrameAnalysis& a, double tau_gc) {
     if (!a.has_pair) return;
+    ++yaw_pairs;
+    if (a.yaw.applied) yaw_correction.push_back(static_cast<float>(std::abs(a.yaw.correction)));
     for (const PointParallax& p : a.parallax) {
       ++stats.points;
       if (p.tracked) {
@@ -160,6 +163,16 @@ struct ConfidenceSamples {
     stats.confidence_median = Quantile(confidence, 0.5);
     stats.lost_share_mean = stats.boxes_with_geometry > 0 ? lost_share_sum / stats.boxes_with_geometry : 0;
     return stats;
+  }
+  YawRefinementStats FinishYaw(bool enabled) {
+    YawRefinementStats y;
+    y.enabled = enabled;
+    y.pairs = yaw_pairs;
+    y.applied = yaw_correction.size();
+    y.abs_median_rad = Quantile(yaw_correction, 0.5);
+    y.abs_p90_rad = Quantile(yaw_correction, 0.9);
+    y.abs_max_rad = yaw_correction.empty() ? 0 : *std::max_element(yaw_correction.begin(), yaw_correction.end());
+    return y;
   }
 };
 
@@ -211,6 +224,8 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
   else if (!map_overrides.Check(why)) return false;
+  else if (yaw_refinement != "model" && yaw_refinement != "on" && yaw_refinement != "off")
+    *why = "yaw refinement must be model, on or off, not '" + yaw_refinement + "'";
   else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
     *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
   else if (!perturbation.Check(why)) return false;
@@ -237,6 +252,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.refine_best_direction) detector_options.proposals.refine_best_direction = true;
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
+  if (options.yaw_refinement != "model") detector_options.yaw_refinement.enabled = options.yaw_refinement == "on";
   detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
   if (options.map_min_score >= 0) detector_options.map.min_score = static_cast<float>(options.map_min_score);
   options.map_overrides.ApplyTo(&detector_options.map);
@@ -441,13 +457,15 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"map_refinement_gamma", detector_options.map.refinement.gamma},
                      {"map_refinement_min_weight", detector_options.map.refinement.min_weight},
                      {"map_refinement_smoothing", detector_options.map.refinement.smoothing},
-                     {"map_top_boxes", detector_options.map.top_boxes}};
+                     {"map_top_boxes", detector_options.map.top_boxes},
+                     {"yaw_refinement", detector_options.yaw_refinement.enabled}};
   report.frames = jobs.size();
   report.frames_with_pair = frames_with_pair;
   report.analysis_ms_mean = analysis_ms / jobs.size();
   report.prepare_ms_mean = frames_prepared > 0 ? prepare_ms / frames_prepared : 0;
   report.tracking_ms_mean = pairs_tracked > 0 ? tracking_ms / pairs_tracked : 0;
   report.confidence = confidence_samples.Finish(tau_gc);
+  report.yaw_refinement = confidence_samples.FinishYaw(detector_options.yaw_refinement.enabled);
   if (any_odometry) report.deviation_separability = separability.ToJson();
   report.metrics_ms_mean = metrics_ms / (jobs.size() * std::max<size_t>(1, specs.size()));
   for (size_t v = 0; v < specs.size(); ++v) {

@@ -65,6 +65,9 @@ struct EvalOptions {
   double common_pair_travel_m = 0;
   double lost_fb_error = 0;              // fb error of lost points, 1920-wide px (0 = the default, 300)
   double confidence_threshold = -1;      // tau_gc (< 0 = the detector's default, 0.1)
+  // The step's yaw refined from the tracks (yaw_refinement.h): "model" (as
+  // the model was trained), "on" or "off".
+  std::string yaw_refinement = "model";
   // The map (probability_map.h): "paper" (divided by the frame's maximum),
   // "unnormalised" (sum clamped at 1) or "weighted-mean"; and its score cut
   // (< 0 = the paper's 0.25).

@@ -143,6 +143,7 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
   o.tracker.start_at_floor_prediction = false;
   o.tracker.retry_from_x_fb_px = 2.5f;
   o.tracker.max_points = 4500;
+  o.yaw_refinement.enabled = true;  // files without it read false
   ObstacleModel model = ModelReading({0, 1});
   o.RecordIn(&model.info);
   const DetectorOptions back = DetectorOptions::FromModel(ObstacleModel::Deserialize(model.Serialize(), "m"));
@@ -158,6 +159,10 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
   EXPECT_FALSE(back.tracker.start_at_floor_prediction);
   EXPECT_FLOAT_EQ(back.tracker.retry_from_x_fb_px, 2.5f);
   EXPECT_EQ(back.tracker.max_points, 4500);
+  EXPECT_TRUE(back.yaw_refinement.enabled);
+  o.yaw_refinement.enabled = false;
+  o.RecordIn(&model.info);
+  EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(model.Serialize(), "m")).yaw_refinement.enabled);
 }
 
 

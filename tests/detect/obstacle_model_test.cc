@@ -131,6 +131,27 @@ TEST(ObstacleModel, TrackerStartRoundTripAndDetectorOptions) {
   EXPECT_THROW(ObstacleModel::Deserialize(model.Serialize(), "m"), FormatError);
 }
 
+// The yaw refinement travels with the model: new training turns it on, a
+// file written before it existed (no key) was trained without it.
+TEST(ObstacleModel, YawRefinementRoundTripAndOlderFilesGoWithout) {
+  EXPECT_TRUE(YawRefinementOptions().enabled);
+  ObstacleModel model;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  model.info.yaw_refinement = true;
+  const std::string bytes = model.Serialize();
+  EXPECT_TRUE(DetectorOptions::FromModel(ObstacleModel::Deserialize(bytes, "m")).yaw_refinement.enabled);
+  std::string older = bytes;
+  const std::string field = "\nyaw_refinement: true";  // the info text's last key
+  const size_t at = older.find(field);
+  ASSERT_NE(at, std::string::npos);
+  older.erase(at, field.size());
+  uint32_t length = 0;  // the info text's length, after magic and version
+  std::memcpy(&length, older.data() + 12, 4);
+  length -= static_cast<uint32_t>(field.size());
+  std::memcpy(older.data() + 12, &length, 4);
+  EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(older, "m")).yaw_refinement.enabled);
+}
+
 TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {
   ObstacleModel model;
   model.info.tracking_width = 1280;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "detect/yaw_refinement.h"
 
 namespace org::eval {
 namespace {
@@ -38,6 +39,22 @@ TEST(Perturbation, OdometryNoiseIsDeterministicAndInBand) {
   EXPECT_LT(positive, 140);
   options.seed = 2;
   EXPECT_NE(PerturbOdometry(s, t, options, 3).translation, PerturbOdometry(s, t, PerturbationOptions{}, 3).translation);
+}
+
+// The detector's yaw refinement models the error the way the perturbation
+// makes it: turning the perturbed step back by e_r gives the true pose.
+TEST(Perturbation, YawRefinementsTurnUndoesTheYawNoise) {
+  PerturbationOptions options;
+  options.odom_noise_rotation = 0.016;
+  options.odom_noise_rotation_min = 0.011;
+  const Rigid3 s = PlanarPose(1.0, 2.0, 0.3);
+  const Rigid3 t = s * PlanarPose(0.2, 0.01, 0.02);
+  for (uint64_t key = 0; key < 20; ++key) {
+    const Rigid3 noisy = PerturbOdometry(s, t, options, key);
+    const Rigid3 back = detect::TurnStep(s, noisy, -DrawOdometryNoise(options, key).yaw_offset);
+    EXPECT_NEAR(AngleBetween(back.rotation, t.rotation), 0.0, 1e-12);
+    EXPECT_NEAR((back.translation - t.translation).norm(), 0.0, 1e-12);
+  }
 }
 
 TEST(Perturbation, NoNoiseIsIdentity) {
