@@ -223,10 +223,11 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
       a.homography = S * *external_homography * S.inverse();
       a.rotation_homography = Eigen::Matrix3d::Identity();  // unknown: the parallax ratio reads the whole floor motion
     } else {
-      const Rigid3 motion = RelativeCameraMotion(current.odom_from_base, previous->odom_from_base,
-                                                 calibration_.base_from_camera);
-      a.rotation_homography = camera.K() * motion.RotationMatrix() * camera.K().inverse();
-      a.homography = GroundHomography(camera.K(), motion, calibration_.ground);
+      const StepHomographies predicted = PredictStepHomographies(
+          camera.K(), current.odom_from_base, previous->odom_from_base, calibration_.base_from_camera,
+          calibration_.ground);
+      a.homography = predicted.H;
+      a.rotation_homography = predicted.H_inf;
     }
     a.gamma = TravelDirection(current.odom_from_base, previous->odom_from_base);
     const std::vector<size_t> keep = SubsampleIndices(a.edge_points.size(), options_.tracker.max_points);
@@ -247,10 +248,11 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
       a.yaw = RefineStepYaw(tracks, camera, current.odom_from_base, previous->odom_from_base,
                             calibration_.base_from_camera, calibration_.ground, options_.yaw_refinement);
       if (a.yaw.applied) {
-        const Rigid3 turned = TurnStep(previous->odom_from_base, current.odom_from_base, a.yaw.correction);
-        const Rigid3 motion = RelativeCameraMotion(turned, previous->odom_from_base, calibration_.base_from_camera);
-        a.rotation_homography = camera.K() * motion.RotationMatrix() * camera.K().inverse();
-        a.homography = GroundHomography(camera.K(), motion, calibration_.ground);
+        const StepHomographies refined = PredictStepHomographies(
+            camera.K(), current.odom_from_base, previous->odom_from_base, calibration_.base_from_camera,
+            calibration_.ground, a.yaw.correction);
+        a.homography = refined.H;
+        a.rotation_homography = refined.H_inf;
       }
     }
     a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, options_.parallax);

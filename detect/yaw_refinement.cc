@@ -9,20 +9,6 @@
 namespace org::detect {
 namespace {
 
-// The step's homographies for a given yaw correction.
-struct StepHomographies {
-  Eigen::Matrix3d H;      // the floor's
-  Eigen::Matrix3d H_inf;  // the rotation's alone
-};
-
-StepHomographies HomographiesAt(double yaw, const Eigen::Matrix3d& K, const Rigid3& odom_from_base_t,
-                                const Rigid3& odom_from_base_s, const Rigid3& base_from_camera,
-                                const GroundPlane& ground) {
-  const Rigid3 turned = TurnStep(odom_from_base_s, odom_from_base_t, yaw);
-  const Rigid3 motion = RelativeCameraMotion(turned, odom_from_base_s, base_from_camera);
-  return {GroundHomography(K, motion, ground), K * motion.RotationMatrix() * K.inverse()};
-}
-
 // The value m minimising sum_i w_i |v_i - m| (the lower weighted median).
 double WeightedMedian(std::vector<std::pair<double, double>> value_weight) {
   std::sort(value_weight.begin(), value_weight.end());
@@ -49,6 +35,14 @@ bool YawRefinementOptions::Check(std::string* why) const {
   if (!(max_correction > 0)) return fail("yaw refinement: max_correction must be > 0 (rad)");
   if (iterations < 1) return fail("yaw refinement: iterations must be >= 1");
   return true;
+}
+
+StepHomographies PredictStepHomographies(const Eigen::Matrix3d& K, const Rigid3& odom_from_base_t,
+                                         const Rigid3& odom_from_base_s, const Rigid3& base_from_camera,
+                                         const GroundPlane& ground, double yaw) {
+  const Rigid3 step_end = yaw == 0 ? odom_from_base_t : TurnStep(odom_from_base_s, odom_from_base_t, yaw);
+  const Rigid3 motion = RelativeCameraMotion(step_end, odom_from_base_s, base_from_camera);
+  return {GroundHomography(K, motion, ground), K * motion.RotationMatrix() * K.inverse()};
 }
 
 Rigid3 TurnStep(const Rigid3& odom_from_base_s, const Rigid3& odom_from_base_t, double yaw) {
@@ -81,9 +75,9 @@ YawRefinement RefineStepYaw(const std::vector<TrackedPoint>& tracks, const Camer
   std::vector<std::pair<double, double>> votes;
   for (int iteration = 0; iteration < options.iterations; ++iteration) {
     const StepHomographies at =
-        HomographiesAt(yaw, K, odom_from_base_t, odom_from_base_s, base_from_camera, ground);
+        PredictStepHomographies(K, odom_from_base_t, odom_from_base_s, base_from_camera, ground, yaw);
     const Eigen::Matrix3d H_step =
-        HomographiesAt(yaw + kStep, K, odom_from_base_t, odom_from_base_s, base_from_camera, ground).H;
+        PredictStepHomographies(K, odom_from_base_t, odom_from_base_s, base_from_camera, ground, yaw + kStep).H;
     votes.clear();
     for (const auto& [x, a] : points) {
       const Eigen::Vector2d g = ApplyHomography(at.H, x);

@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/camera_model.h"
 #include "core/ground_plane.h"
 #include "core/rigid3.h"
@@ -52,6 +54,18 @@ struct YawRefinement {
   int points = 0;         // points that voted in the last iteration
   bool applied = false;
 };
+
+// The homographies of the step from s to t (undistorted pixels of t -> s)
+// that the odometry predicts, with the step's yaw corrected by `yaw`:
+// H = K (dR - dt n^T / d) K^-1 of the floor, H_inf = K dR K^-1 of the
+// rotation alone.
+struct StepHomographies {
+  Eigen::Matrix3d H;
+  Eigen::Matrix3d H_inf;
+};
+StepHomographies PredictStepHomographies(const Eigen::Matrix3d& K, const Rigid3& odom_from_base_t,
+                                         const Rigid3& odom_from_base_s, const Rigid3& base_from_camera,
+                                         const GroundPlane& ground, double yaw = 0);
 
 // The pose of frame t with its step from s turned by `yaw` about the base's
 // z axis: odom_from_base_s * (Rz(yaw) dR_base, dt_base), eval/perturbation.h's

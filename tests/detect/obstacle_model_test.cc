@@ -13,6 +13,20 @@
 namespace org::detect {
 namespace {
 
+// A serialised model as a file written before `text` (a line of the info
+// text) existed: the text cut out and the info text's length, after magic
+// and version, shortened to match. Empty when the text is not there.
+std::string WithoutInfoText(std::string bytes, const std::string& text) {
+  const size_t at = bytes.find(text);
+  if (at == std::string::npos) return {};
+  bytes.erase(at, text.size());
+  uint32_t length = 0;
+  std::memcpy(&length, bytes.data() + 12, 4);
+  length -= static_cast<uint32_t>(text.size());
+  std::memcpy(bytes.data() + 12, &length, 4);
+  return bytes;
+}
+
 NamedForest TrainOn(const std::string& name, uint64_t seed) {
   NamedForest f;
   f.feature_indices = FeatureIndicesOf(name);
@@ -140,15 +154,8 @@ TEST(ObstacleModel, YawRefinementRoundTripAndOlderFilesGoWithout) {
   model.info.yaw_refinement = true;
   const std::string bytes = model.Serialize();
   EXPECT_TRUE(DetectorOptions::FromModel(ObstacleModel::Deserialize(bytes, "m")).yaw_refinement.enabled);
-  std::string older = bytes;
-  const std::string field = "\nyaw_refinement: true";  // the info text's last key
-  const size_t at = older.find(field);
-  ASSERT_NE(at, std::string::npos);
-  older.erase(at, field.size());
-  uint32_t length = 0;  // the info text's length, after magic and version
-  std::memcpy(&length, older.data() + 12, 4);
-  length -= static_cast<uint32_t>(field.size());
-  std::memcpy(older.data() + 12, &length, 4);
+  const std::string older = WithoutInfoText(bytes, "\nyaw_refinement: true");  // the info text's last key
+  ASSERT_FALSE(older.empty());
   EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(older, "m")).yaw_refinement.enabled);
 }
 
@@ -159,15 +166,8 @@ TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {
   EXPECT_EQ(ObstacleModel::Deserialize(model.Serialize(), "m").info.tracking_width, 1280);
   // A file written before the field existed: the info text without it.
   model.info.tracking_width = 0;
-  std::string bytes = model.Serialize();
-  const std::string field = "tracking_width: 0\n";
-  const size_t at = bytes.find(field);
-  ASSERT_NE(at, std::string::npos);
-  bytes.erase(at, field.size());
-  uint32_t length = 0;  // the info text's length, after magic and version
-  std::memcpy(&length, bytes.data() + 12, 4);
-  length -= static_cast<uint32_t>(field.size());
-  std::memcpy(bytes.data() + 12, &length, 4);
+  const std::string bytes = WithoutInfoText(model.Serialize(), "tracking_width: 0\n");
+  ASSERT_FALSE(bytes.empty());
   const ObstacleModel old = ObstacleModel::Deserialize(bytes, "old.orgmodel");
   EXPECT_EQ(old.info.tracking_width, 0);
   EXPECT_EQ(old.ForestNames(), model.ForestNames());

@@ -7,32 +7,14 @@
 #include "core/ground_homography.h"
 #include "core/ground_plane.h"
 #include "detect/frame_pairing.h"
-#include "sim/rig.h"
+#include "tests/support/pinhole_rig.h"
 
 namespace org::detect {
 namespace {
 
-// A 640x480 pinhole 0.6 m above the floor, pitched 20 degrees down.
-struct Rig {
-  CameraModel camera;
-  Rigid3 base_from_camera = sim::BaseFromCamera(0.6, 20.0 * M_PI / 180.0, 0.0);
-  GroundPlane ground;
-  Rig() {
-    camera.width = 640;
-    camera.height = 480;
-    camera.fx = camera.fy = 500;
-    camera.cx = 319.5;
-    camera.cy = 239.5;
-    ground = GroundPlaneFromExtrinsics(base_from_camera);
-  }
-  Eigen::Vector2d See(const Rigid3& odom_from_base, const Eigen::Vector3d& p_in_odom) const {
-    return camera.Project((odom_from_base * base_from_camera).Inverse() * p_in_odom);
-  }
-  // K dR K^-1 of the motion from t to s.
-  Eigen::Matrix3d RotationHomography(const Rigid3& odom_t, const Rigid3& odom_s) const {
-    const Rigid3 motion = RelativeCameraMotion(odom_t, odom_s, base_from_camera);
-    return camera.K() * motion.RotationMatrix() * camera.K().inverse();
-  }
+// The test camera 0.6 m above the floor, pitched 20 degrees down.
+struct Rig : testing::PinholeRig {
+  Rig() : PinholeRig(0.6, 20.0 * M_PI / 180.0) {}
   // Parallax of a world point seen from t (tracked exactly into s).
   PointParallax Of(const Rigid3& odom_t, const Rigid3& odom_s, const Eigen::Vector3d& p) const {
     const Eigen::Vector2d x = See(odom_t, p), a = See(odom_s, p);

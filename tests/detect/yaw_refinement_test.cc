@@ -9,27 +9,14 @@
 #include "core/ground_plane.h"
 #include "detect/parallax.h"
 #include "detect/frame_pairing.h"
-#include "sim/rig.h"
+#include "tests/support/pinhole_rig.h"
 
 namespace org::detect {
 namespace {
 
-// A 640x480 pinhole 0.4 m above the floor, pitched 15 degrees down.
-struct Rig {
-  CameraModel camera;
-  Rigid3 base_from_camera = sim::BaseFromCamera(0.4, 15.0 * M_PI / 180.0, 0.0);
-  GroundPlane ground;
-  Rig() {
-    camera.width = 640;
-    camera.height = 480;
-    camera.fx = camera.fy = 500;
-    camera.cx = 319.5;
-    camera.cy = 239.5;
-    ground = GroundPlaneFromExtrinsics(base_from_camera);
-  }
-  Eigen::Vector2d See(const Rigid3& odom_from_base, const Eigen::Vector3d& p_in_odom) const {
-    return camera.Project((odom_from_base * base_from_camera).Inverse() * p_in_odom);
-  }
+// The test camera 0.4 m above the floor, pitched 15 degrees down.
+struct Rig : testing::PinholeRig {
+  Rig() : PinholeRig(0.4, 15.0 * M_PI / 180.0) {}
 };
 
 // Exact tracks (frame t -> frame s) of a scene: floor texture, obstacles up
