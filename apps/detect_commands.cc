@@ -154,6 +154,18 @@ void AddTrainCommand(CLI::App& root) {
                "Tracking: start each edge point's LK search at the floor homography's prediction H x\n"
                "(points below the horizon) instead of at x; the model records it and detection does the same")
       ->capture_default_str();
+  cmd->add_option("--confidence-threshold", o.detector.confidence_threshold,
+                  "tau_gc at detection: AGR+AR scores the boxes whose geometry confidence 1/sqrt(mean fb) is\n"
+                  "below it with AR (the authors' 0.1; lost points count as fb 300 px of a 1920-wide image, so\n"
+                  "below 1/sqrt(300) = 0.058 no box is routed for its confidence: AGR scores every box with\n"
+                  "geometry, which measured better). The model records it and detection does the same")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--agr-min-confidence", o.agr_min_confidence,
+                  "The AGR forest learns from the paired boxes whose geometry confidence reaches this (the\n"
+                  "authors' tau_gc; boxes with many lost points would teach it noise); the rest train AR only")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--yaw-refinement,!--no-yaw-refinement", o.detector.yaw_refinement.enabled,
                "Geometry: refine the odometry step's yaw from the tracked points by the epipolar constraint\n"
                "(the residual across each point's epipolar line does not depend on its height), so that a\n"

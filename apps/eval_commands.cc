@@ -126,7 +126,8 @@ void AddEvalCommands(CLI::App& root) {
                    "it bounds the confidence 1/sqrt(mean fb) from below")
       ->capture_default_str();
   eval->add_option("--confidence-threshold", o.confidence_threshold,
-                   "tau_gc: boxes with confidence below it are scored by AR in AGR+AR (< 0 = the default, 0.1)")
+                   "tau_gc: boxes with confidence below it are scored by AR in AGR+AR (< 0 = the model's, as\n"
+                   "trained; 0.1 in models before session 11)")
       ->capture_default_str();
   eval->add_option("--yaw-refinement", o.yaw_refinement,
                    "The odometry step's yaw refined from the tracked points by the epipolar constraint before\n"

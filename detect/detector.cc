@@ -97,6 +97,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.tracker.retry_from_x_fb_px = model.info.tracker_retry_from_x_fb_px;
   options.tracker.max_points = model.info.tracker_max_points;
   options.yaw_refinement.enabled = model.info.yaw_refinement;
+  options.confidence_threshold = model.info.confidence_threshold;
   return options;
 }
 
@@ -114,6 +115,7 @@ void DetectorOptions::RecordIn(ObstacleModelInfo* info) const {
   info->tracker_retry_from_x_fb_px = tracker.retry_from_x_fb_px;
   info->tracker_max_points = tracker.max_points;
   info->yaw_refinement = yaw_refinement.enabled;
+  info->confidence_threshold = confidence_threshold;
 }
 
 Detector::Detector(DetectorOptions options, CalibrationBundle calibration, ObstacleModel model)

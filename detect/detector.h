@@ -103,7 +103,7 @@ struct DetectorOptions {
   TrackerOptions tracker;
   YawRefinementOptions yaw_refinement;  // the step's yaw from the tracks (odometry homography only)
   ParallaxOptions parallax;
-  double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box
+  double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box (the authors'; org train's 0)
   MapOptions map;                     // score > 0.25, NMS 0.7, top 50 (tau_b)
   InstanceOptions instances;          // mask threshold, minimum area
   ScoringVariant variant = ScoringVariant::kAGRPlusAR;

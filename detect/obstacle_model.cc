@@ -62,6 +62,8 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
   e << YAML::Key << "tracker_retry_from_x_fb_px" << YAML::Value << info.tracker_retry_from_x_fb_px;
   e << YAML::Key << "tracker_max_points" << YAML::Value << info.tracker_max_points;
+  e << YAML::Key << "confidence_threshold" << YAML::Value << info.confidence_threshold;
+  e << YAML::Key << "agr_min_confidence" << YAML::Value << info.agr_min_confidence;
   e << YAML::Key << "yaw_refinement" << YAML::Value << info.yaw_refinement;
   e << YAML::EndMap;
   return e.c_str();
@@ -91,6 +93,8 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.tracker_retry_from_x_fb_px = n["tracker_retry_from_x_fb_px"].as<float>(0.f);
     info.tracker_max_points = n["tracker_max_points"].as<int>(3000);
     info.yaw_refinement = n["yaw_refinement"].as<bool>(false);
+    info.confidence_threshold = n["confidence_threshold"].as<double>(0.1);
+    info.agr_min_confidence = n["agr_min_confidence"].as<double>(0.1);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
@@ -101,6 +105,10 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
   if (!(info.tracker_retry_from_x_fb_px >= 0.f)) {
     throw FormatError(source, "info.tracker_retry_from_x_fb_px", "expected >= 0 (0 = off)");
   }
+  if (!(info.confidence_threshold >= 0)) {
+    throw FormatError(source, "info.confidence_threshold", "expected >= 0 (tau_gc; 0 = no box is routed for its confidence)");
+  }
+  if (!(info.agr_min_confidence >= 0)) throw FormatError(source, "info.agr_min_confidence", "expected >= 0");
   if (info.tracker_max_points < 0) {
     throw FormatError(source, "info.tracker_max_points", "expected >= 0 (0 = every edge point)");
   }

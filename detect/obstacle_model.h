@@ -81,6 +81,13 @@ struct ObstacleModelInfo {
   // YawRefinementOptions::enabled of the training (false in older files:
   // they were trained on the odometry's yaw as it came).
   bool yaw_refinement = false;
+  // DetectorOptions::confidence_threshold, tau_gc: AGR+AR routes the boxes
+  // whose confidence is below it to AR (0.1, the authors', in older files).
+  double confidence_threshold = 0.1;
+  // TrainOptions::agr_min_confidence: the AGR forest learnt from the boxes
+  // whose confidence reaches it (older files: 0.1, the same cut as the
+  // routing).
+  double agr_min_confidence = 0.1;
 };
 
 struct NamedForest {

@@ -20,6 +20,7 @@ namespace org::detect {
 DetectorOptions TrainingDetectorDefaults() {
   DetectorOptions options;
   options.proposals.mirror_splits = options.max_proposals;
+  options.confidence_threshold = 0;  // AGR scores every box with geometry (TrainOptions::agr_min_confidence)
   return options;
 }
 namespace {
@@ -57,7 +58,7 @@ HardNegativeCandidates MiningCandidates(const FrameAnalysis& analysis, const std
   for (size_t i = 0; i < proposal_boxes.size(); ++i) {
     if (!eligible[i] || sampled[i]) continue;
     const ScoredBox& b = analysis.boxes[proposal_slot[i]];
-    candidates.Add(b.features, TrainsGeometryForest(b.geometry, options.detector.confidence_threshold));
+    candidates.Add(b.features, TrainsGeometryForest(b.geometry, options.agr_min_confidence));
   }
   return candidates;
 }
@@ -73,14 +74,18 @@ std::string MiningNote(const TrainOptions& options, const TrainSummary& s) {
 
 }  // namespace
 
-bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc) {
-  return RouteBox(geometry, /*has_pair=*/true, ScoringVariant::kAGRPlusAR, tau_gc) == ScoredBy::kAGR;
+bool TrainsGeometryForest(const BoxGeometry& geometry, double min_confidence) {
+  return RouteBox(geometry, /*has_pair=*/true, ScoringVariant::kAGRPlusAR, min_confidence) == ScoredBy::kAGR;
 }
 
 bool TrainOptions::Check(std::string* why) const {
   if (!detector.Check(why) || !samples.Check(why) || !hard_negatives.Check(why) || !forest.Check(why)) return false;
   if (max_frames < 0) {
     if (why) *why = "max_frames must be >= 0";
+    return false;
+  }
+  if (!(agr_min_confidence >= 0)) {
+    if (why) *why = "agr_min_confidence must be >= 0";
     return false;
   }
   for (int i : excluded_features) {
@@ -192,7 +197,7 @@ TrainingSet CollectTrainingSet(const std::vector<std::filesystem::path>& roots, 
         if (slot == SIZE_MAX) continue;
         const ScoredBox& b = analysis.boxes[slot];
         set.all.Add(b.features.data(), s.target);
-        set.has_geometry.push_back(TrainsGeometryForest(b.geometry, options.detector.confidence_threshold) ? 1 : 0);
+        set.has_geometry.push_back(TrainsGeometryForest(b.geometry, options.agr_min_confidence) ? 1 : 0);
       }
       if (options.hard_negatives.rounds > 0) {
         set.candidates.push_back(MiningCandidates(analysis, proposal_boxes, proposal_slot, samples, label, options));
@@ -216,6 +221,7 @@ ObstacleModel TrainFromSet(const TrainingSet& set, const TrainOptions& options, 
   ObstacleModel model;
   options.detector.RecordIn(&model.info);
   model.info.seed = options.seed;
+  model.info.agr_min_confidence = options.agr_min_confidence;
   model.info.num_frames = set.frames_used;
   model.info.created = IsoTimestampUtc();
   model.info.notes = "sample target: " + SampleTargetToString(options.samples.target);

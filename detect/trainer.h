@@ -6,9 +6,12 @@
 // training samples of training_samples.h against the label (resized to the
 // working resolution, nearest neighbour), then the forests:
 //   AR  on every feature but the parallax (17, 18) of every sample,
-//   AGR on all features of the samples that AGR+AR would score with it: a tracked
-//   edge point inside and confidence >= tau_gc (TrainsGeometryForest; the
-//   authors' code selects them so), the forest learns the boxes it scores,
+//   AGR on all features of the samples with a tracked edge point inside and
+//   confidence >= TrainOptions::agr_min_confidence (TrainsGeometryForest;
+//   the authors' code selects them so, with their tau_gc 0.1, which is also
+//   their routing cut; here detection routes by the model's
+//   confidence_threshold, 0 by default: AGR, taught on reliable geometry,
+//   scores every box with geometry better than AR does),
 //   with `variants` also AGR-no-homography-error / AGR-no-deviation-angle
 //   on the AGR samples without feature 17 / 18.
 // (both less TrainOptions::excluded_features). Frames without a partner are
@@ -40,6 +43,13 @@ DetectorOptions TrainingDetectorDefaults();
 
 struct TrainOptions {
   DetectorOptions detector = TrainingDetectorDefaults();  // working width, edges, proposals, pairing, tracker
+  // The AGR forest learns from the paired boxes whose geometry confidence
+  // 1/sqrt(mean fb) reaches this (the authors' tau_gc, 0.1): boxes with many
+  // lost points teach it noise. Detection routes by the model's
+  // confidence_threshold instead (detector.confidence_threshold, 0 by
+  // default: AGR scores every box with geometry; it scores them better than
+  // AR, issue 15 note, session 11).
+  double agr_min_confidence = 0.1;
   TrainingSampleOptions samples;
   HardNegativeOptions hard_negatives;  // rounds 0 (default): train once, as the authors
   ForestOptions forest;              // 50 trees, mtry floor(D/3), node size 5
@@ -104,15 +114,16 @@ struct TrainSummary {
   std::vector<HardNegativeReport> mining;
 };
 
-// Whether a training box trains the geometry forests: exactly when AGR+AR
-// scores it with AGR (RouteBox: tracked points inside, confidence >= tau_gc).
-// Low-confidence boxes train AR only, which scores them at detection.
-bool TrainsGeometryForest(const BoxGeometry& geometry, double tau_gc);
+// Whether a training box trains the geometry forests: tracked points inside
+// and confidence >= min_confidence (the rule by which AGR+AR routes a box to
+// AGR, RouteBox, with tau_gc = min_confidence). Low-confidence boxes train AR
+// only.
+bool TrainsGeometryForest(const BoxGeometry& geometry, double min_confidence);
 
 // The samples of all frames, before training (exposed for tests and tools).
 struct TrainingSet {
   RegressionData all;                // all box features, every sample
-  std::vector<uint8_t> has_geometry; // per sample: TrainsGeometryForest (geometry and confidence >= tau_gc)
+  std::vector<uint8_t> has_geometry; // per sample: TrainsGeometryForest (geometry, confidence >= agr_min_confidence)
   // Per used frame, only with hard_negatives.rounds > 0: the boxes mining may add.
   std::vector<HardNegativeCandidates> candidates;
   size_t frames_used = 0, frames_without_pair = 0, labelled_frames = 0, sequences = 0;

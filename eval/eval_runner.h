@@ -64,7 +64,7 @@ struct EvalOptions {
   // travel, so that runs with different min_travel_m score the same frames.
   double common_pair_travel_m = 0;
   double lost_fb_error = 0;              // fb error of lost points, 1920-wide px (0 = the default, 300)
-  double confidence_threshold = -1;      // tau_gc (< 0 = the detector's default, 0.1)
+  double confidence_threshold = -1;      // tau_gc (< 0 = the model's)
   // The step's yaw refined from the tracks (yaw_refinement.h): "model" (as
   // the model was trained), "on" or "off".
   std::string yaw_refinement = "model";

@@ -159,6 +159,33 @@ TEST(ObstacleModel, YawRefinementRoundTripAndOlderFilesGoWithout) {
   EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(older, "m")).yaw_refinement.enabled);
 }
 
+// The routing cut and the AGR forest's training cut: a file written before
+// they were recorded used the authors' 0.1 for both; a negative one is refused.
+TEST(ObstacleModel, ConfidenceCutsRoundTripAndOlderFilesMeanTheAuthors) {
+  ObstacleModel model;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  model.info.confidence_threshold = 0;
+  model.info.agr_min_confidence = 0.25;
+  const ObstacleModel back = ObstacleModel::Deserialize(model.Serialize(), "m");
+  EXPECT_DOUBLE_EQ(back.info.confidence_threshold, 0.0);
+  EXPECT_DOUBLE_EQ(back.info.agr_min_confidence, 0.25);
+  EXPECT_DOUBLE_EQ(DetectorOptions::FromModel(back).confidence_threshold, 0.0);
+  const std::string older = WithoutInfoText(
+      WithoutInfoText(model.Serialize(), "confidence_threshold: 0\n"), "agr_min_confidence: 0.25\n");
+  ASSERT_FALSE(older.empty());
+  const ObstacleModel old = ObstacleModel::Deserialize(older, "old.orgmodel");
+  EXPECT_DOUBLE_EQ(old.info.confidence_threshold, 0.1);
+  EXPECT_DOUBLE_EQ(old.info.agr_min_confidence, 0.1);
+  EXPECT_DOUBLE_EQ(DetectorOptions::FromModel(old).confidence_threshold, 0.1);
+  model.info.confidence_threshold = -0.1;
+  try {
+    ObstacleModel::Deserialize(model.Serialize(), "bad.orgmodel");
+    FAIL() << "no error";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("info.confidence_threshold"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ObstacleModel, TrackingWidthRoundTripsAndDefaultsToZero) {
   ObstacleModel model;
   model.info.tracking_width = 1280;

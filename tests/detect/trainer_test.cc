@@ -19,10 +19,15 @@ BoxGeometry Geometry(int tracked, float confidence) {
   return g;
 }
 
-// The geometry forests learn only the boxes AGR+AR scores with them: a box
-// whose points were lost or drift (confidence < tau_gc) is scored by AR at
-// detection, so it must not shape AGR in training either.
-TEST(Trainer, GeometryForestsTrainOnTheBoxesTheyScore) {
+// The geometry forests learn only the boxes of reliable geometry: a box
+// whose points were lost or drift (confidence < agr_min_confidence) must not
+// shape AGR. Detection then lets AGR score every box with geometry (the
+// model's routing cut is 0), the paper's routing cut stays available.
+TEST(Trainer, GeometryForestsTrainOnReliableGeometryAndScoreAllOfIt) {
+  EXPECT_DOUBLE_EQ(TrainOptions().agr_min_confidence, 0.1);
+  EXPECT_DOUBLE_EQ(TrainOptions().detector.confidence_threshold, 0.0);
+  EXPECT_DOUBLE_EQ(DetectorOptions().confidence_threshold, 0.1);  // the authors' routing, and older models'
+
   EXPECT_TRUE(TrainsGeometryForest(Geometry(5, 0.5f), 0.1));
   EXPECT_FALSE(TrainsGeometryForest(Geometry(5, 0.05f), 0.1));
   EXPECT_FALSE(TrainsGeometryForest(Geometry(0, 0.5f), 0.1));  // no tracked point: no geometry
@@ -72,6 +77,15 @@ TEST(Trainer, TrainFromSetSplitsTheSamples) {
   EXPECT_EQ(options.detector.proposals.mirror_splits, options.detector.max_proposals);
   EXPECT_EQ(model.info.proposal_mirror_splits, options.detector.max_proposals);
   EXPECT_EQ(DetectorOptions().proposals.mirror_splits, 0);
+  // The two confidence cuts travel with the model.
+  EXPECT_DOUBLE_EQ(model.info.agr_min_confidence, 0.1);
+  EXPECT_DOUBLE_EQ(model.info.confidence_threshold, 0.0);
+  options.agr_min_confidence = 0.6;
+  options.detector.confidence_threshold = 0.1;
+  TrainSummary other;
+  const ObstacleModel paper = TrainFromSet(set, options, &other);
+  EXPECT_DOUBLE_EQ(paper.info.agr_min_confidence, 0.6);
+  EXPECT_DOUBLE_EQ(DetectorOptions::FromModel(paper).confidence_threshold, 0.1);
 }
 
 // Excluded features are read by no forest, the model says which, and the
