@@ -166,6 +166,12 @@ void AddTrainCommand(CLI::App& root) {
                   "authors' tau_gc; boxes with many lost points would teach it noise); the rest train AR only")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--max-epipolar-residual", o.detector.parallax.max_epipolar_residual,
+                  "Geometry: a tracked point further than this (working px) from its epipolar line is taken\n"
+                  "as lost (the parallax of any point on x's ray runs along the line, so such a track followed\n"
+                  "something else); 0 = off. The model records it and detection does the same")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_flag("--yaw-refinement,!--no-yaw-refinement", o.detector.yaw_refinement.enabled,
                "Geometry: refine the odometry step's yaw from the tracked points by the epipolar constraint\n"
                "(the residual across each point's epipolar line does not depend on its height), so that a\n"

@@ -98,6 +98,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.tracker.max_points = model.info.tracker_max_points;
   options.yaw_refinement.enabled = model.info.yaw_refinement;
   options.confidence_threshold = model.info.confidence_threshold;
+  options.parallax.max_epipolar_residual = model.info.max_epipolar_residual;
   return options;
 }
 
@@ -116,6 +117,7 @@ void DetectorOptions::RecordIn(ObstacleModelInfo* info) const {
   info->tracker_max_points = tracker.max_points;
   info->yaw_refinement = yaw_refinement.enabled;
   info->confidence_threshold = confidence_threshold;
+  info->max_epipolar_residual = parallax.max_epipolar_residual;
 }
 
 Detector::Detector(DetectorOptions options, CalibrationBundle calibration, ObstacleModel model)
@@ -257,7 +259,11 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
         a.rotation_homography = refined.H_inf;
       }
     }
-    a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, options_.parallax);
+    ParallaxOptions parallax_options = options_.parallax;
+    if (options_.homography_source == HomographySource::kExternal) {
+      parallax_options.max_epipolar_residual = 0;  // no rotation known: v is not the epipolar direction
+    }
+    a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, parallax_options);
     a.timings.parallax = MillisecondsSince(t);
   }
 

@@ -5,11 +5,13 @@
 //   image t --> edges --> edge points --> box proposals ----------+
 //                              |                                  |
 //   image s (earlier frame, paired by travelled distance)         v
-//        \-> forward-backward LK of the edge points --> parallax vs. the
+//        \-> forward-backward LK of the edge points --> the odometry step's
+//            yaw refined from them (yaw_refinement.h) --> parallax vs. the
 //            ground homography H (odometry + calibration, or external)
 //            --> per-box homography error, deviation angle, parallax height, confidence
 //   --> box features (+ floor position) --> forest scores (AGR when the box has geometry and
-//   confidence >= tau_gc, else AR) --> weight-decayed probability map (boxes
+//   confidence >= tau_gc, else AR; the model's tau_gc, 0 for models trained
+//   since session 11) --> weight-decayed probability map (boxes
 //   > 0.25, NMS 0.7, top 50) --> mask (map > threshold) --> obstacle
 //   instances (8-connected) with their floor footprint in the base frame.
 //

@@ -64,6 +64,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "tracker_max_points" << YAML::Value << info.tracker_max_points;
   e << YAML::Key << "confidence_threshold" << YAML::Value << info.confidence_threshold;
   e << YAML::Key << "agr_min_confidence" << YAML::Value << info.agr_min_confidence;
+  e << YAML::Key << "max_epipolar_residual" << YAML::Value << info.max_epipolar_residual;
   e << YAML::Key << "yaw_refinement" << YAML::Value << info.yaw_refinement;
   e << YAML::EndMap;
   return e.c_str();
@@ -95,6 +96,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.yaw_refinement = n["yaw_refinement"].as<bool>(false);
     info.confidence_threshold = n["confidence_threshold"].as<double>(0.1);
     info.agr_min_confidence = n["agr_min_confidence"].as<double>(0.1);
+    info.max_epipolar_residual = n["max_epipolar_residual"].as<float>(0.f);
   } catch (const YAML::Exception& e) {
     throw FormatError(source, "info", std::string("bad training info: ") + e.what());
   }
@@ -109,6 +111,9 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     throw FormatError(source, "info.confidence_threshold", "expected >= 0 (tau_gc; 0 = no box is routed for its confidence)");
   }
   if (!(info.agr_min_confidence >= 0)) throw FormatError(source, "info.agr_min_confidence", "expected >= 0");
+  if (!(info.max_epipolar_residual >= 0)) {
+    throw FormatError(source, "info.max_epipolar_residual", "expected >= 0 (px; 0 = off)");
+  }
   if (info.tracker_max_points < 0) {
     throw FormatError(source, "info.tracker_max_points", "expected >= 0 (0 = every edge point)");
   }

@@ -88,6 +88,8 @@ struct ObstacleModelInfo {
   // whose confidence reaches it (older files: 0.1, the same cut as the
   // routing).
   double agr_min_confidence = 0.1;
+  // ParallaxOptions::max_epipolar_residual (older files: 0, off).
+  float max_epipolar_residual = 0.f;
 };
 
 struct NamedForest {

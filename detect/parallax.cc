@@ -19,6 +19,10 @@ bool ParallaxOptions::Check(std::string* why) const {
     if (why) *why = "parallax.reference_width must be > 0 (px)";
     return false;
   }
+  if (!(max_epipolar_residual >= 0)) {
+    if (why) *why = "parallax.max_epipolar_residual must be >= 0 (px; 0 = off)";
+    return false;
+  }
   return true;
 }
 
@@ -80,6 +84,13 @@ std::vector<PointParallax> ComputeParallax(const std::vector<TrackedPoint>& trac
     }
     const Eigen::Vector2d v = g - ApplyHomography(H_inf, x);
     const double w = v.squaredNorm();
+    if (options.max_epipolar_residual > 0 && w >= 1.0 && std::isfinite(w) &&
+        std::abs(d.x() * v.y() - d.y() * v.x()) > options.max_epipolar_residual * std::sqrt(w)) {
+      p = PointParallax{};
+      p.x = t.x;
+      p.fb_error = options.lost_fb_error;
+      continue;
+    }
     if (w > 1e-12 && std::isfinite(w)) {
       p.ratio = static_cast<float>(std::clamp(d.dot(v) / w, double{kMinParallaxRatio}, double{kMaxParallaxRatio}));
       p.ratio_weight = static_cast<float>(w);

@@ -70,6 +70,11 @@ struct ParallaxOptions {
   float reference_width = 1920.f;  // fb errors are measured in pixels of an image this wide
   float lost_fb_error = 300.f;     // fb error of lost points, and its cap (reference px):
                                    // a box of lost points gets Lambda = 0.058 < tau_gc
+  // A track whose residual across its epipolar line, |(a - g) x v| / |v|,
+  // exceeds this (working px) is taken as lost: the parallax of any point on
+  // x's ray runs along v, so such a track followed something else. Needs the
+  // rotation (H_inf); checked where |v| >= 1 px. 0 = off.
+  float max_epipolar_residual = 0.f;
   bool Check(std::string* why) const;
 };
 

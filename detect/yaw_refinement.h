@@ -4,7 +4,7 @@
 // points by the epipolar constraint, before the parallax is measured.
 //
 // Wheel odometry's heading is its weakest part: an error of 0.01 rad in a
-// step moves the predicted floor point sideways by about f * 0.01 px (6 px at
+// step moves the predicted floor point sideways by about f * 0.01 px (5 px at
 // 640 px), more than a 10 cm obstacle's parallax at a 5 cm baseline, and
 // every geometry feature reads it as parallax. The tracks themselves say what
 // the yaw was, whatever the heights of the points they follow:

@@ -145,6 +145,7 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
   o.tracker.max_points = 4500;
   o.yaw_refinement.enabled = true;  // files without it read false
   o.confidence_threshold = 0.03;
+  o.parallax.max_epipolar_residual = 2.5f;
   ObstacleModel model = ModelReading({0, 1});
   o.RecordIn(&model.info);
   const DetectorOptions back = DetectorOptions::FromModel(ObstacleModel::Deserialize(model.Serialize(), "m"));
@@ -162,6 +163,7 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
   EXPECT_EQ(back.tracker.max_points, 4500);
   EXPECT_TRUE(back.yaw_refinement.enabled);
   EXPECT_DOUBLE_EQ(back.confidence_threshold, 0.03);
+  EXPECT_FLOAT_EQ(back.parallax.max_epipolar_residual, 2.5f);
   o.yaw_refinement.enabled = false;
   o.RecordIn(&model.info);
   EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(model.Serialize(), "m")).yaw_refinement.enabled);

@@ -220,5 +220,38 @@ TEST(Parallax, BoxGeometrySameAsBruteForceOnRandomBoxes) {
   }
 }
 
+// The epipolar check: a point at any height stays on its epipolar line and
+// is kept; a track pushed 5 px across the line is lost with a 2 px limit
+// (its fb error becomes the lost one) and kept without the check.
+TEST(Parallax, TracksOffTheirEpipolarLineAreLostWhenChecked) {
+  const Rig rig;
+  const Rigid3 s = PlanarPose(0, 0, 0), t = PlanarPose(0.1, 0.01, 0.03);
+  const Eigen::Matrix3d H = GroundHomographyFromOdometry(rig.camera.K(), t, s, rig.base_from_camera, rig.ground);
+  const Eigen::Matrix3d H_inf = rig.RotationHomography(t, s);
+  ParallaxOptions checked;
+  checked.max_epipolar_residual = 2.f;
+  for (double h : {0.0, 0.15, -0.15}) {
+    const Eigen::Vector3d p(2.0, 0.2, h);
+    const Eigen::Vector2d x = rig.See(t, p), a = rig.See(s, p);
+    const TrackedPoint on{cv::Point2f(x.x(), x.y()), cv::Point2f(a.x(), a.y()), 0.04f, true};
+    EXPECT_TRUE(ComputeParallax({on}, rig.camera, H, 1, H_inf, checked).front().tracked) << "height " << h;
+    // Across the line: perpendicular to v = H x - H_inf x.
+    const Eigen::Vector2d v = ApplyHomography(H, x) - ApplyHomography(H_inf, x);
+    const Eigen::Vector2d across = Eigen::Vector2d(-v.y(), v.x()).normalized() * 5.0;
+    TrackedPoint off = on;
+    off.a += cv::Point2f(static_cast<float>(across.x()), static_cast<float>(across.y()));
+    const PointParallax lost = ComputeParallax({off}, rig.camera, H, 1, H_inf, checked).front();
+    EXPECT_FALSE(lost.tracked) << "height " << h;
+    EXPECT_EQ(lost.fb_error, checked.lost_fb_error);
+    EXPECT_EQ(lost.ratio_weight, 0.f);
+    EXPECT_TRUE(ComputeParallax({off}, rig.camera, H, 1, H_inf).front().tracked) << "height " << h;
+  }
+  ParallaxOptions bad;
+  bad.max_epipolar_residual = -1.f;
+  std::string why;
+  EXPECT_FALSE(bad.Check(&why));
+  EXPECT_NE(why.find("max_epipolar_residual"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace org::detect
