@@ -138,6 +138,11 @@ void DetectRunSummary::Print(std::ostream& out) const {
       << " with a partner frame): " << instances << " obstacle instances\n";
   out << "time per frame: mean " << std::fixed << std::setprecision(1) << mean_ms << " ms, max " << max_ms
       << " ms\n";
+  if (yaw_corrected > 0) {
+    out << "yaw refinement: " << yaw_corrected << " of " << frames_with_pair << " steps corrected, |correction| median "
+        << std::setprecision(2) << 1e3 * yaw_correction_abs_median << " mrad, max " << 1e3 * yaw_correction_abs_max
+        << " mrad (the odometry's heading error per step, if the calibration is right)\n";
+  }
   if (labelled_frames > 0) {
     const double tpr = obstacle_pixels ? 100.0 * tp / obstacle_pixels : 0;
     const double fpr = floor_pixels ? 100.0 * fp / floor_pixels : 0;
@@ -163,6 +168,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   std::string jsonl;
   const std::filesystem::path jsonl_path = options.output_dir / "detections.jsonl";
   std::vector<double> times;
+  std::vector<double> yaw_corrections;  // |rad| of the applied ones
   for (const auto& input : inputs) {
     const DatasetSelection selection = ResolveDatasetPath(input, options.split);
     const std::filesystem::path calib_path =
@@ -181,6 +187,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
             const Frame& frame = sequence.frames()[i];
             ++summary.frames;
             summary.frames_with_pair += r.has_pair ? 1 : 0;
+            if (r.yaw.applied) yaw_corrections.push_back(std::abs(r.yaw.correction));
             summary.instances += r.instances.size();
             times.push_back(r.timings.total);
             const std::optional<cv::Mat> label = sequence.ReadLabel(i);
@@ -211,6 +218,13 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
     }
   }
   WriteFileAtomic(jsonl_path, jsonl);
+  if (!yaw_corrections.empty()) {
+    summary.yaw_corrected = yaw_corrections.size();
+    summary.yaw_correction_abs_max = *std::max_element(yaw_corrections.begin(), yaw_corrections.end());
+    const auto mid = yaw_corrections.begin() + yaw_corrections.size() / 2;
+    std::nth_element(yaw_corrections.begin(), mid, yaw_corrections.end());
+    summary.yaw_correction_abs_median = *mid;
+  }
   if (!times.empty()) {
     double sum = 0;
     for (double t : times) sum += t;

@@ -53,6 +53,10 @@ struct DetectRunSummary {
   size_t labelled_frames = 0;
   long long tp = 0, fp = 0, fn = 0, floor_pixels = 0, obstacle_pixels = 0;  // at the mask threshold
   double mean_ms = 0, max_ms = 0;
+  // The yaw refinement's corrections of the odometry's steps (rad): how far
+  // the tracks turned the heading, a check of the base's odometry.
+  size_t yaw_corrected = 0;
+  double yaw_correction_abs_median = 0, yaw_correction_abs_max = 0;
   void Print(std::ostream& out) const;
 };
 

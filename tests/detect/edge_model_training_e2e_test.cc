@@ -10,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "detect/detector.h"
 #include "detect/obstacle_model.h"
@@ -112,6 +113,8 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
             0)
       << out;
   EXPECT_TRUE(std::filesystem::exists(dir_->path() / "det" / "detections.jsonl"));
+  // Every frame's line says how far the tracks turned its odometry step (null without a pair).
+  EXPECT_THAT(ReadTextFile(dir_->path() / "det" / "detections.jsonl"), HasSubstr("\"yaw_correction_rad\":"));
   // Without its edge model the obstacle model cannot run: the error names the file.
   std::filesystem::remove(moved / "e.yml.gz");
   EXPECT_NE(org::testing::RunCommand(binary + " detect " + data.string() + " --model " + (moved / "m.orgmodel").string() +

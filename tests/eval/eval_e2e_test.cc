@@ -151,6 +151,13 @@ TEST_F(EvalE2E, RobustnessOptionsAndAuthorsRule) {
   EXPECT_EQ(report.mifp_rule, "authors");
   EXPECT_THAT(report.perturbation, ::testing::HasSubstr("motion-blur k=5"));
   EXPECT_TRUE(std::filesystem::exists(options.output_dir / "report.json"));
+  // The model trained with today's defaults refines the yaw; under up to
+  // 0.011 rad of noise per pair the corrections are of that size.
+  EXPECT_TRUE(report.yaw_refinement.enabled);
+  EXPECT_EQ(report.yaw_refinement.pairs, report.frames_with_pair);
+  ASSERT_GT(report.yaw_refinement.applied, 0u);
+  EXPECT_LE(report.yaw_refinement.abs_max_rad, 0.02);
+  EXPECT_GT(report.yaw_refinement.abs_max_rad, 1e-4);
   EvalOptions bad = options;
   bad.model_path.clear();
   EXPECT_THROW(RunEvalImpl({dir_->path() / "data"}, bad), UsageError);
