@@ -13,6 +13,7 @@
 
 #include "capture/dataset/sequence.h"
 #include "core/atomic_file.h"
+#include "core/quantile.h"
 #include "core/error.h"
 #include "core/logging.h"
 #include "core/stopwatch.h"
@@ -221,9 +222,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   if (!yaw_corrections.empty()) {
     summary.yaw_corrected = yaw_corrections.size();
     summary.yaw_correction_abs_max = *std::max_element(yaw_corrections.begin(), yaw_corrections.end());
-    const auto mid = yaw_corrections.begin() + yaw_corrections.size() / 2;
-    std::nth_element(yaw_corrections.begin(), mid, yaw_corrections.end());
-    summary.yaw_correction_abs_median = *mid;
+    summary.yaw_correction_abs_median = Median(yaw_corrections);
   }
   if (!times.empty()) {
     double sum = 0;

@@ -2,20 +2,11 @@
 
 #include <algorithm>
 
+#include "core/quantile.h"
 #include "detect/box_features.h"
 #include "detect/training_samples.h"
 
 namespace org::eval {
-namespace {
-
-double MedianOf(std::vector<float> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
-
 double RocAuc(std::vector<float> positive, std::vector<float> negative) {
   if (positive.empty() || negative.empty()) return 0.5;
   std::sort(negative.begin(), negative.end());
@@ -62,11 +53,11 @@ nlohmann::json DeviationSeparability::ToJson() const {
   return {{"auc", Auc()},
           {"obstacle_boxes", obstacle_.size()},
           {"floor_boxes", floor_.size()},
-          {"obstacle_median_rad", MedianOf(obstacle_)},
-          {"floor_median_rad", MedianOf(floor_)},
+          {"obstacle_median_rad", Median(obstacle_)},
+          {"floor_median_rad", Median(floor_)},
           {"parallax_height_auc", ParallaxHeightAuc()},
-          {"obstacle_median_height_m", MedianOf(obstacle_height_)},
-          {"floor_median_height_m", MedianOf(floor_height_)}};
+          {"obstacle_median_height_m", Median(obstacle_height_)},
+          {"floor_median_height_m", Median(floor_height_)}};
 }
 
 }  // namespace org::eval

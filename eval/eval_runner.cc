@@ -10,6 +10,7 @@
 #include "core/calibration_bundle.h"
 #include "core/error.h"
 #include "core/ground_homography.h"
+#include "core/quantile.h"
 #include "core/logging.h"
 #include "core/progress.h"
 #include "core/stopwatch.h"
@@ -120,14 +121,6 @@ std::string FormatMetres(double m) {
   return out.str();
 }
 
-// q-quantile (0..1) of v by nth_element (0 for an empty v).
-double Quantile(std::vector<float>& v, double q) {
-  if (v.empty()) return 0;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * v.size()));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-
 // Confidence material of one analysed (odometry) frame with a partner.
 struct ConfidenceSamples {
   std::vector<float> fb, confidence, yaw_correction;
@@ -187,12 +180,6 @@ void CountRouting(const FrameResult& result, ScoringVariant variant, double tau_
       else if (b.geometry.confidence < tau_gc) ++routing->ar_low_confidence;
     }
   }
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 nlohmann::json PerturbationJson(const PerturbationOptions& p) {
