@@ -177,6 +177,12 @@ void AddTrainCommand(CLI::App& root) {
                "(the residual across each point's epipolar line does not depend on its height), so that a\n"
                "heading error is not read as parallax; the model records it and detection does the same")
       ->capture_default_str();
+  cmd->add_flag("--geometry-proposals,!--no-geometry-proposals", o.detector.geometry_proposals.enabled,
+               "Proposals: on paired frames, also propose the boxes of the clusters of tracked edge points\n"
+               "that stand above the floor by their parallax (detect/geometry_proposals.h): an obstacle\n"
+               "whose outline runs on into floor lines gets no edge box of its own; the model records it\n"
+               "and detection does the same")
+      ->capture_default_str();
   cmd->add_option("--retry-from-x", o.detector.tracker.retry_from_x_fb_px,
                   "Tracking: a point tracked from the floor prediction that is lost or comes back more than\n"
                   "this many px off (forward-backward error) is tracked again from x, and the better track is\n"

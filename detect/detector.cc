@@ -77,7 +77,7 @@ bool DetectorOptions::Check(std::string* why) const {
   if (max_proposals < 0) return fail("max_proposals must be >= 0 (0 = all)");
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
   return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
-         tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && map.Check(why) && instances.Check(why);
+         tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && geometry_proposals.Check(why) && map.Check(why) && instances.Check(why);
 }
 
 DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
@@ -97,6 +97,7 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.tracker.retry_from_x_fb_px = model.info.tracker_retry_from_x_fb_px;
   options.tracker.max_points = model.info.tracker_max_points;
   options.yaw_refinement.enabled = model.info.yaw_refinement;
+  options.geometry_proposals.enabled = model.info.geometry_proposals;
   options.confidence_threshold = model.info.confidence_threshold;
   options.parallax.max_epipolar_residual = model.info.max_epipolar_residual;
   return options;
@@ -116,6 +117,7 @@ void DetectorOptions::RecordIn(ObstacleModelInfo* info) const {
   info->tracker_retry_from_x_fb_px = tracker.retry_from_x_fb_px;
   info->tracker_max_points = tracker.max_points;
   info->yaw_refinement = yaw_refinement.enabled;
+  info->geometry_proposals = geometry_proposals.enabled;
   info->confidence_threshold = confidence_threshold;
   info->max_epipolar_residual = parallax.max_epipolar_residual;
 }
@@ -213,7 +215,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   if (options_.max_proposals > 0) {
     proposal_options.max_boxes = std::min(proposal_options.max_boxes, options_.max_proposals);
   }
-  std::vector<BoxProposal> proposals = ProposeBoxes(a.edges, proposal_options);
+  const EdgeBoxScorer scorer(a.edges, proposal_options);
+  std::vector<BoxProposal> proposals = scorer.Propose();
   a.timings.proposals = MillisecondsSince(t);
 
   const CameraModel camera = WorkingCamera(a.full_size);
@@ -265,6 +268,14 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     }
     a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, parallax_options);
     a.timings.parallax = MillisecondsSince(t);
+    if (options_.geometry_proposals.enabled && calibration_.has_ground) {
+      t = Clock::now();
+      for (const cv::Rect2f& box : ProposeFromGeometry(a.parallax, camera, calibration_.ground, a.work_size,
+                                                       options_.geometry_proposals, proposal_options)) {
+        proposals.push_back({box, scorer.Score(box)});
+      }
+      a.timings.proposals += MillisecondsSince(t);
+    }
   }
 
   t = Clock::now();

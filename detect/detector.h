@@ -55,6 +55,7 @@
 #include "detect/obstacle_model.h"
 #include "detect/obstacle_instances.h"
 #include "detect/parallax.h"
+#include "detect/geometry_proposals.h"
 #include "detect/yaw_refinement.h"
 #include "detect/point_tracker.h"
 #include "detect/probability_map.h"
@@ -105,6 +106,7 @@ struct DetectorOptions {
   TrackerOptions tracker;
   YawRefinementOptions yaw_refinement;  // the step's yaw from the tracks (odometry homography only)
   ParallaxOptions parallax;
+  GeometryProposalOptions geometry_proposals;  // boxes from the points above the floor (paired frames)
   double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box (the authors'; org train's 0)
   MapOptions map;                     // score > 0.25, NMS 0.7, top 50 (tau_b)
   InstanceOptions instances;          // mask threshold, minimum area

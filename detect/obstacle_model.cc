@@ -66,6 +66,7 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "agr_min_confidence" << YAML::Value << info.agr_min_confidence;
   e << YAML::Key << "max_epipolar_residual" << YAML::Value << info.max_epipolar_residual;
   e << YAML::Key << "yaw_refinement" << YAML::Value << info.yaw_refinement;
+  e << YAML::Key << "geometry_proposals" << YAML::Value << info.geometry_proposals;
   e << YAML::EndMap;
   return e.c_str();
 }
@@ -94,6 +95,7 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.tracker_retry_from_x_fb_px = n["tracker_retry_from_x_fb_px"].as<float>(0.f);
     info.tracker_max_points = n["tracker_max_points"].as<int>(3000);
     info.yaw_refinement = n["yaw_refinement"].as<bool>(false);
+    info.geometry_proposals = n["geometry_proposals"].as<bool>(false);
     info.confidence_threshold = n["confidence_threshold"].as<double>(0.1);
     info.agr_min_confidence = n["agr_min_confidence"].as<double>(0.1);
     info.max_epipolar_residual = n["max_epipolar_residual"].as<float>(0.f);

@@ -81,6 +81,9 @@ struct ObstacleModelInfo {
   // YawRefinementOptions::enabled of the training (false in older files:
   // they were trained on the odometry's yaw as it came).
   bool yaw_refinement = false;
+  // GeometryProposalOptions::enabled of the training (false in older files:
+  // their forests never saw such boxes).
+  bool geometry_proposals = false;
   // DetectorOptions::confidence_threshold, tau_gc: AGR+AR routes the boxes
   // whose confidence is below it to AR (0.1, the authors', in older files).
   double confidence_threshold = 0.1;

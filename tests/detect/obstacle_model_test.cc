@@ -159,6 +159,19 @@ TEST(ObstacleModel, YawRefinementRoundTripAndOlderFilesGoWithout) {
   EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(older, "m")).yaw_refinement.enabled);
 }
 
+// The geometry proposals travel with the model; a file written before they
+// existed was trained without them.
+TEST(ObstacleModel, GeometryProposalsRoundTripAndOlderFilesGoWithout) {
+  ObstacleModel model;
+  model.SetForest(kForestAR, TrainOn(kForestAR, 1));
+  model.info.geometry_proposals = true;
+  const std::string bytes = model.Serialize();
+  EXPECT_TRUE(DetectorOptions::FromModel(ObstacleModel::Deserialize(bytes, "m")).geometry_proposals.enabled);
+  const std::string older = WithoutInfoText(bytes, "\ngeometry_proposals: true");
+  ASSERT_FALSE(older.empty());
+  EXPECT_FALSE(DetectorOptions::FromModel(ObstacleModel::Deserialize(older, "m")).geometry_proposals.enabled);
+}
+
 // The routing cut and the AGR forest's training cut: a file written before
 // they were recorded used the authors' 0.1 for both; a negative one is refused.
 TEST(ObstacleModel, ConfidenceCutsRoundTripAndOlderFilesMeanTheAuthors) {
