@@ -77,7 +77,8 @@ bool DetectorOptions::Check(std::string* why) const {
   if (max_proposals < 0) return fail("max_proposals must be >= 0 (0 = all)");
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
   return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
-         tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && geometry_proposals.Check(why) && map.Check(why) && instances.Check(why);
+         tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && geometry_proposals.Check(why) &&
+         map.Check(why) && instances.Check(why);
 }
 
 DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {

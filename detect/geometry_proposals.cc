@@ -15,6 +15,13 @@ namespace org::detect {
 
 bool GeometryProposalOptions::Check(std::string* why) const {
   std::ostringstream out;
+  if (!(min_height >= 0)) out << "geometry_proposals.min_height must be >= 0 m, got " << min_height << "; ";
+  if (!(max_height > min_height)) {
+    out << "geometry_proposals.max_height must be above min_height (" << min_height << " m), got " << max_height << "; ";
+  }
+  if (!(max_height_share > 0 && max_height_share <= 1)) {
+    out << "geometry_proposals.max_height_share must be in (0, 1], got " << max_height_share << "; ";
+  }
   if (!(min_parallax_px >= 0)) out << "geometry_proposals.min_parallax_px must be >= 0, got " << min_parallax_px << "; ";
   if (!(max_fb_error > 0)) out << "geometry_proposals.max_fb_error must be > 0, got " << max_fb_error << "; ";
   if (link_distances.empty()) out << "geometry_proposals.link_distances must not be empty; ";

@@ -14,10 +14,11 @@
 //
 //   - a point with parallax ratio r (parallax.h) lies c r / (1 + r) above
 //     the floor for a camera c above it; it is taken as standing above the
-//     floor when that height reaches min_height and its parallax along the
-//     epipolar line, r |v|, reaches min_parallax_px (a floor point's r is
-//     LK's noise over |v|, large near the epipole), and it was tracked with
-//     a forward-backward error of at most max_fb_error;
+//     floor when that height reaches min_height (and stays below
+//     max_height: walls and table tops are no obstacles), its parallax
+//     along the epipolar line, r |v|, reaches min_parallax_px (a floor
+//     point's r is LK's noise over |v|, large near the epipole), and it was
+//     tracked with a forward-backward error of at most max_fb_error;
 //   - the point's position in the camera frame follows from the same ratio:
 //     the floor point g' that x's ray meets lies at depth t_f along the ray,
 //     the point itself at t_f / (1 + r);

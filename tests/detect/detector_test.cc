@@ -3,9 +3,11 @@
 #include <algorithm>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "detect/frame_pairing.h"
+#include "detect/probability_map.h"
 #include "sim/sim_sequence.h"
 
 namespace org::detect {
@@ -93,6 +95,37 @@ TEST(Detector, TracksAtTheTrackingWidthAndReportsWorkingPixels) {
   // both; unscaled, a would lie at twice the coordinates, tens of px off).
   const double fine_error = MedianTrackedError(a_fine), coarse_error = MedianTrackedError(a_coarse);
   EXPECT_LT(fine_error, coarse_error + 0.5) << "coarse " << coarse_error;
+}
+
+// With geometry proposals on, a paired frame gets the boxes of the points
+// standing above the floor on top of the edge boxes, one of them on the
+// rendered obstacle (its label's bounding box), and unpaired frames none.
+TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
+  sim::SimSequenceSpec spec;  // 320 x 180
+  spec.frames = 3;
+  spec.step = 0.06;
+  spec.obstacles = {sim::ObstacleType::kBox};
+  spec.obstacle_distance = 1.0;
+  spec.obstacle_lateral = 0.0;
+  spec.reflection_strength = 0.6;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  DetectorOptions options;
+  options.working_width = 320;
+  const Detector plain(options, seq.calibration, ObstacleModel());
+  options.geometry_proposals.enabled = true;
+  const Detector with(options, seq.calibration, ObstacleModel());
+  const FrameContext s = with.Prepare(seq.images[0], seq.odom_from_base[0]);
+  const FrameContext t = with.Prepare(seq.images[2], seq.odom_from_base[2]);
+  const FrameAnalysis a_plain = plain.Analyze(t, &s), a_with = with.Analyze(t, &s);
+  ASSERT_GT(a_with.boxes.size(), a_plain.boxes.size());
+  const cv::Rect2f obstacle(cv::boundingRect(seq.labels[2] >= 2));
+  ASSERT_GT(obstacle.area(), 100.f);
+  double best = 0;
+  for (size_t i = a_plain.boxes.size(); i < a_with.boxes.size(); ++i) {
+    best = std::max(best, BoxIoU(cv::Rect2f(a_with.boxes[i].work_box), obstacle));
+  }
+  EXPECT_GT(best, 0.5) << "obstacle " << obstacle;
+  EXPECT_EQ(with.Analyze(t, nullptr).boxes.size(), plain.Analyze(t, nullptr).boxes.size());
 }
 
 TEST(Detector, TrackingWidthComesFromTheModelAndIsChecked) {

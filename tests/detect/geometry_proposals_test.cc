@@ -151,6 +151,10 @@ TEST(GeometryProposals, OptionsAreChecked) {
   EXPECT_FALSE(o.Check(&why));
   EXPECT_NE(why.find("link_distances"), std::string::npos);
   o = GeometryProposalOptions();
+  o.max_height = o.min_height;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("max_height"), std::string::npos);
+  o = GeometryProposalOptions();
   o.foot_quantiles = {1.5f};
   EXPECT_FALSE(o.Check(&why));
   EXPECT_NE(why.find("foot_quantiles"), std::string::npos);
