@@ -316,6 +316,12 @@ void AddDetectCommand(CLI::App& root) {
                   "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
                   "detect/map_refinement.h. Empty = the detector's default, colour")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
+  cmd->add_option("--plane-sweep", o.map.plane_sweep,
+                  "Reflections in the map: 'on' (each box's weights times 1 - e, e the plane sweep's evidence that\n"
+                  "a pixel lies below the floor: an obstacle's box no longer paints its textured mirror image;\n"
+                  "paired frames, with the colour refinement; detect/plane_sweep.h) or 'off'. Empty = the\n"
+                  "detector's default, on")
+      ->check(CLI::IsMember({"", "on", "off"}));
   cmd->add_option("--map-min-blob", o.map.min_blob,
                   "Area opening of the map: blobs smaller than this share of the image are removed at every\n"
                   "threshold (detect/area_opening.h; 0 = off; < 0 = the detector's default, 3e-4)")
@@ -373,6 +379,9 @@ void AddBenchCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--map-refine", args->map.refine, "Map refinement: none, colour or tight-box ('' = the default, colour)")
       ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
+  cmd->add_option("--plane-sweep", args->map.plane_sweep,
+                  "Reflections in the map by the plane sweep (detect/plane_sweep.h): on or off ('' = the default, on)")
+      ->check(CLI::IsMember({"", "on", "off"}));
   cmd->add_option("--map-min-blob", args->map.min_blob,
                   "Area opening of the map, as a share of the image (0 = off; < 0 = the default, 3e-4)")
       ->capture_default_str();

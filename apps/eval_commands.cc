@@ -143,6 +143,12 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_option("--map-min-score", o.map_min_score,
                    "Boxes scoring at or below this are left out of the map (< 0 = the paper's 0.25; 0 = no cut)")
       ->capture_default_str();
+  eval->add_option("--plane-sweep", o.map_overrides.plane_sweep,
+                   "Reflections in the map: 'on' (each box's weights times 1 - e, e the plane sweep's evidence that\n"
+                   "a pixel lies below the floor: an obstacle's box no longer paints its textured mirror image;\n"
+                   "paired frames, with the colour refinement; detect/plane_sweep.h) or 'off'. Empty = the\n"
+                   "detector's default, on")
+      ->check(CLI::IsMember({"", "on", "off"}));
   eval->add_option("--map-min-blob", o.map_overrides.min_blob,
                    "Area opening of the map: blobs smaller than this share of the image are removed at every\n"
                    "threshold (detect/area_opening.h; 0 = off; < 0 = the detector's default, 3e-4)")

@@ -110,7 +110,7 @@ std::string FrameResultJson(const FrameResult& r, const std::string& root, const
   const StageTimings& t = r.timings;
   j["timings_ms"] = {{"prepare", t.prepare}, {"edges", t.edges}, {"edge_points", t.edge_points},
                      {"proposals", t.proposals}, {"tracking", t.tracking}, {"parallax", t.parallax},
-                     {"features", t.features}, {"scoring", t.scoring}, {"map", t.map},
+                     {"plane_sweep", t.plane_sweep}, {"features", t.features}, {"scoring", t.scoring}, {"map", t.map},
                      {"instances", t.instances}, {"total", t.total}};
   nlohmann::json obstacles = nlohmann::json::array();
   for (const ObstacleInstance& inst : r.instances) {
@@ -241,7 +241,7 @@ void BenchResult::Print(std::ostream& out) const {
   const std::vector<std::pair<std::string, double>> rows = {
       {"prepare (resize, pyramid)", t.prepare}, {"edges", t.edges}, {"edge points", t.edge_points},
       {"proposals", t.proposals}, {"tracking (LK fwd+bwd)", t.tracking}, {"parallax", t.parallax},
-      {"features", t.features}, {"scoring (forests)", t.scoring}, {"map", t.map}, {"instances", t.instances},
+      {"plane sweep", t.plane_sweep}, {"features", t.features}, {"scoring (forests)", t.scoring}, {"map", t.map}, {"instances", t.instances},
       {"total", t.total}};
   for (const auto& [name, ms] : rows) {
     out << "  " << std::left << std::setw(28) << name << std::right << std::fixed << std::setprecision(1)
@@ -259,7 +259,7 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
   result.repeats = repeats;
   result.image_size = bgr_t.size();
   const FrameContext previous = detector.Prepare(bgr_s, odom_from_base_s);
-  std::vector<std::vector<double>> stages(11);
+  std::vector<std::vector<double>> stages(12);
   for (int k = 0; k <= repeats; ++k) {
     const auto start = Clock::now();
     const FrameContext current = detector.Prepare(bgr_t, odom_from_base_t);
@@ -275,14 +275,14 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
       continue;
     }
     const StageTimings& t = r.timings;
-    const double values[11] = {t.prepare, t.edges, t.edge_points, t.proposals, t.tracking, t.parallax,
-                               t.features, t.scoring, t.map, t.instances, t.total};
-    for (int s = 0; s < 11; ++s) stages[s].push_back(values[s]);
+    const double values[12] = {t.prepare, t.edges,    t.edge_points, t.proposals, t.tracking,  t.parallax,
+                               t.plane_sweep, t.features, t.scoring, t.map, t.instances, t.total};
+    for (int s = 0; s < 12; ++s) stages[s].push_back(values[s]);
   }
   StageTimings& m = result.median;
-  double* fields[11] = {&m.prepare, &m.edges, &m.edge_points, &m.proposals, &m.tracking, &m.parallax,
-                        &m.features, &m.scoring, &m.map, &m.instances, &m.total};
-  for (int s = 0; s < 11; ++s) *fields[s] = Median(stages[s]);
+  double* fields[12] = {&m.prepare,  &m.edges,    &m.edge_points, &m.proposals, &m.tracking,  &m.parallax,
+                        &m.plane_sweep, &m.features, &m.scoring, &m.map, &m.instances, &m.total};
+  for (int s = 0; s < 12; ++s) *fields[s] = Median(stages[s]);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   result.peak_rss_mb = usage.ru_maxrss / 1024.0;

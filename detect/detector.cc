@@ -269,6 +269,20 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     }
     a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, parallax_options);
     a.timings.parallax = MillisecondsSince(t);
+    if (options_.map.plane_sweep.enabled && options_.homography_source == HomographySource::kOdometry &&
+        calibration_.has_ground) {
+      t = Clock::now();
+      std::vector<PlaneHomography> planes;
+      for (double h : options_.map.plane_sweep.heights) {
+        GroundPlane plane = calibration_.ground;
+        plane.distance -= h;  // n . X + d - h = 0: h above the floor
+        planes.push_back({h, PredictStepHomographies(camera.K(), current.odom_from_base, previous->odom_from_base,
+                                                     calibration_.base_from_camera, plane, a.yaw.correction)
+                                 .H});
+      }
+      a.below_floor_evidence = BelowFloorEvidence(current.gray, previous->gray, planes, camera, options_.map.plane_sweep);
+      a.timings.plane_sweep = MillisecondsSince(t);
+    }
     if (options_.geometry_proposals.enabled && calibration_.has_ground) {
       t = Clock::now();
       for (const cv::Rect2f& box : ProposeFromGeometry(a.parallax, camera, calibration_.ground, a.work_size,
@@ -372,7 +386,12 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
     ORG_CHECK(!analysis.bgr.empty()) << "the map's colour refinement needs the analysis's working image";
     const BoxColourContrast contrast(analysis.bgr, options_.map.refinement);
     weights.resize(kept_boxes.size());
-    tbb::parallel_for(size_t(0), kept_boxes.size(), [&](size_t i) { weights[i] = contrast.Weights(kept_boxes[i].box); });
+    const cv::Mat& evidence = analysis.below_floor_evidence;
+    tbb::parallel_for(size_t(0), kept_boxes.size(), [&](size_t i) {
+      weights[i] = contrast.Weights(kept_boxes[i].box);
+      const cv::Rect box = kept_boxes[i].box & cv::Rect(0, 0, evidence.cols, evidence.rows);
+      if (!evidence.empty() && weights[i].size() == box.size()) weights[i] = weights[i].mul(1.f - evidence(box));
+    });
   }
   const cv::Mat work_map = ObstacleMap(kept_boxes, analysis.work_size, options_.map, weights.empty() ? nullptr : &weights);
   if (analysis.work_size != analysis.full_size) {

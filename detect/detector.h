@@ -147,7 +147,7 @@ struct ScoredBox {
 // Stage timings of one frame (ms).
 struct StageTimings {
   double prepare = 0, edges = 0, edge_points = 0, proposals = 0, tracking = 0, parallax = 0,
-         features = 0, scoring = 0, map = 0, instances = 0, total = 0;
+         plane_sweep = 0, features = 0, scoring = 0, map = 0, instances = 0, total = 0;
 };
 
 // Everything before scoring: reusable by several scoring variants.
@@ -163,6 +163,9 @@ struct FrameAnalysis {
   std::vector<EdgePoint> edge_points;
   std::vector<PointParallax> parallax;
   std::vector<ScoredBox> boxes; // features and geometry filled, score 0
+  // CV_32F, working size: plane_sweep.h's evidence that a pixel lies below
+  // the floor (paired frames, odometry homography, map.plane_sweep on).
+  cv::Mat below_floor_evidence;
   StageTimings timings;
 };
 

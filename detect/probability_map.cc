@@ -30,6 +30,10 @@ bool MapOverrides::Check(std::string* why) const {
     if (why) *why = "--map-min-blob must be < 0.1 (a share of the image; < 0 = the default)";
     return false;
   }
+  if (!plane_sweep.empty() && plane_sweep != "on" && plane_sweep != "off") {
+    if (why) *why = "--plane-sweep must be on or off, not '" + plane_sweep + "'";
+    return false;
+  }
   if (!refine.empty() && refine != "none" && refine != "colour" && refine != "tight-box") {
     if (why) *why = "--map-refine must be none, colour or tight-box, not '" + refine + "'";
     return false;
@@ -43,6 +47,7 @@ void MapOverrides::ApplyTo(MapOptions* map) const {
   if (refine_gamma >= 0) map->refinement.gamma = refine_gamma;
   if (refine_min_weight >= 0) map->refinement.min_weight = refine_min_weight;
   if (refine_smoothing >= 0) map->refinement.smoothing = refine_smoothing;
+  if (!plane_sweep.empty()) map->plane_sweep.enabled = plane_sweep == "on";
 }
 
 bool MapOptions::Check(std::string* why) const {
@@ -55,7 +60,7 @@ bool MapOptions::Check(std::string* why) const {
   if (!(min_score >= 0 && min_score < 1)) return fail("map.min_score must be in [0, 1)");
   if (!(min_blob_share >= 0 && min_blob_share < 0.1)) return fail("map.min_blob_share must be in [0, 0.1)");
   if (!refinement.Check(why)) return false;
-  return true;
+  return plane_sweep.Check(why);
 }
 
 double BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b) {

@@ -24,6 +24,7 @@
 #include <opencv2/core.hpp>
 
 #include "detect/map_refinement.h"
+#include "detect/plane_sweep.h"
 
 namespace org::detect {
 
@@ -44,6 +45,11 @@ struct MapOptions {
   // 15 note): with the colour refinement 1e-4 / 3e-4 / 1e-3 gave ITPR 66.9 /
   // 66.9 / 63.1% and MIFP 1.20 / 1.07 / 0.92 against 67.1% and 1.51 without.
   double min_blob_share = 3e-4;
+  // With the colour (or tight-box) refinement on a paired frame, each box's
+  // weights times 1 - e, e the evidence that the pixel lies below the floor
+  // (plane_sweep.h): the box of an obstacle no longer paints its mirror
+  // image where that has texture.
+  PlaneSweepOptions plane_sweep;
   bool Check(std::string* why) const;
 };
 
@@ -56,6 +62,7 @@ struct MapOverrides {
   double refine_gamma = -1;    // MapRefinementOptions::gamma
   double refine_min_weight = -1;
   double refine_smoothing = -1;
+  std::string plane_sweep;     // "on" or "off" (MapOptions::plane_sweep.enabled)
   bool Check(std::string* why) const;  // names the bad option
   void ApplyTo(MapOptions* map) const;  // throws UsageError for an unknown refinement
 };

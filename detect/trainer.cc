@@ -21,6 +21,7 @@ DetectorOptions TrainingDetectorDefaults() {
   DetectorOptions options;
   options.proposals.mirror_splits = options.max_proposals;
   options.confidence_threshold = 0;  // AGR scores every box with geometry (TrainOptions::agr_min_confidence)
+  options.map.plane_sweep.enabled = false;  // training reads box scores, never the map (detection's default: on)
   return options;
 }
 namespace {

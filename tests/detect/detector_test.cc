@@ -97,18 +97,23 @@ TEST(Detector, TracksAtTheTrackingWidthAndReportsWorkingPixels) {
   EXPECT_LT(fine_error, coarse_error + 0.5) << "coarse " << coarse_error;
 }
 
-// With geometry proposals on, a paired frame gets the boxes of the points
-// standing above the floor on top of the edge boxes, one of them on the
-// rendered obstacle (its label's bounding box), and unpaired frames none.
-TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
-  sim::SimSequenceSpec spec;  // 320 x 180
+// Three 320 x 180 frames, 6 cm apart, of a box 1 m ahead on a glossy floor.
+sim::SimSequence BoxAhead(double reflection) {
+  sim::SimSequenceSpec spec;
   spec.frames = 3;
   spec.step = 0.06;
   spec.obstacles = {sim::ObstacleType::kBox};
   spec.obstacle_distance = 1.0;
   spec.obstacle_lateral = 0.0;
-  spec.reflection_strength = 0.6;
-  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  spec.reflection_strength = reflection;
+  return sim::RenderSimSequence(spec);
+}
+
+// With geometry proposals on, a paired frame gets the boxes of the points
+// standing above the floor on top of the edge boxes, one of them on the
+// rendered obstacle (its label's bounding box), and unpaired frames none.
+TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
+  const sim::SimSequence seq = BoxAhead(0.6);
   DetectorOptions options;
   options.working_width = 320;
   const Detector plain(options, seq.calibration, ObstacleModel());
@@ -126,6 +131,35 @@ TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
   }
   EXPECT_GT(best, 0.5) << "obstacle " << obstacle;
   EXPECT_EQ(with.Analyze(t, nullptr).boxes.size(), plain.Analyze(t, nullptr).boxes.size());
+}
+
+// The plane sweep's evidence is computed for paired frames when the map
+// uses it (the default), and its reflection on the glossy floor reads as
+// below it more than the obstacle does.
+TEST(Detector, PlaneSweepEvidenceOnPairedFramesOnly) {
+  const sim::SimSequence seq = BoxAhead(0.8);
+  DetectorOptions options;
+  options.working_width = 320;
+  ASSERT_TRUE(options.map.plane_sweep.enabled);
+  const Detector on(options, seq.calibration, ObstacleModel());
+  const FrameContext s = on.Prepare(seq.images[0], seq.odom_from_base[0]);
+  const FrameContext t = on.Prepare(seq.images[2], seq.odom_from_base[2]);
+  const FrameAnalysis a = on.Analyze(t, &s);
+  ASSERT_EQ(a.below_floor_evidence.size(), a.work_size);
+  EXPECT_TRUE(on.Analyze(t, nullptr).below_floor_evidence.empty());
+  const cv::Mat obstacle = seq.labels[2] >= 2;
+  const cv::Rect box = cv::boundingRect(obstacle);
+  ASSERT_GT(box.area(), 100);
+  // The mirror image: the rows below the obstacle's box, as tall as it.
+  const cv::Rect below(box.x, box.br().y + 2, box.width, std::min(box.height, a.work_size.height - box.br().y - 2));
+  ASSERT_GT(below.height, 5);
+  const double on_mirror = cv::mean(a.below_floor_evidence(below))[0];
+  const double on_obstacle = cv::mean(a.below_floor_evidence, obstacle)[0];
+  EXPECT_GT(on_mirror, 0.05);
+  EXPECT_GT(on_mirror, 3 * on_obstacle) << "on the obstacle " << on_obstacle;
+  options.map.plane_sweep.enabled = false;
+  const Detector off(options, seq.calibration, ObstacleModel());
+  EXPECT_TRUE(off.Analyze(t, &s).below_floor_evidence.empty());
 }
 
 TEST(Detector, TrackingWidthComesFromTheModelAndIsChecked) {

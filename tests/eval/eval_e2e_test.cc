@@ -151,6 +151,8 @@ TEST_F(EvalE2E, RobustnessOptionsAndAuthorsRule) {
   EXPECT_EQ(report.mifp_rule, "authors");
   EXPECT_THAT(report.perturbation, ::testing::HasSubstr("motion-blur k=5"));
   EXPECT_TRUE(std::filesystem::exists(options.output_dir / "report.json"));
+  EXPECT_TRUE(report.detector["plane_sweep"].get<bool>());  // the map's default
+  EXPECT_FALSE(report.detector["geometry_proposals"].get<bool>());
   // The model trained with today's defaults refines the yaw; under up to
   // 0.011 rad of noise per pair the corrections are of that size.
   EXPECT_TRUE(report.yaw_refinement.enabled);

@@ -1,0 +1,72 @@
+#include "detect/plane_sweep.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace org::detect {
+
+bool PlaneSweepOptions::Check(std::string* why) const {
+  std::ostringstream out;
+  const bool below = std::any_of(heights.begin(), heights.end(), [](double h) { return h < 0; });
+  const bool other = std::any_of(heights.begin(), heights.end(), [](double h) { return h >= 0; });
+  if (!below || !other) out << "plane_sweep.heights needs a height below 0 and one at or above it; ";
+  if (window < 1 || window % 2 == 0) out << "plane_sweep.window must be odd and >= 1, got " << window << "; ";
+  if (!(tau > 0)) out << "plane_sweep.tau must be > 0, got " << tau << "; ";
+  if (smoothing < 1 || smoothing % 2 == 0) out << "plane_sweep.smoothing must be odd and >= 1, got " << smoothing << "; ";
+  if (why) *why = out.str();
+  return out.str().empty();
+}
+
+cv::Mat WarpByPlane(const cv::Mat& gray_s, const Eigen::Matrix3d& H, const CameraModel& camera, cv::Size size_t) {
+  cv::Mat src;
+  gray_s.convertTo(src, CV_32F);
+  cv::Mat out;
+  if (!camera.HasDistortion()) {
+    cv::Mat h(3, 3, CV_64F);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) h.at<double>(i, j) = H(i, j);
+    }
+    cv::warpPerspective(src, out, h, size_t, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+    return out;
+  }
+  cv::Mat map_x(size_t, CV_32F), map_y(size_t, CV_32F);
+  for (int y = 0; y < size_t.height; ++y) {
+    for (int x = 0; x < size_t.width; ++x) {
+      const Eigen::Vector2d u = camera.UndistortPixel(Eigen::Vector2d(x, y));
+      const Eigen::Vector3d m = H * Eigen::Vector3d(u.x(), u.y(), 1.0);
+      const Eigen::Vector2d d = camera.DistortPixel(m.hnormalized());
+      map_x.at<float>(y, x) = static_cast<float>(d.x());
+      map_y.at<float>(y, x) = static_cast<float>(d.y());
+    }
+  }
+  cv::remap(src, out, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return out;
+}
+
+cv::Mat BelowFloorEvidence(const cv::Mat& gray_t, const cv::Mat& gray_s, const std::vector<PlaneHomography>& planes,
+                           const CameraModel& camera, const PlaneSweepOptions& options) {
+  ORG_CHECK(!gray_t.empty() && !gray_s.empty()) << "plane sweep needs both frames";
+  cv::Mat t;
+  gray_t.convertTo(t, CV_32F);
+  cv::Mat below(t.size(), CV_32F, cv::Scalar(1e9)), other(t.size(), CV_32F, cv::Scalar(1e9));
+  for (const PlaneHomography& plane : planes) {
+    cv::Mat residual = cv::abs(WarpByPlane(gray_s, plane.H, camera, t.size()) - t);
+    cv::blur(residual, residual, cv::Size(options.window, options.window));
+    cv::Mat& best = plane.height < 0 ? below : other;
+    best = cv::min(best, residual);
+  }
+  cv::Mat evidence = (other - below) / options.tau;
+  evidence = cv::min(cv::max(evidence, 0.f), 1.f);
+  if (options.smoothing > 1) {
+    cv::blur(evidence, evidence, cv::Size(options.smoothing, options.smoothing));
+    evidence = cv::min(cv::max(evidence, 0.f), 1.f);  // the filter's rounding
+  }
+  return evidence;
+}
+
+}  // namespace org::detect
