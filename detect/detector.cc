@@ -280,7 +280,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
                                                      calibration_.base_from_camera, plane, a.yaw.correction)
                                  .H});
       }
-      a.below_floor_evidence = BelowFloorEvidence(current.gray, previous->gray, planes, camera, options_.map.plane_sweep);
+      a.below_floor_evidence =
+          BelowFloorEvidence(current.gray, previous->gray, planes, camera, options_.map.plane_sweep);
       a.timings.plane_sweep = MillisecondsSince(t);
     }
     if (options_.geometry_proposals.enabled && calibration_.has_ground) {

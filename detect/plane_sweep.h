@@ -53,9 +53,15 @@ struct PlaneHomography {
   Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
 };
 
+// The undistorted pixel of every pixel of an image of `size` (CV_32FC2),
+// computed once per frame for all the planes; empty without distortion.
+cv::Mat UndistortedGrid(const CameraModel& camera, cv::Size size);
+
 // Frame s sampled where `H` maps each pixel of t (8-bit or float gray in,
-// CV_32F out, t's size), through `camera`'s distortion when it has one.
-cv::Mat WarpByPlane(const cv::Mat& gray_s, const Eigen::Matrix3d& H, const CameraModel& camera, cv::Size size_t);
+// CV_32F out, t's size), through `camera`'s distortion when it has one
+// (`undistorted`: UndistortedGrid(camera, size_t), computed here if empty).
+cv::Mat WarpByPlane(const cv::Mat& gray_s, const Eigen::Matrix3d& H, const CameraModel& camera, cv::Size size_t,
+                    const cv::Mat& undistorted = cv::Mat());
 
 // e in [0, 1] (CV_32F, t's size) from the two frames' gray images (working
 // resolution) and the planes' homographies.

@@ -84,8 +84,13 @@ TEST(PlaneSweep, WarpGoesThroughTheDistortion) {
   const cv::Mat same = WarpByPlane(s, Eigen::Matrix3d::Identity(), camera, s.size());
   EXPECT_LT(cv::norm(same(cv::Rect(5, 5, 190, 110)), s32(cv::Rect(5, 5, 190, 110)), cv::NORM_INF), 0.05 * 255);
   const cv::Mat through = WarpByPlane(s, Shift(4, 0), camera, s.size());
-  CameraModel pinhole = Pinhole();
+  const CameraModel pinhole = Pinhole();
   const cv::Mat direct = WarpByPlane(s, Shift(4, 0), pinhole, s.size());
+  // The grid computed once for all the planes gives the same warp.
+  EXPECT_TRUE(UndistortedGrid(pinhole, s.size()).empty());
+  const cv::Mat grid = UndistortedGrid(camera, s.size());
+  ASSERT_EQ(grid.type(), CV_32FC2);
+  EXPECT_EQ(cv::norm(WarpByPlane(s, Shift(4, 0), camera, s.size(), grid), through, cv::NORM_INF), 0.0);
   // The centre moves about the same, the corners do not.
   const double centre = cv::mean(cv::abs(through(cv::Rect(90, 50, 20, 20)) - direct(cv::Rect(90, 50, 20, 20))))[0];
   const double corner = cv::mean(cv::abs(through(cv::Rect(2, 2, 30, 20)) - direct(cv::Rect(2, 2, 30, 20))))[0];
