@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,12 @@
 
 namespace org::detect {
 namespace {
+
+// Every field of StageTimings, for the bench's per-stage medians.
+constexpr std::array<double StageTimings::*, 12> kTimedStages = {
+    &StageTimings::prepare,     &StageTimings::edges,    &StageTimings::edge_points, &StageTimings::proposals,
+    &StageTimings::tracking,    &StageTimings::parallax, &StageTimings::plane_sweep, &StageTimings::features,
+    &StageTimings::scoring,     &StageTimings::map,      &StageTimings::instances,   &StageTimings::total};
 
 nlohmann::json Vec2(const Eigen::Vector2d& v) { return nlohmann::json::array({v.x(), v.y()}); }
 
@@ -110,8 +117,8 @@ std::string FrameResultJson(const FrameResult& r, const std::string& root, const
   const StageTimings& t = r.timings;
   j["timings_ms"] = {{"prepare", t.prepare}, {"edges", t.edges}, {"edge_points", t.edge_points},
                      {"proposals", t.proposals}, {"tracking", t.tracking}, {"parallax", t.parallax},
-                     {"plane_sweep", t.plane_sweep}, {"features", t.features}, {"scoring", t.scoring}, {"map", t.map},
-                     {"instances", t.instances}, {"total", t.total}};
+                     {"plane_sweep", t.plane_sweep}, {"features", t.features}, {"scoring", t.scoring},
+                     {"map", t.map}, {"instances", t.instances}, {"total", t.total}};
   nlohmann::json obstacles = nlohmann::json::array();
   for (const ObstacleInstance& inst : r.instances) {
     nlohmann::json o;
@@ -241,8 +248,8 @@ void BenchResult::Print(std::ostream& out) const {
   const std::vector<std::pair<std::string, double>> rows = {
       {"prepare (resize, pyramid)", t.prepare}, {"edges", t.edges}, {"edge points", t.edge_points},
       {"proposals", t.proposals}, {"tracking (LK fwd+bwd)", t.tracking}, {"parallax", t.parallax},
-      {"plane sweep", t.plane_sweep}, {"features", t.features}, {"scoring (forests)", t.scoring}, {"map", t.map}, {"instances", t.instances},
-      {"total", t.total}};
+      {"plane sweep", t.plane_sweep}, {"features", t.features}, {"scoring (forests)", t.scoring}, {"map", t.map},
+      {"instances", t.instances}, {"total", t.total}};
   for (const auto& [name, ms] : rows) {
     out << "  " << std::left << std::setw(28) << name << std::right << std::fixed << std::setprecision(1)
         << std::setw(9) << ms << "\n";
@@ -259,7 +266,7 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
   result.repeats = repeats;
   result.image_size = bgr_t.size();
   const FrameContext previous = detector.Prepare(bgr_s, odom_from_base_s);
-  std::vector<std::vector<double>> stages(12);
+  std::vector<std::vector<double>> stages(kTimedStages.size());
   for (int k = 0; k <= repeats; ++k) {
     const auto start = Clock::now();
     const FrameContext current = detector.Prepare(bgr_t, odom_from_base_t);
@@ -274,15 +281,9 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
       result.edge_points = analysis.edge_points.size();
       continue;
     }
-    const StageTimings& t = r.timings;
-    const double values[12] = {t.prepare, t.edges,    t.edge_points, t.proposals, t.tracking,  t.parallax,
-                               t.plane_sweep, t.features, t.scoring, t.map, t.instances, t.total};
-    for (int s = 0; s < 12; ++s) stages[s].push_back(values[s]);
+    for (size_t s = 0; s < kTimedStages.size(); ++s) stages[s].push_back(r.timings.*kTimedStages[s]);
   }
-  StageTimings& m = result.median;
-  double* fields[12] = {&m.prepare,  &m.edges,    &m.edge_points, &m.proposals, &m.tracking,  &m.parallax,
-                        &m.plane_sweep, &m.features, &m.scoring, &m.map, &m.instances, &m.total};
-  for (int s = 0; s < 12; ++s) *fields[s] = Median(stages[s]);
+  for (size_t s = 0; s < kTimedStages.size(); ++s) result.median.*kTimedStages[s] = Median(stages[s]);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   result.peak_rss_mb = usage.ru_maxrss / 1024.0;

@@ -37,8 +37,8 @@ cv::Mat UndistortedGrid(const CameraModel& camera, cv::Size size) {
 
 cv::Mat WarpByPlane(const cv::Mat& gray_s, const Eigen::Matrix3d& H, const CameraModel& camera, cv::Size size_t,
                     const cv::Mat& undistorted) {
-  cv::Mat src;
-  gray_s.convertTo(src, CV_32F);
+  cv::Mat src = gray_s;
+  if (src.type() != CV_32F) gray_s.convertTo(src, CV_32F);
   cv::Mat out;
   if (!camera.HasDistortion()) {
     cv::Mat h(3, 3, CV_64F);
@@ -67,12 +67,13 @@ cv::Mat WarpByPlane(const cv::Mat& gray_s, const Eigen::Matrix3d& H, const Camer
 cv::Mat BelowFloorEvidence(const cv::Mat& gray_t, const cv::Mat& gray_s, const std::vector<PlaneHomography>& planes,
                            const CameraModel& camera, const PlaneSweepOptions& options) {
   ORG_CHECK(!gray_t.empty() && !gray_s.empty()) << "plane sweep needs both frames";
-  cv::Mat t;
+  cv::Mat t, s;
   gray_t.convertTo(t, CV_32F);
+  gray_s.convertTo(s, CV_32F);  // once for all the planes
   const cv::Mat undistorted = UndistortedGrid(camera, t.size());
   cv::Mat below(t.size(), CV_32F, cv::Scalar(1e9)), other(t.size(), CV_32F, cv::Scalar(1e9));
   for (const PlaneHomography& plane : planes) {
-    cv::Mat residual = cv::abs(WarpByPlane(gray_s, plane.H, camera, t.size(), undistorted) - t);
+    cv::Mat residual = cv::abs(WarpByPlane(s, plane.H, camera, t.size(), undistorted) - t);
     cv::blur(residual, residual, cv::Size(options.window, options.window));
     cv::Mat& best = plane.height < 0 ? below : other;
     best = cv::min(best, residual);
