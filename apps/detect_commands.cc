@@ -10,6 +10,7 @@
 
 #include "apps/command_groups.h"
 #include "apps/dataset_inputs.h"
+#include "apps/map_options.h"
 #include "capture/dataset/sequence.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -306,26 +307,14 @@ void AddDetectCommand(CLI::App& root) {
   cmd->add_option("--tracking-width", o.tracking_width,
                   "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
       ->capture_default_str();
-  cmd->add_option("--mask-threshold", o.mask_threshold, "Mask = probability > this")->capture_default_str();
+  cmd->add_option("--mask-threshold", o.mask_threshold,
+                  "Mask = probability > this (the authors' figure; with the default floored map a frame whose\n"
+                  "boxes all score low stays below it, where the paper's map would peak at 1)")
+      ->capture_default_str();
   cmd->add_option("--min-travel", o.min_travel_m, "Pairing distance in m (0 = the model's)")->capture_default_str();
   cmd->add_option("--max-frames", o.max_frames, "At most this many frames per sequence (0 = all)")
       ->capture_default_str();
-  cmd->add_option("--map-refine", o.map.refine,
-                  "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
-                  "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
-                  "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
-                  "detect/map_refinement.h. Empty = the detector's default, colour")
-      ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
-  cmd->add_option("--plane-sweep", o.map.plane_sweep,
-                  "Reflections in the map: 'on' (each box's weights times 1 - e, e the plane sweep's evidence that\n"
-                  "a pixel lies below the floor: an obstacle's box no longer paints its textured mirror image;\n"
-                  "paired frames, with the colour refinement; detect/plane_sweep.h) or 'off'. Empty = the\n"
-                  "detector's default, on")
-      ->check(CLI::IsMember({"", "on", "off"}));
-  cmd->add_option("--map-min-blob", o.map.min_blob,
-                  "Area opening of the map: blobs smaller than this share of the image are removed at every\n"
-                  "threshold (detect/area_opening.h; 0 = off; < 0 = the detector's default, 3e-4)")
-      ->capture_default_str();
+  AddMapOptions(cmd, &o.map);
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
   cmd->add_flag("--proposals", o.write_proposals,
                 "Also write <frame>_proposals.csv: every proposal the detector scored, before forest\n"
@@ -377,14 +366,7 @@ void AddBenchCommand(CLI::App& root) {
   cmd->add_option("--tracker-iterations", args->tracker_iterations,
                   "LK iterations per pyramid level (-1 = the default)")
       ->capture_default_str();
-  cmd->add_option("--map-refine", args->map.refine, "Map refinement: none, colour or tight-box ('' = the default, colour)")
-      ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
-  cmd->add_option("--plane-sweep", args->map.plane_sweep,
-                  "Reflections in the map by the plane sweep (detect/plane_sweep.h): on or off ('' = the default, on)")
-      ->check(CLI::IsMember({"", "on", "off"}));
-  cmd->add_option("--map-min-blob", args->map.min_blob,
-                  "Area opening of the map, as a share of the image (0 = off; < 0 = the default, 3e-4)")
-      ->capture_default_str();
+  AddMapOptions(cmd, &args->map);
   cmd->callback([args] {
     const detect::ObstacleModel model = detect::ObstacleModel::Load(args->model);
     detect::DetectorOptions options = detect::DetectorOptions::FromModel(model);

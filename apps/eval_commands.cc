@@ -10,6 +10,7 @@
 
 #include "apps/command_groups.h"
 #include "apps/dataset_inputs.h"
+#include "apps/map_options.h"
 #include "core/error.h"
 #include "core/logging.h"
 #include "eval/eval_runner.h"
@@ -135,30 +136,10 @@ void AddEvalCommands(CLI::App& root) {
                    "'on' or 'off'")
       ->capture_default_str()
       ->check(CLI::IsMember({"model", "on", "off"}));
-  eval->add_option("--map", o.map,
-                   "Probability map: 'paper' (weight-decayed boxes divided by the frame's maximum, so a frame\n"
-                   "without obstacles still peaks at 1), 'unnormalised' (the sum, clamped at 1) or\n"
-                   "'weighted-mean' (the sum over the sum of its weights 1/k: one box gives its score)")
-      ->capture_default_str();
   eval->add_option("--map-min-score", o.map_min_score,
                    "Boxes scoring at or below this are left out of the map (< 0 = the paper's 0.25; 0 = no cut)")
       ->capture_default_str();
-  eval->add_option("--plane-sweep", o.map_overrides.plane_sweep,
-                   "Reflections in the map: 'on' (each box's weights times 1 - e, e the plane sweep's evidence that\n"
-                   "a pixel lies below the floor: an obstacle's box no longer paints its textured mirror image;\n"
-                   "paired frames, with the colour refinement; detect/plane_sweep.h) or 'off'. Empty = the\n"
-                   "detector's default, on")
-      ->check(CLI::IsMember({"", "on", "off"}));
-  eval->add_option("--map-min-blob", o.map_overrides.min_blob,
-                   "Area opening of the map: blobs smaller than this share of the image are removed at every\n"
-                   "threshold (detect/area_opening.h; 0 = off; < 0 = the detector's default, 3e-4)")
-      ->capture_default_str();
-  eval->add_option("--map-refine", o.map_overrides.refine,
-                   "Map refinement: 'none' (every kept box paints its whole area, the paper's), 'colour' (each box\n"
-                   "paints its pixels by how much their colour belongs to the box rather than to its surround) or\n"
-                   "'tight-box' (each box paints the bounding box of those pixels, the rest of it faintly); see\n"
-                   "detect/map_refinement.h. Empty = the detector's default, colour")
-      ->check(CLI::IsMember({"", "none", "colour", "tight-box"}));
+  AddMapOptions(eval, &o.map_overrides);
   eval->add_option("--map-refine-gamma", o.map_overrides.refine_gamma,
                    "Exponent of the colour refinement's weight P^gamma (< 0 = the default, 2)")
       ->capture_default_str();

@@ -14,15 +14,17 @@ std::string MapNormalisationToString(MapNormalisation n) {
     case MapNormalisation::kFrameMaximum: return "paper";
     case MapNormalisation::kNone: return "unnormalised";
     case MapNormalisation::kWeightedMean: return "weighted-mean";
+    case MapNormalisation::kFlooredMaximum: return "floored-maximum";
   }
   return "?";
 }
 
 MapNormalisation MapNormalisationFromString(const std::string& name) {
-  for (MapNormalisation n : {MapNormalisation::kFrameMaximum, MapNormalisation::kNone, MapNormalisation::kWeightedMean}) {
+  for (MapNormalisation n : {MapNormalisation::kFrameMaximum, MapNormalisation::kNone, MapNormalisation::kWeightedMean,
+                             MapNormalisation::kFlooredMaximum}) {
     if (name == MapNormalisationToString(n)) return n;
   }
-  throw UsageError("unknown map variant '" + name + "' (expected paper, unnormalised or weighted-mean)");
+  throw UsageError("unknown map variant '" + name + "' (expected paper, unnormalised, weighted-mean or floored-maximum)");
 }
 
 bool MapOverrides::Check(std::string* why) const {
@@ -32,6 +34,15 @@ bool MapOverrides::Check(std::string* why) const {
   }
   if (!plane_sweep.empty() && plane_sweep != "on" && plane_sweep != "off") {
     if (why) *why = "--plane-sweep must be on or off, not '" + plane_sweep + "'";
+    return false;
+  }
+  if (!normalisation.empty() && normalisation != "paper" && normalisation != "unnormalised" &&
+      normalisation != "weighted-mean" && normalisation != "floored-maximum") {
+    if (why) *why = "--map must be paper, unnormalised, weighted-mean or floored-maximum, not '" + normalisation + "'";
+    return false;
+  }
+  if (!(normalisation_floor < 0 || normalisation_floor > 0)) {
+    if (why) *why = "--map-floor must be > 0 (< 0 = the default)";
     return false;
   }
   if (!refine.empty() && refine != "none" && refine != "colour" && refine != "tight-box") {
@@ -48,6 +59,8 @@ void MapOverrides::ApplyTo(MapOptions* map) const {
   if (refine_min_weight >= 0) map->refinement.min_weight = refine_min_weight;
   if (refine_smoothing >= 0) map->refinement.smoothing = refine_smoothing;
   if (!plane_sweep.empty()) map->plane_sweep.enabled = plane_sweep == "on";
+  if (!normalisation.empty()) map->normalisation = MapNormalisationFromString(normalisation);
+  if (normalisation_floor > 0) map->normalisation_floor = static_cast<float>(normalisation_floor);
 }
 
 bool MapOptions::Check(std::string* why) const {
@@ -59,6 +72,7 @@ bool MapOptions::Check(std::string* why) const {
   if (top_boxes < 1) return fail("map.top_boxes must be >= 1");
   if (!(min_score >= 0 && min_score < 1)) return fail("map.min_score must be in [0, 1)");
   if (!(min_blob_share >= 0 && min_blob_share < 0.1)) return fail("map.min_blob_share must be in [0, 0.1)");
+  if (!(normalisation_floor > 0)) return fail("map.normalisation_floor must be > 0");
   if (!refinement.Check(why)) return false;
   return plane_sweep.Check(why);
 }
@@ -92,7 +106,8 @@ std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOp
 }
 
 cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNormalisation normalisation,
-                         const std::vector<cv::Mat>* weights) {
+                         const std::vector<cv::Mat>* weights, float floor) {
+  ORG_CHECK(floor > 0) << "the floored maximum's floor must be > 0";
   ORG_CHECK(weights == nullptr || weights->size() == kept.size()) << "one weight image per map box";
   cv::Mat map(size, CV_32F, cv::Scalar(0));
   cv::Mat rank(size, CV_32S, cv::Scalar(0));
@@ -119,6 +134,12 @@ cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNorm
       if (max_value > 0) map *= 1.0 / max_value;
       break;
     }
+    case MapNormalisation::kFlooredMaximum: {
+      double max_value = 0;
+      cv::minMaxLoc(map, nullptr, &max_value);
+      map *= 1.0 / std::max(max_value, static_cast<double>(floor));
+      break;
+    }
     case MapNormalisation::kNone:
       cv::min(map, 1.0, map);
       break;
@@ -141,7 +162,7 @@ cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size, MapNorm
 
 cv::Mat ObstacleMap(const std::vector<MapBox>& kept, cv::Size size, const MapOptions& options,
                     const std::vector<cv::Mat>* weights) {
-  cv::Mat map = WeightDecayedMap(kept, size, options.normalisation, weights);
+  cv::Mat map = WeightDecayedMap(kept, size, options.normalisation, weights, options.normalisation_floor);
   if (options.min_blob_share <= 0) return map;
   map = AreaOpening(map, static_cast<int>(std::lround(options.min_blob_share * static_cast<double>(map.total()))));
   if (options.normalisation == MapNormalisation::kFrameMaximum) {

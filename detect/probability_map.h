@@ -9,14 +9,21 @@
 // The paper then divides the map by its maximum (all zero if no box is
 // kept), so a frame without obstacles still shows a blob at 1.0. Variants
 // for the ablation (MapNormalisation):
-//   kFrameMaximum  S / max_p S                      (the paper)
-//   kNone          min(S, 1)                        (absolute scores, clamped)
-//   kWeightedMean  S / sum_k 1/k                    (in [0, 1]; one box: its score)
+//   kFrameMaximum    S / max_p S                    (the paper)
+//   kFlooredMaximum  S / max(max_p S, c)            (the default, c = normalisation_floor)
+//   kNone            min(S, 1)                      (absolute scores, clamped)
+//   kWeightedMean    S / sum_k 1/k                  (in [0, 1]; one box: its score)
 // and the score cut `min_score` (the paper's 0.25; 0 keeps every box above 0).
+// The floored maximum divides a frame by its maximum only where that is
+// above c: a frame whose best obstacle piles up more than c (a few boxes of
+// high predicted IoU) is normalised as the paper's, one whose boxes all
+// score low is not blown up to 1, and neither is a weak obstacle next to a
+// strong one pushed below the threshold more than its scores say.
 // With a refinement (map_refinement.h) each box paints a per-pixel weight
 // w_b(p) in [0, 1] instead of 1: S(p) = sum_k F(b_k) w_{b_k}(p) / k. The
 // detector then removes blobs smaller than `min_blob_share` of the map at
-// every threshold (area_opening.h) and divides by the maximum again.
+// every threshold (area_opening.h) and, for the paper's map, divides by the
+// maximum again.
 
 #include <string>
 #include <vector>
@@ -28,8 +35,8 @@
 
 namespace org::detect {
 
-enum class MapNormalisation { kFrameMaximum, kNone, kWeightedMean };
-// "paper", "unnormalised", "weighted-mean".
+enum class MapNormalisation { kFrameMaximum, kNone, kWeightedMean, kFlooredMaximum };
+// "paper", "unnormalised", "weighted-mean", "floored-maximum".
 std::string MapNormalisationToString(MapNormalisation n);
 MapNormalisation MapNormalisationFromString(const std::string& name);  // throws UsageError
 
@@ -37,7 +44,13 @@ struct MapOptions {
   float min_score = 0.25f;  // boxes at or below are dropped (0: none above 0)
   float nms_iou = 0.7f;     // greedy NMS: a box overlapping a better kept one more than this is dropped
   int top_boxes = 50;       // tau_b
-  MapNormalisation normalisation = MapNormalisation::kFrameMaximum;  // the paper's
+  // Chosen on validation renders (issue 15 note, session 13): against the
+  // paper's division by the frame's maximum, c = 1.5 gave AGR+AR ITPR 71.6 /
+  // 73.5 / 55.8 / 76.9% on four renders (the paper's 71.6 / 72.0 / 47.9 /
+  // 78.0%), c = 0.6 / 1 / 2.5 gave 71.6 / 71.6 / 70.3 on the first and 47.0 /
+  // 52.1 / 53.9 on the third.
+  MapNormalisation normalisation = MapNormalisation::kFlooredMaximum;
+  float normalisation_floor = 1.5f;  // c of kFlooredMaximum (> 0)
   MapRefinementOptions refinement;  // default colour; kNone: whole boxes (the paper's)
   // The map's area opening (area_opening.h): blobs smaller than this share
   // of the map's pixels (3e-4: 69 px at 640 x 360) are removed at every
@@ -63,6 +76,8 @@ struct MapOverrides {
   double refine_min_weight = -1;
   double refine_smoothing = -1;
   std::string plane_sweep;     // "on" or "off" (MapOptions::plane_sweep.enabled)
+  std::string normalisation;   // MapNormalisationToString's names
+  double normalisation_floor = -1;  // MapOptions::normalisation_floor (> 0)
   bool Check(std::string* why) const;  // names the bad option
   void ApplyTo(MapOptions* map) const;  // throws UsageError for an unknown refinement
 };
@@ -78,14 +93,16 @@ double BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b);
 std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOptions& options);
 
 // The map (CV_32F, `size`, values in [0, 1]) from the kept boxes (already
-// selected, in decreasing score), normalised as `normalisation` says.
+// selected, in decreasing score), normalised as `normalisation` says
+// (`floor`: c of kFlooredMaximum).
 // `weights` (optional, one per kept box): CV_32F of the box clipped to the
 // map, the share of the box's score each pixel gets (BoxColourContrast).
 cv::Mat WeightDecayedMap(const std::vector<MapBox>& kept, cv::Size size,
                          MapNormalisation normalisation = MapNormalisation::kFrameMaximum,
-                         const std::vector<cv::Mat>* weights = nullptr);
+                         const std::vector<cv::Mat>* weights = nullptr, float floor = 1.5f);
 
-// The detector's map: WeightDecayedMap with `options.normalisation`, then
+// The detector's map: WeightDecayedMap with `options.normalisation` (and
+// its floor), then
 // the area opening of `options.min_blob_share` of the map's pixels
 // (area_opening.h) and, for the frame maximum, the division by the maximum
 // again (a peak narrower than the area is flattened).

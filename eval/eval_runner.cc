@@ -213,8 +213,6 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!map_overrides.Check(why)) return false;
   else if (yaw_refinement != "model" && yaw_refinement != "on" && yaw_refinement != "off")
     *why = "yaw refinement must be model, on or off, not '" + yaw_refinement + "'";
-  else if (map != "paper" && map != "unnormalised" && map != "weighted-mean")
-    *why = "map must be paper, unnormalised or weighted-mean, not '" + map + "'";
   else if (!perturbation.Check(why)) return false;
   else if (!metrics.Check(why)) return false;
   else if (!feature_homography.Check(why)) return false;
@@ -240,7 +238,6 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   if (options.yaw_refinement != "model") detector_options.yaw_refinement.enabled = options.yaw_refinement == "on";
-  detector_options.map.normalisation = detect::MapNormalisationFromString(options.map);
   if (options.map_min_score >= 0) detector_options.map.min_score = static_cast<float>(options.map_min_score);
   options.map_overrides.ApplyTo(&detector_options.map);
   if (options.map_top_boxes >= 0) detector_options.map.top_boxes = options.map_top_boxes;
@@ -438,6 +435,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"refine_at_least_max_boxes", detector_options.proposals.refine_at_least_max_boxes},
                      {"refine_best_direction", detector_options.proposals.refine_best_direction},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
+                     {"map_floor", detector_options.map.normalisation_floor},
                      {"map_min_score", detector_options.map.min_score},
                      {"map_min_blob_share", detector_options.map.min_blob_share},
                      {"map_refinement", detect::MapRefinementToString(detector_options.map.refinement.method)},

@@ -68,13 +68,11 @@ struct EvalOptions {
   // The step's yaw refined from the tracks (yaw_refinement.h): "model" (as
   // the model was trained), "on" or "off".
   std::string yaw_refinement = "model";
-  // The map (probability_map.h): "paper" (divided by the frame's maximum),
-  // "unnormalised" (sum clamped at 1) or "weighted-mean"; and its score cut
-  // (< 0 = the paper's 0.25).
-  std::string map = "paper";
+  // The map's score cut (< 0 = the paper's 0.25).
   double map_min_score = -1;
-  // The map's area opening and refinement (map_refinement.h): "" / < 0 =
-  // the detector's defaults; refine "none" is the paper's whole boxes.
+  // The map's normalisation, area opening, plane sweep and refinement
+  // (probability_map.h, map_refinement.h): "" / < 0 = the detector's
+  // defaults; normalisation "paper" and refine "none" are the paper's map.
   detect::MapOverrides map_overrides;
   int map_top_boxes = -1;            // < 0: the default tau_b (50)
   // Where instances are lost and false blobs lie (miss_diagnosis.h), for

@@ -26,11 +26,13 @@ TEST(ProbabilityMap, WeightDecayOnThreeBoxesAsFig6) {
   EXPECT_EQ(at(0, 9), 0.0f);                               // none
 }
 
-// The detector's map: a 2 x 2 box (4 of 2500 px) is below the opening's
-// area at every level and goes; the map peaks at 1 again.
+// The detector's map (the paper's normalisation): a 2 x 2 box (4 of 2500
+// px) is below the opening's area at every level and goes; the map peaks at
+// 1 again.
 TEST(ProbabilityMap, ObstacleMapOpensAndRenormalises) {
   const std::vector<MapBox> boxes = {{cv::Rect(40, 40, 2, 2), 0.9f}, {cv::Rect(0, 0, 20, 20), 0.6f}};
   MapOptions options;
+  options.normalisation = MapNormalisation::kFrameMaximum;
   options.min_blob_share = 0.004;  // 10 px
   const cv::Mat map = ObstacleMap(boxes, cv::Size(50, 50), options);
   EXPECT_EQ(map.at<float>(40, 40), 0.0f);
@@ -80,6 +82,57 @@ TEST(ProbabilityMap, VariantsKeepAbsoluteScores) {
   EXPECT_EQ(at(mean, 7, 7), 0.0f);
 }
 
+// The floored maximum: a frame of weak boxes keeps their scores over the
+// floor, a frame whose maximum passes the floor is divided by it, and a weak
+// obstacle next to a strong one keeps its share of the strong one's value.
+TEST(ProbabilityMap, FlooredMaximumNormalisesOnlyAboveTheFloor) {
+  auto at = [](const cv::Mat& m, int x, int y) { return m.at<float>(y, x); };
+  const std::vector<MapBox> weak = {{cv::Rect(0, 0, 4, 4), 0.3f}};
+  const cv::Mat w = WeightDecayedMap(weak, cv::Size(8, 8), MapNormalisation::kFlooredMaximum, nullptr, 1.5f);
+  EXPECT_NEAR(at(w, 1, 1), 0.3f / 1.5f, 1e-6);
+  EXPECT_NEAR(at(WeightDecayedMap(weak, cv::Size(8, 8), MapNormalisation::kFlooredMaximum, nullptr, 0.2f), 1, 1),
+              1.0f, 1e-6);  // 0.3 > the floor 0.2: divided by its maximum
+  // Three boxes piled on one obstacle (0.9 + 0.8 / 2 + 0.7 / 3 = 1.533) and
+  // a lone box of 0.3 on another: the pile is divided by its maximum.
+  const std::vector<MapBox> two = {{cv::Rect(0, 0, 4, 4), 0.9f},
+                                   {cv::Rect(0, 0, 4, 4), 0.8f},
+                                   {cv::Rect(0, 0, 4, 4), 0.7f},
+                                   {cv::Rect(10, 0, 4, 4), 0.3f}};
+  const float pile = 0.9f + 0.8f / 2 + 0.7f / 3;
+  const cv::Mat f = WeightDecayedMap(two, cv::Size(16, 8), MapNormalisation::kFlooredMaximum, nullptr, 1.5f);
+  EXPECT_NEAR(at(f, 1, 1), 1.0f, 1e-6);
+  EXPECT_NEAR(at(f, 11, 1), 0.3f / pile, 1e-6);
+  EXPECT_EQ(at(f, 7, 7), 0.0f);
+  EXPECT_TRUE(cv::countNonZero(WeightDecayedMap({}, cv::Size(4, 3), MapNormalisation::kFlooredMaximum)) == 0);
+  EXPECT_THROW(WeightDecayedMap(weak, cv::Size(8, 8), MapNormalisation::kFlooredMaximum, nullptr, 0.0f), Error);
+  // The detector's map is the floored one, with the floor of its options.
+  MapOptions options;
+  options.min_blob_share = 0;
+  EXPECT_EQ(options.normalisation, MapNormalisation::kFlooredMaximum);
+  EXPECT_NEAR(at(ObstacleMap(weak, cv::Size(8, 8), options), 1, 1), 0.3f / options.normalisation_floor, 1e-6);
+}
+
+TEST(ProbabilityMap, OverridesSetTheNormalisation) {
+  MapOverrides overrides;
+  overrides.normalisation = "paper";
+  overrides.normalisation_floor = 2.0;
+  std::string why;
+  ASSERT_TRUE(overrides.Check(&why)) << why;
+  MapOptions options;
+  overrides.ApplyTo(&options);
+  EXPECT_EQ(options.normalisation, MapNormalisation::kFrameMaximum);
+  EXPECT_FLOAT_EQ(options.normalisation_floor, 2.0f);
+  overrides.normalisation = "max";
+  EXPECT_FALSE(overrides.Check(&why));
+  EXPECT_NE(why.find("--map"), std::string::npos);
+  overrides.normalisation = "";
+  overrides.normalisation_floor = 0;
+  EXPECT_FALSE(overrides.Check(&why));
+  EXPECT_NE(why.find("--map-floor"), std::string::npos);
+  options.normalisation_floor = 0;
+  EXPECT_FALSE(options.Check(&why));
+}
+
 TEST(ProbabilityMap, ScoreCutAblation) {
   const std::vector<MapBox> boxes = {{cv::Rect(0, 0, 4, 4), 0.2f}, {cv::Rect(10, 0, 4, 4), 0.0f}};
   MapOptions options;
@@ -89,7 +142,8 @@ TEST(ProbabilityMap, ScoreCutAblation) {
 }
 
 TEST(ProbabilityMap, VariantNames) {
-  for (MapNormalisation n : {MapNormalisation::kFrameMaximum, MapNormalisation::kNone, MapNormalisation::kWeightedMean}) {
+  for (MapNormalisation n : {MapNormalisation::kFrameMaximum, MapNormalisation::kNone, MapNormalisation::kWeightedMean,
+                             MapNormalisation::kFlooredMaximum}) {
     EXPECT_EQ(MapNormalisationFromString(MapNormalisationToString(n)), n);
   }
   EXPECT_THROW(MapNormalisationFromString("max"), UsageError);
