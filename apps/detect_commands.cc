@@ -206,6 +206,15 @@ void AddTrainCommand(CLI::App& root) {
                   "box; detect/mirror_splits.h); 0 = off. The model records it and detection uses the same.\n"
                   "The default, 3000, splits every proposal scored at the default --max-proposals")
       ->capture_default_str();
+  cmd->add_option("--large-boxes", o.detector.proposals.large_boxes,
+                  "Proposals: a second search among boxes whose sides are at least --large-min-side of the\n"
+                  "image's shorter side keeps this many of its best boxes too, on top of --max-proposals\n"
+                  "(EdgeBoxes' objectness falls with size, so a large object of flat faces ranks below\n"
+                  "thousands of small textured windows); 0 = off. The model records it and detection uses the same")
+      ->capture_default_str();
+  cmd->add_option("--large-min-side", o.detector.proposals.large_min_side,
+                  "Least side of the large-box search's boxes, as a share of the image's shorter side")
+      ->capture_default_str();
   cmd->add_flag("--unpaired-frames,!--no-unpaired-frames", o.unpaired_frames,
                "Labelled frames without a partner frame (stops, turns) also train the AR forest, which\n"
                "scores such frames at detection (off: skipped, as the authors)")

@@ -110,6 +110,10 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_flag("--refine-max-boxes", o.refine_at_least_max_boxes,
                  "Proposals: refine as many sliding windows as proposals are kept (off = the model's, as\n"
                  "trained; see `org train --refine-max-boxes`)");
+  eval->add_option("--large-boxes", o.large_boxes,
+                   "Proposals: boxes kept from the large-box search on top of the others (< 0 = the model's, as\n"
+                   "trained; 0 = off; see `org train --large-boxes`)")
+      ->capture_default_str();
   eval->add_flag("--refine-best-direction", o.refine_best_direction,
                  "Proposals: refinement moves a side to the better of its two trial positions (off = the\n"
                  "model's, as trained; see `org train --refine-best-direction`)");

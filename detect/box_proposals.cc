@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/stopwatch.h"
 #include "detect/edge_groups.h"
+#include "detect/box_area_index.h"
 #include "detect/mirror_splits.h"
 
 namespace org::detect {
@@ -27,6 +28,10 @@ bool ProposalOptions::Check(std::string* why) const {
   if (max_boxes < 1) out << "proposals.max_boxes must be >= 1, got " << max_boxes << "; ";
   if (refine_top < 0) out << "proposals.refine_top must be >= 0, got " << refine_top << "; ";
   if (mirror_splits < 0) out << "proposals.mirror_splits must be >= 0, got " << mirror_splits << "; ";
+  if (large_boxes < 0) out << "proposals.large_boxes must be >= 0, got " << large_boxes << "; ";
+  if (!(large_min_side > 0.f && large_min_side <= 1.f)) {
+    out << "proposals.large_min_side must be in (0, 1], got " << large_min_side << "; ";
+  }
   if (tighten_inset_px < 0) out << "proposals.tighten_inset_px must be >= 0, got " << tighten_inset_px << "; ";
   if (!(edge_min_mag >= 0.f && edge_min_mag < 1.f)) out << "proposals.edge_min_mag must be in [0, 1), got " << edge_min_mag << "; ";
   if (!(edge_merge_thr > 0.f)) out << "proposals.edge_merge_thr must be > 0, got " << edge_merge_thr << "; ";
@@ -46,6 +51,17 @@ int RefineCount(const ProposalOptions& options) {
 
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size) {
   return options.min_box_area_1080p * static_cast<float>(image_size.area()) / (1920.f * 1080.f);
+}
+
+ProposalOptions LargeBoxSearchOptions(const ProposalOptions& options, cv::Size image_size) {
+  ProposalOptions large = options;
+  const float side = options.large_min_side * static_cast<float>(std::min(image_size.width, image_size.height));
+  const float area_1080p = side * side * (1920.f * 1080.f) / static_cast<float>(image_size.area());
+  large.min_box_area_1080p = std::max(options.min_box_area_1080p, area_1080p);
+  large.max_boxes = options.large_boxes;
+  large.large_boxes = 0;
+  large.mirror_splits = 0;
+  return large;
 }
 
 bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area) {
@@ -668,9 +684,26 @@ static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const P
 }
 
 std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
+  std::vector<BoxProposal> out = Search(options_, stats);
+  const cv::Size size(state_->cols, state_->rows);
+  if (options_.large_boxes > 0) {
+    BoxAreaIndex proposed;
+    for (const BoxProposal& p : out) proposed.Add(p.box);
+    const size_t before = out.size();
+    for (const BoxProposal& p : Search(LargeBoxSearchOptions(options_, size), nullptr)) {
+      if (!proposed.Covers(p.box, options_.beta)) out.push_back(p);
+    }
+    if (stats) stats->large_added = out.size() - before;
+    std::stable_sort(out.begin(), out.end(),
+                     [](const BoxProposal& a, const BoxProposal& b) { return a.objectness > b.objectness; });
+  }
+  if (options_.mirror_splits > 0) out = AddMirrorSplits(*this, options_, size, std::move(out), options_.mirror_splits);
+  return out;
+}
+
+std::vector<BoxProposal> EdgeBoxScorer::Search(const ProposalOptions& o, ProposalStats* stats) const {
   using Clock = SteadyClock;
   const State& s = *state_;
-  const ProposalOptions& o = options_;
   const float step_ratio = (1.f - o.alpha) / (1.f + o.alpha);
   const std::vector<WindowTask> tasks = WindowGrid(o, s.rows, s.cols, step_ratio);
   ProposalStats st;
@@ -744,7 +777,6 @@ std::vector<BoxProposal> EdgeBoxScorer::Propose(ProposalStats* stats) const {
                               static_cast<float>(b.Height())),
                    b.score});
   }
-  if (o.mirror_splits > 0) out = AddMirrorSplits(*this, o, cv::Size(s.cols, s.rows), std::move(out), o.mirror_splits);
   return out;
 }
 

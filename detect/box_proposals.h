@@ -91,11 +91,23 @@ struct ProposalOptions {
   // together with its reflection as one object; they come on top of
   // max_boxes. 0 = off (the models record the value they were trained with).
   int mirror_splits = 0;
+  // Large boxes: EdgeBoxes' objectness falls with a box's size (the edge
+  // magnitude inside over perimeter^kappa), so an object of flat faces, whose
+  // only edges are its outline, ranks below thousands of small textured
+  // windows: on the main protocol's test render a 100 x 100 px cube's box
+  // (IoU 0.95) came at rank 5400 of the search, far below max_boxes. A
+  // second search among the windows whose sides are at least
+  // large_min_side of the image's shorter side keeps its large_boxes best
+  // boxes too (those not overlapping a proposal at IoU >= beta), on top of
+  // max_boxes. 0 = off (the models record the value they were trained with).
+  int large_boxes = 0;
+  float large_min_side = 0.15f;  // share of the image's shorter side
   bool Check(std::string* why) const;
 };
 
-// Proposals in decreasing objectness (with mirror_splits > 0, the upper
-// halves of detect/mirror_splits.h among them).
+// Proposals in decreasing objectness (with large_boxes > 0 the large-box
+// search's among them, with mirror_splits > 0 the upper halves of
+// detect/mirror_splits.h).
 std::vector<BoxProposal> ProposeBoxes(const EdgeMap& edges, const ProposalOptions& options = {});
 
 // The number of best windows refined: refine_top, at least max_boxes with
@@ -104,6 +116,11 @@ int RefineCount(const ProposalOptions& options);
 
 // min_box_area_1080p scaled to an image of `image_size` (px).
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
+
+// The options of the large-box search (ProposalOptions::large_boxes) in an
+// image of `image_size`: its least box area is (large_min_side times the
+// shorter side)^2, its max_boxes large_boxes, no mirror splits.
+ProposalOptions LargeBoxSearchOptions(const ProposalOptions& options, cv::Size image_size);
 
 // Whether a width x height px box meets the size limits: area >= min_area
 // (MinBoxArea) and aspect ratio <= max_aspect_ratio.
@@ -120,6 +137,7 @@ struct ProposalStats {
   // Wall time of the phases: windows (bounds and scores), refinement, NMS.
   double screen_ms = 0, refine_ms = 0, nms_ms = 0;
   double tighten_ms = 0;  // tightening and the second NMS (ProposalOptions::tighten)
+  size_t large_added = 0; // boxes the large-box search added (ProposalOptions::large_boxes)
 };
 
 // The scorer behind ProposeBoxes, for callers that also need the objectness
@@ -179,6 +197,11 @@ class EdgeBoxScorer {
   struct Scratch;  // implementation detail
 
  private:
+  // One search (screening, refinement, NMS, tightening) with `o`'s window
+  // sizes and box count: Propose() runs it with the options, then for the
+  // large boxes.
+  std::vector<BoxProposal> Search(const ProposalOptions& o, ProposalStats* stats) const;
+
   ProposalOptions options_;
   std::shared_ptr<State> state_;
 };

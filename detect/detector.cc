@@ -94,6 +94,8 @@ DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
   options.proposals.refine_at_least_max_boxes = model.info.proposal_refine_at_least_max_boxes;
   options.proposals.refine_best_direction = model.info.proposal_refine_best_direction;
   options.proposals.mirror_splits = model.info.proposal_mirror_splits;
+  options.proposals.large_boxes = model.info.proposal_large_boxes;
+  options.proposals.large_min_side = model.info.proposal_large_min_side;
   options.tracker.start_at_floor_prediction = model.info.tracker_starts_at_floor_prediction;
   options.tracker.retry_from_x_fb_px = model.info.tracker_retry_from_x_fb_px;
   options.tracker.max_points = model.info.tracker_max_points;
@@ -114,6 +116,8 @@ void DetectorOptions::RecordIn(ObstacleModelInfo* info) const {
   info->proposal_refine_at_least_max_boxes = proposals.refine_at_least_max_boxes;
   info->proposal_refine_best_direction = proposals.refine_best_direction;
   info->proposal_mirror_splits = proposals.mirror_splits;
+  info->proposal_large_boxes = proposals.large_boxes;
+  info->proposal_large_min_side = proposals.large_min_side;
   info->tracker_starts_at_floor_prediction = tracker.start_at_floor_prediction;
   info->tracker_retry_from_x_fb_px = tracker.retry_from_x_fb_px;
   info->tracker_max_points = tracker.max_points;

@@ -2,41 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include <opencv2/core/utility.hpp>
 
-#include "detect/probability_map.h"
+#include "detect/box_area_index.h"
 
 namespace org::detect {
-namespace {
-
-// Boxes by area, to look up the few that can overlap a box at IoU >= beta:
-// IoU(a, b) <= min(|a|, |b|) / max(|a|, |b|), so only areas within
-// [beta |a|, |a| / beta] can. Covers() is const (safe to call in parallel).
-class AreaIndex {
- public:
-  void Add(const cv::Rect2f& box) { boxes_.emplace(box.area(), box); }
-  bool Covers(const cv::Rect2f& box, float beta) const {
-    const float area = box.area();
-    for (auto it = boxes_.lower_bound(beta * area); it != boxes_.end() && it->first <= area / beta; ++it) {
-      if (BoxIoU(it->second, box) >= beta) return true;
-    }
-    return false;
-  }
-
- private:
-  std::multimap<float, cv::Rect2f> boxes_;
-};
-
-}  // namespace
-
 std::vector<BoxProposal> AddMirrorSplits(const EdgeBoxScorer& scorer, const ProposalOptions& options,
                                          cv::Size image_size, std::vector<BoxProposal> proposals, int count) {
   const int n = std::min<int>(count, static_cast<int>(proposals.size()));
   if (n <= 0) return proposals;
   const float min_area = MinBoxArea(options, image_size);
-  AreaIndex proposed;
+  BoxAreaIndex proposed;
   for (const BoxProposal& p : proposals) proposed.Add(p.box);
   std::vector<cv::Rect2f> uppers(n);
   std::vector<char> candidate(n, 0);
@@ -50,7 +27,7 @@ std::vector<BoxProposal> AddMirrorSplits(const EdgeBoxScorer& scorer, const Prop
   }, 8);
   // Splits of neighbouring proposals may give nearly the same box: keep the first.
   std::vector<BoxProposal> added;
-  AreaIndex split;
+  BoxAreaIndex split;
   for (int i = 0; i < n; ++i) {
     if (!candidate[i] || split.Covers(uppers[i], options.beta)) continue;
     added.push_back({uppers[i], 0.f});

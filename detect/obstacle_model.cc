@@ -59,6 +59,8 @@ std::string InfoToYaml(const ObstacleModelInfo& info) {
   e << YAML::Key << "proposal_refine_at_least_max_boxes" << YAML::Value << info.proposal_refine_at_least_max_boxes;
   e << YAML::Key << "proposal_refine_best_direction" << YAML::Value << info.proposal_refine_best_direction;
   e << YAML::Key << "proposal_mirror_splits" << YAML::Value << info.proposal_mirror_splits;
+  e << YAML::Key << "proposal_large_boxes" << YAML::Value << info.proposal_large_boxes;
+  e << YAML::Key << "proposal_large_min_side" << YAML::Value << info.proposal_large_min_side;
   e << YAML::Key << "tracker_starts_at_floor_prediction" << YAML::Value << info.tracker_starts_at_floor_prediction;
   e << YAML::Key << "tracker_retry_from_x_fb_px" << YAML::Value << info.tracker_retry_from_x_fb_px;
   e << YAML::Key << "tracker_max_points" << YAML::Value << info.tracker_max_points;
@@ -91,6 +93,8 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
     info.proposal_refine_at_least_max_boxes = n["proposal_refine_at_least_max_boxes"].as<bool>(false);
     info.proposal_refine_best_direction = n["proposal_refine_best_direction"].as<bool>(false);
     info.proposal_mirror_splits = n["proposal_mirror_splits"].as<int>(0);
+    info.proposal_large_boxes = n["proposal_large_boxes"].as<int>(0);
+    info.proposal_large_min_side = n["proposal_large_min_side"].as<float>(0.15f);
     info.tracker_starts_at_floor_prediction = n["tracker_starts_at_floor_prediction"].as<bool>(false);
     info.tracker_retry_from_x_fb_px = n["tracker_retry_from_x_fb_px"].as<float>(0.f);
     info.tracker_max_points = n["tracker_max_points"].as<int>(3000);
@@ -121,6 +125,12 @@ ObstacleModelInfo InfoFromYaml(const std::string& text, const std::string& sourc
   }
   if (info.proposal_mirror_splits < 0) {
     throw FormatError(source, "info.proposal_mirror_splits", "expected >= 0 (0 = none)");
+  }
+  if (info.proposal_large_boxes < 0) {
+    throw FormatError(source, "info.proposal_large_boxes", "expected >= 0 (0 = none)");
+  }
+  if (!(info.proposal_large_min_side > 0 && info.proposal_large_min_side <= 1)) {
+    throw FormatError(source, "info.proposal_large_min_side", "expected a share of the image's shorter side in (0, 1]");
   }
   if (info.tracking_width < 0) throw FormatError(source, "info.tracking_width", "expected >= 0 (0 = the working width)");
   if (info.edge_method != "gradient" && info.edge_method != "structured-forest") {

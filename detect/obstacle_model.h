@@ -70,6 +70,9 @@ struct ObstacleModelInfo {
   bool proposal_refine_best_direction = false;
   // ProposalOptions::mirror_splits (files without it: 0, none).
   int proposal_mirror_splits = 0;
+  // ProposalOptions::large_boxes and large_min_side (files without them: 0, none).
+  int proposal_large_boxes = 0;
+  float proposal_large_min_side = 0.15f;
   // TrackerOptions::start_at_floor_prediction of the training (false for
   // models written before it existed: they were trained without it).
   bool tracker_starts_at_floor_prediction = false;

@@ -235,6 +235,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.min_travel_m > 0) detector_options.pairing.min_travel_m = options.min_travel_m;
   if (options.refine_at_least_max_boxes) detector_options.proposals.refine_at_least_max_boxes = true;
   if (options.refine_best_direction) detector_options.proposals.refine_best_direction = true;
+  if (options.large_boxes >= 0) detector_options.proposals.large_boxes = options.large_boxes;
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   if (options.yaw_refinement != "model") detector_options.yaw_refinement.enabled = options.yaw_refinement == "on";
@@ -434,6 +435,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"min_travel_m", detector_options.pairing.min_travel_m},
                      {"refine_at_least_max_boxes", detector_options.proposals.refine_at_least_max_boxes},
                      {"refine_best_direction", detector_options.proposals.refine_best_direction},
+                     {"large_boxes", detector_options.proposals.large_boxes},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
                      {"map_floor", detector_options.map.normalisation_floor},
                      {"map_min_score", detector_options.map.min_score},

@@ -60,6 +60,7 @@ struct EvalOptions {
   // refine_best_direction (false = the model's).
   bool refine_at_least_max_boxes = false;
   bool refine_best_direction = false;
+  int large_boxes = -1;  // ProposalOptions::large_boxes (< 0 = the model's)
   // > 0: evaluate only the labelled frames that have a partner at this
   // travel, so that runs with different min_travel_m score the same frames.
   double common_pair_travel_m = 0;

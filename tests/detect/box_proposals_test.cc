@@ -331,6 +331,73 @@ TEST(EdgeBoxRefinement, LargeStraightSidedObjectGetsItsBox) {
   }
 }
 
+// The large-box search: among many small closed outlines (clutter) a large
+// flat square's box ranks below the best max_boxes, since the objectness
+// divides the outline's magnitude by the perimeter^kappa; the second search
+// among boxes of at least large_min_side of the image's shorter side keeps
+// it, and adds only large boxes that no proposal covers.
+EdgeMap SquareAmongClutter(const cv::Rect& square, int clutter) {
+  const cv::Size size(640, 360);
+  cv::Mat strength(size, CV_32F, cv::Scalar(0)), orientation(size, CV_32F, cv::Scalar(0));
+  auto outline = [&](const cv::Rect& r, float s) {
+    for (int x = r.x; x < r.br().x; ++x) {
+      for (int y : {r.y, r.br().y - 1}) {
+        strength.at<float>(y, x) = s;
+        orientation.at<float>(y, x) = static_cast<float>(CV_PI / 2);
+      }
+    }
+    for (int y = r.y; y < r.br().y; ++y) {
+      for (int x : {r.x, r.br().x - 1}) {
+        strength.at<float>(y, x) = s;
+        orientation.at<float>(y, x) = 0.f;
+      }
+    }
+  };
+  cv::RNG rng(15);
+  const cv::Rect keep_out(square.x - 20, square.y - 20, square.width + 40, square.height + 40);
+  for (int placed = 0; placed < clutter;) {
+    const cv::Rect r(rng.uniform(2, size.width - 16), rng.uniform(2, size.height - 16), 12, 12);
+    if ((r & keep_out).area() > 0) continue;
+    outline(r, 0.6f);
+    ++placed;
+  }
+  outline(square, 0.6f);
+  return {strength, orientation};
+}
+
+TEST(EdgeBoxLargeBoxes, LargeFlatObjectGetsItsBoxOnTopOfMaxBoxes) {
+  const cv::Rect square(260, 100, 120, 110);
+  const EdgeMap edges = SquareAmongClutter(square, 60);
+  ProposalOptions options;
+  options.max_boxes = 60;
+  std::vector<cv::Rect2f> before;
+  for (const BoxProposal& p : ProposeBoxes(edges, options)) before.push_back(p.box);
+  ASSERT_GE(before.size(), 40u);  // tightening and its NMS may return a few fewer
+  EXPECT_LT(BestIoU(before, square, before.size()), 0.7f);
+  options.large_boxes = 60;
+  const EdgeBoxScorer scorer(edges, options);
+  ProposalStats stats;
+  const std::vector<BoxProposal> after = scorer.Propose(&stats);
+  std::vector<cv::Rect2f> boxes;
+  for (const BoxProposal& p : after) boxes.push_back(p.box);
+  EXPECT_GE(BestIoU(boxes, square, boxes.size()), 0.9f);
+  EXPECT_GT(stats.large_added, 0u);
+  EXPECT_LE(stats.large_added, 60u);
+  EXPECT_EQ(after.size(), before.size() + stats.large_added);
+  for (size_t i = 1; i < after.size(); ++i) EXPECT_GE(after[i - 1].objectness, after[i].objectness);
+  // Every added box is large: sides >= large_min_side x 360 px.
+  const ProposalOptions large = LargeBoxSearchOptions(options, cv::Size(640, 360));
+  EXPECT_NEAR(MinBoxArea(large, cv::Size(640, 360)), 54.f * 54.f, 1.f);
+  EXPECT_EQ(large.max_boxes, 60);
+  size_t new_boxes = 0;
+  for (const cv::Rect2f& b : boxes) {
+    if (std::find(before.begin(), before.end(), b) != before.end()) continue;
+    ++new_boxes;
+    EXPECT_GE(b.area(), 54.f * 54.f - 1.f);
+  }
+  EXPECT_EQ(new_boxes, stats.large_added);
+}
+
 TEST(BoxProposalOptions, Check) {
   ProposalOptions options;
   std::string why;
@@ -338,6 +405,10 @@ TEST(BoxProposalOptions, Check) {
   options.alpha = 1.5f;
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("alpha"), std::string::npos);
+  options.alpha = 0.65f;
+  options.large_min_side = 0.f;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("large_min_side"), std::string::npos);
   EdgeMap edges{cv::Mat(50, 50, CV_32F, cv::Scalar(0)), cv::Mat(50, 50, CV_32F, cv::Scalar(0))};
   EXPECT_THROW(ProposeBoxes(edges, options), UsageError);
   EXPECT_TRUE(ProposeBoxes(edges).empty());

@@ -110,14 +110,22 @@ TEST(ObstacleModel, ProposalRefinementRoundTripAndDetectorOptions) {
   EXPECT_FALSE(off.info.proposal_refine_at_least_max_boxes);
   EXPECT_FALSE(off.info.proposal_refine_best_direction);
   EXPECT_EQ(off.info.proposal_mirror_splits, 0);
+  EXPECT_EQ(off.info.proposal_large_boxes, 0);
   model.info.proposal_refine_at_least_max_boxes = true;
   model.info.proposal_refine_best_direction = true;
   model.info.proposal_mirror_splits = 700;
+  model.info.proposal_large_boxes = 250;
+  model.info.proposal_large_min_side = 0.2f;
   model.Save(dir / "on.orgmodel");
   const DetectorOptions on = DetectorOptions::FromModel(ObstacleModel::Load(dir / "on.orgmodel"));
   EXPECT_TRUE(on.proposals.refine_at_least_max_boxes);
   EXPECT_TRUE(on.proposals.refine_best_direction);
   EXPECT_EQ(on.proposals.mirror_splits, 700);
+  EXPECT_EQ(on.proposals.large_boxes, 250);
+  EXPECT_FLOAT_EQ(on.proposals.large_min_side, 0.2f);
+  model.info.proposal_large_min_side = 0.f;
+  model.Save(dir / "bad.orgmodel");
+  EXPECT_THROW(ObstacleModel::Load(dir / "bad.orgmodel"), FormatError);
 }
 
 // The tracker's start at the floor prediction and its retry from x travel
