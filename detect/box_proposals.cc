@@ -13,8 +13,8 @@
 
 #include "core/error.h"
 #include "core/stopwatch.h"
-#include "detect/edge_groups.h"
 #include "detect/box_area_index.h"
+#include "detect/edge_groups.h"
 #include "detect/mirror_splits.h"
 
 namespace org::detect {

@@ -36,10 +36,13 @@ bool MapOverrides::Check(std::string* why) const {
     if (why) *why = "--plane-sweep must be on or off, not '" + plane_sweep + "'";
     return false;
   }
-  if (!normalisation.empty() && normalisation != "paper" && normalisation != "unnormalised" &&
-      normalisation != "weighted-mean" && normalisation != "floored-maximum") {
-    if (why) *why = "--map must be paper, unnormalised, weighted-mean or floored-maximum, not '" + normalisation + "'";
-    return false;
+  if (!normalisation.empty()) {
+    try {
+      MapNormalisationFromString(normalisation);
+    } catch (const UsageError& e) {
+      if (why) *why = std::string("--map: ") + e.what();
+      return false;
+    }
   }
   if (!(normalisation_floor < 0 || normalisation_floor > 0)) {
     if (why) *why = "--map-floor must be > 0 (< 0 = the default)";

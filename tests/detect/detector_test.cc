@@ -207,6 +207,8 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
   o.proposals.refine_at_least_max_boxes = true;
   o.proposals.refine_best_direction = true;
   o.proposals.mirror_splits = 123;
+  o.proposals.large_boxes = 77;
+  o.proposals.large_min_side = 0.3f;
   o.tracker.start_at_floor_prediction = false;
   o.tracker.retry_from_x_fb_px = 2.5f;
   o.tracker.max_points = 4500;
@@ -225,6 +227,8 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
   EXPECT_TRUE(back.proposals.refine_at_least_max_boxes);
   EXPECT_TRUE(back.proposals.refine_best_direction);
   EXPECT_EQ(back.proposals.mirror_splits, 123);
+  EXPECT_EQ(back.proposals.large_boxes, 77);
+  EXPECT_FLOAT_EQ(back.proposals.large_min_side, 0.3f);
   EXPECT_FALSE(back.tracker.start_at_floor_prediction);
   EXPECT_FLOAT_EQ(back.tracker.retry_from_x_fb_px, 2.5f);
   EXPECT_EQ(back.tracker.max_points, 4500);
