@@ -162,8 +162,10 @@ void AddEvalCommands(CLI::App& root) {
       ->capture_default_str();
   eval->add_flag("--diagnose", o.diagnose,
                  "Also say where ground-truth obstacles are lost (no proposal at IoU 0.5, low forest score,\n"
-                 "dropped by NMS / top-50, or map below the operating threshold), by size, and where the\n"
-                 "false blobs lie (near an obstacle, at a wall, on the floor); writes OUTDIR/diagnosis.json.\n"
+                 "dropped by NMS / top-50, or map below the operating threshold), by size and, on rendered\n"
+                 "roots (ROOT/sim_<split>.json), by obstacle type, and where the false blobs lie (near an\n"
+                 "obstacle, at a wall, on the floor); writes OUTDIR/diagnosis.json (each instance with its\n"
+                 "frame, box, cause and type).\n"
                  "Diagnoses --variant, or AGR+AR with --variants; keeps every frame's map in memory");
   eval->callback([cmd] { RunEval(*cmd); });
 }

@@ -410,7 +410,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
         metrics_ms += MillisecondsSince(metrics_start);
         breakdowns[v].AddFrame(result.probability, label, label_types ? &*label_types : nullptr, s.has_value(),
                                frame_metrics);
-        if (v == diagnosed) diagnosis.AddFrame(result, label, name);
+        if (v == diagnosed) diagnosis.AddFrame(result, label, name, label_types ? &*label_types : nullptr);
       }
       progress.Add(1, name);
       // Keep only frames a later partner can still need.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <iomanip>
 #include <sstream>
 
@@ -12,6 +13,7 @@
 #include "detect/box_features.h"
 #include "detect/probability_map.h"
 #include "detect/training_samples.h"
+#include "eval/instance_breakdown.h"
 
 namespace org::eval {
 
@@ -121,7 +123,8 @@ MissDiagnosis::MissDiagnosis(DiagnosisOptions options, float map_min_score)
   if (!options_.Check(&why)) throw UsageError(why);
 }
 
-void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label, const std::string& name) {
+void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label, const std::string& name,
+                            const LabelTypes* types) {
   ORG_CHECK(label.type() == CV_8U && label.size() == result.probability.size())
       << "diagnosis: label must be 8-bit at the map's size";
   const size_t frame = maps_.size();
@@ -133,8 +136,11 @@ void MissDiagnosis::AddFrame(const FrameResult& result, const cv::Mat& label, co
     if (b.extra_index < 0) boxes.push_back(ToPixelRect(b.box, size));
   }
   for (const ScoredBox& b : result.map_boxes) map_boxes.push_back(ToPixelRect(b.box, size));
+  const std::vector<int> majority =
+      types ? MajorityLabels(label, gt.components, static_cast<int>(gt.boxes.size()) + 1) : std::vector<int>();
   for (size_t k = 0; k < gt.boxes.size(); ++k) {
     InstanceRecord rec;
+    if (types) rec.type = TypeOfLabel(*types, majority[k + 1]);
     rec.frame = frame;
     rec.area_px = gt.areas[k];
     rec.box = gt.boxes[k];
@@ -244,6 +250,7 @@ nlohmann::json DiagnosisSummary::ToJson() const {
                     {"in_map", r.in_map},
                     {"map_median", r.map_median},
                     {"cause", MissCauseToString(causes[i])}});
+    if (!r.type.empty()) inst.back()["type"] = r.type;
   }
   nlohmann::json blobs = nlohmann::json::array();
   for (const BlobRecord& b : false_blobs) {
@@ -299,6 +306,25 @@ std::string DiagnosisSummary::Table() const {
   out << "  (means per row; fill: area / bounding box; best IoU: best proposal's pixel IoU; score: best score\n"
          "   of the proposals with IoU >= 0.5; median: the map's median over the instance; no box fits: no box\n"
          "   at all reaches IoU 0.5 with the shape)\n";
+  // Misses by type (rows) and cause (columns), when the instances have types.
+  std::map<std::string, std::array<int, 6>> by_type;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    if (instances[i].type.empty()) continue;
+    const auto at = std::find(order.begin(), order.end(), causes[i]);
+    ++by_type[instances[i].type][static_cast<size_t>(at - order.begin())];
+  }
+  if (!by_type.empty()) {
+    out << std::left << std::setw(20) << "instances by type" << std::right;
+    for (const char* c : {"found", "no box fits", "no proposal", "low score", "not in map", "below thr."}) {
+      out << std::setw(13) << c;
+    }
+    out << "\n";
+    for (const auto& [type, counts] : by_type) {
+      out << std::left << std::setw(20) << ("  " + type) << std::right;
+      for (int n : counts) out << std::setw(13) << n;
+      out << "\n";
+    }
+  }
   // False blobs by place.
   out << std::left << std::setw(22) << "false blobs" << std::right << std::setw(9) << "count" << std::setw(9)
       << "/frame" << std::setw(12) << "median px" << std::setw(12) << "pixels" << "\n";

@@ -56,6 +56,7 @@
 #include <opencv2/core.hpp>
 
 #include "detect/detector.h"
+#include "eval/obstacle_types.h"
 
 namespace org::eval {
 
@@ -84,6 +85,7 @@ struct InstanceRecord {
   bool good_box_has_geometry = false;  // the best-scored good box had geometry
   bool in_map = false;
   float map_median = 0;
+  std::string type;           // its obstacle type (obstacle_types.h); "" where the root names none
 };
 
 struct BlobRecord {
@@ -102,7 +104,8 @@ struct DiagnosisSummary {
   std::vector<BlobRecord> false_blobs;
   std::string FrameName(size_t frame) const;  // "" where not given
   nlohmann::json ToJson() const;
-  // Two small tables: misses by cause and size, false blobs by place.
+  // Small tables: misses by cause and size, by cause and obstacle type
+  // (when the instances have types), false blobs by place.
   std::string Table() const;
 };
 
@@ -110,8 +113,11 @@ class MissDiagnosis {
  public:
   explicit MissDiagnosis(DiagnosisOptions options = {}, float map_min_score = 0.25f);
   // One scored frame: `result` from Detector::Score, `label` at the map's
-  // size; `name` (optional) names the frame in the JSON (its image's stem).
-  void AddFrame(const detect::FrameResult& result, const cv::Mat& label, const std::string& name = "");
+  // size; `name` (optional) names the frame in the JSON (its image's stem);
+  // `types` (optional) gives each instance the type of its majority label
+  // value.
+  void AddFrame(const detect::FrameResult& result, const cv::Mat& label, const std::string& name = "",
+                const LabelTypes* types = nullptr);
   // Causes and false blobs at the operating threshold.
   DiagnosisSummary Finish(double threshold) const;
   size_t frames() const { return maps_.size(); }

@@ -64,6 +64,33 @@ TEST(MissDiagnosis, EachMissGetsItsCause) {
   EXPECT_EQ(diagnosis.Finish(0.1).causes[4], MissCause::kFound);
 }
 
+// With the sequence's label types each instance carries the type of its
+// label value, in the JSON and in a by-type table; without them, none.
+TEST(MissDiagnosis, InstancesCarryTheirObstacleType) {
+  Scene scene;
+  scene.label(cv::Rect(70, 40, 10, 10)).setTo(3);  // `low` is another obstacle
+  const LabelTypes types = {{2, "box"}, {3, "cable"}};
+  MissDiagnosis diagnosis;
+  diagnosis.AddFrame(scene.result, scene.label, "f", &types);
+  const DiagnosisSummary s = diagnosis.Finish(0.5);
+  ASSERT_EQ(s.instances.size(), 5u);
+  EXPECT_EQ(s.instances[0].type, "box");
+  EXPECT_EQ(s.instances[2].type, "cable");
+  EXPECT_EQ(s.causes[2], MissCause::kLowScore);
+  const nlohmann::json j = s.ToJson();
+  EXPECT_EQ(j["instances"][2]["type"], "cable");
+  EXPECT_EQ(j["instances"][1]["type"], "box");
+  const std::string table = s.Table();
+  EXPECT_NE(table.find("instances by type"), std::string::npos) << table;
+  EXPECT_NE(table.find("  cable"), std::string::npos) << table;
+  MissDiagnosis untyped;
+  untyped.AddFrame(scene.result, scene.label);
+  const DiagnosisSummary u = untyped.Finish(0.5);
+  EXPECT_TRUE(u.instances[0].type.empty());
+  EXPECT_FALSE(u.ToJson()["instances"][0].contains("type"));
+  EXPECT_EQ(u.Table().find("instances by type"), std::string::npos);
+}
+
 TEST(MissDiagnosis, FalseBlobsByPlace) {
   Scene scene;
   MissDiagnosis diagnosis;
