@@ -22,11 +22,28 @@
 namespace org::detect {
 namespace {
 
-// Every field of StageTimings, for the bench's per-stage medians.
-constexpr std::array<double StageTimings::*, 12> kTimedStages = {
-    &StageTimings::prepare,     &StageTimings::edges,    &StageTimings::edge_points, &StageTimings::proposals,
-    &StageTimings::tracking,    &StageTimings::parallax, &StageTimings::plane_sweep, &StageTimings::features,
-    &StageTimings::scoring,     &StageTimings::map,      &StageTimings::instances,   &StageTimings::total};
+// Every field of StageTimings with its detections.jsonl key and its row
+// in the bench's table: the one list the JSON, the table and the bench's
+// per-stage medians walk.
+struct TimedStage {
+  const char* key;
+  const char* label;
+  double StageTimings::*field;
+};
+constexpr std::array<TimedStage, 12> kTimedStages = {{
+    {"prepare", "prepare (resize, pyramid)", &StageTimings::prepare},
+    {"edges", "edges", &StageTimings::edges},
+    {"edge_points", "edge points", &StageTimings::edge_points},
+    {"proposals", "proposals", &StageTimings::proposals},
+    {"tracking", "tracking (LK fwd+bwd)", &StageTimings::tracking},
+    {"parallax", "parallax", &StageTimings::parallax},
+    {"plane_sweep", "plane sweep", &StageTimings::plane_sweep},
+    {"features", "features", &StageTimings::features},
+    {"scoring", "scoring (forests)", &StageTimings::scoring},
+    {"map", "map", &StageTimings::map},
+    {"instances", "instances", &StageTimings::instances},
+    {"total", "total", &StageTimings::total},
+}};
 
 nlohmann::json Vec2(const Eigen::Vector2d& v) { return nlohmann::json::array({v.x(), v.y()}); }
 
@@ -114,11 +131,8 @@ std::string FrameResultJson(const FrameResult& r, const std::string& root, const
   j["has_pair"] = r.has_pair;
   // The odometry step's yaw correction from the tracks (rad), null when none was applied.
   j["yaw_correction_rad"] = r.yaw.applied ? nlohmann::json(r.yaw.correction) : nlohmann::json(nullptr);
-  const StageTimings& t = r.timings;
-  j["timings_ms"] = {{"prepare", t.prepare}, {"edges", t.edges}, {"edge_points", t.edge_points},
-                     {"proposals", t.proposals}, {"tracking", t.tracking}, {"parallax", t.parallax},
-                     {"plane_sweep", t.plane_sweep}, {"features", t.features}, {"scoring", t.scoring},
-                     {"map", t.map}, {"instances", t.instances}, {"total", t.total}};
+  nlohmann::json& timings = j["timings_ms"];
+  for (const TimedStage& stage : kTimedStages) timings[stage.key] = r.timings.*stage.field;
   nlohmann::json obstacles = nlohmann::json::array();
   for (const ObstacleInstance& inst : r.instances) {
     nlohmann::json o;
@@ -244,15 +258,9 @@ void BenchResult::Print(std::ostream& out) const {
   out << "org bench: one " << image_size.width << "x" << image_size.height << " frame pair, working size "
       << work_size.width << "x" << work_size.height << ", " << edge_points << " edge points, " << proposals
       << " proposals; median of " << repeats << " runs (ms):\n";
-  const StageTimings& t = median;
-  const std::vector<std::pair<std::string, double>> rows = {
-      {"prepare (resize, pyramid)", t.prepare}, {"edges", t.edges}, {"edge points", t.edge_points},
-      {"proposals", t.proposals}, {"tracking (LK fwd+bwd)", t.tracking}, {"parallax", t.parallax},
-      {"plane sweep", t.plane_sweep}, {"features", t.features}, {"scoring (forests)", t.scoring}, {"map", t.map},
-      {"instances", t.instances}, {"total", t.total}};
-  for (const auto& [name, ms] : rows) {
-    out << "  " << std::left << std::setw(28) << name << std::right << std::fixed << std::setprecision(1)
-        << std::setw(9) << ms << "\n";
+  for (const TimedStage& stage : kTimedStages) {
+    out << "  " << std::left << std::setw(28) << stage.label << std::right << std::fixed << std::setprecision(1)
+        << std::setw(9) << median.*stage.field << "\n";
   }
   out << "peak memory (ru_maxrss): " << std::setprecision(1) << peak_rss_mb << " MB\n";
   out.unsetf(std::ios::floatfield);
@@ -281,9 +289,9 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
       result.edge_points = analysis.edge_points.size();
       continue;
     }
-    for (size_t s = 0; s < kTimedStages.size(); ++s) stages[s].push_back(r.timings.*kTimedStages[s]);
+    for (size_t s = 0; s < kTimedStages.size(); ++s) stages[s].push_back(r.timings.*kTimedStages[s].field);
   }
-  for (size_t s = 0; s < kTimedStages.size(); ++s) result.median.*kTimedStages[s] = Median(stages[s]);
+  for (size_t s = 0; s < kTimedStages.size(); ++s) result.median.*kTimedStages[s].field = Median(stages[s]);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   result.peak_rss_mb = usage.ru_maxrss / 1024.0;

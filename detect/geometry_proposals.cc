@@ -56,13 +56,22 @@ std::optional<Eigen::Vector3d> PositionOf(const PointParallax& p, const CameraMo
   return *floor / (1.0 + static_cast<double>(p.ratio));
 }
 
-std::optional<cv::Point2f> FootOf(const PointParallax& p, const CameraModel& camera, const GroundPlane& ground) {
-  const std::optional<Eigen::Vector3d> at = PositionOf(p, camera, ground);
-  if (!at) return std::nullopt;
-  const Eigen::Vector3d foot = *at - ground.HeightOf(*at) * ground.normal;
+namespace {
+
+// Where a position (camera frame, m) dropped onto the floor appears.
+std::optional<cv::Point2f> FootPixel(const Eigen::Vector3d& at, const CameraModel& camera, const GroundPlane& ground) {
+  const Eigen::Vector3d foot = at - ground.HeightOf(at) * ground.normal;
   if (foot.z() <= 1e-6) return std::nullopt;
   const Eigen::Vector2d pixel = camera.Project(foot);
   return cv::Point2f(static_cast<float>(pixel.x()), static_cast<float>(pixel.y()));
+}
+
+}  // namespace
+
+std::optional<cv::Point2f> FootOf(const PointParallax& p, const CameraModel& camera, const GroundPlane& ground) {
+  const std::optional<Eigen::Vector3d> at = PositionOf(p, camera, ground);
+  if (!at) return std::nullopt;
+  return FootPixel(*at, camera, ground);
 }
 
 namespace {
@@ -79,18 +88,30 @@ int64_t CellKey(int cx, int cy) { return (static_cast<int64_t>(cx) << 32) ^ stat
 
 }  // namespace
 
-std::vector<std::vector<int>> ClusterRaisedPoints(const std::vector<PointParallax>& points,
-                                                  const CameraModel& camera, const GroundPlane& ground,
-                                                  float link_distance_px, const GeometryProposalOptions& options) {
-  std::vector<int> raised;
-  std::vector<Eigen::Vector3d> where;  // camera frame, m
+RaisedPoints FindRaisedPoints(const std::vector<PointParallax>& points, const CameraModel& camera,
+                              const GroundPlane& ground, const GeometryProposalOptions& options) {
+  RaisedPoints raised;
   for (size_t i = 0; i < points.size(); ++i) {
     if (!StandsAboveFloor(points[i], ground.distance, options)) continue;
     const std::optional<Eigen::Vector3d> at = PositionOf(points[i], camera, ground);
     if (!at) continue;
-    raised.push_back(static_cast<int>(i));
-    where.push_back(*at);
+    raised.index.push_back(static_cast<int>(i));
+    raised.position.push_back(*at);
   }
+  return raised;
+}
+
+std::vector<std::vector<int>> ClusterRaisedPoints(const std::vector<PointParallax>& points,
+                                                  const CameraModel& camera, const GroundPlane& ground,
+                                                  float link_distance_px, const GeometryProposalOptions& options) {
+  return ClusterRaisedPoints(points, FindRaisedPoints(points, camera, ground, options), link_distance_px, options);
+}
+
+std::vector<std::vector<int>> ClusterRaisedPoints(const std::vector<PointParallax>& points,
+                                                  const RaisedPoints& raised_points, float link_distance_px,
+                                                  const GeometryProposalOptions& options) {
+  const std::vector<int>& raised = raised_points.index;
+  const std::vector<Eigen::Vector3d>& where = raised_points.position;
   const float cell = std::max(link_distance_px, 1e-3f);
   std::unordered_map<int64_t, std::vector<int>> grid;  // cell -> positions in `raised`
   auto cell_of = [&](const cv::Point2f& x) {
@@ -162,15 +183,22 @@ std::vector<cv::Rect2f> ProposeFromGeometry(const std::vector<PointParallax>& po
     }
     cv::Rect2f Box(float m) const { return cv::Rect2f(x0 - m, y0 - m, x1 - x0 + 1 + 2 * m, y1 - y0 + 1 + 2 * m); }
   };
+  // The raised points and their feet once, for every link distance.
+  const RaisedPoints raised_points = FindRaisedPoints(points, camera, ground, options);
+  std::unordered_map<int, float> foot_y;
+  for (size_t k = 0; k < raised_points.index.size(); ++k) {
+    const std::optional<cv::Point2f> foot = FootPixel(raised_points.position[k], camera, ground);
+    if (foot) foot_y[raised_points.index[k]] = foot->y;
+  }
   for (float share : options.link_distances) {
     const float link = share * static_cast<float>(image_size.width);
-    for (const std::vector<int>& cluster : ClusterRaisedPoints(points, camera, ground, link, options)) {
+    for (const std::vector<int>& cluster : ClusterRaisedPoints(points, raised_points, link, options)) {
       Extent raised;
       std::vector<float> feet_y;
       for (int i : cluster) {
         raised.Add(points[i].x.x, points[i].x.y);
-        const std::optional<cv::Point2f> foot = FootOf(points[i], camera, ground);
-        if (foot) feet_y.push_back(foot->y);
+        const auto foot = foot_y.find(i);
+        if (foot != foot_y.end()) feet_y.push_back(foot->second);
       }
       const cv::Rect2f box = raised.Box(options.margin_px);
       add(box);

@@ -85,9 +85,21 @@ std::optional<Eigen::Vector3d> PositionOf(const PointParallax& p, const CameraMo
 // working px); nullopt without a position or behind the camera.
 std::optional<cv::Point2f> FootOf(const PointParallax& p, const CameraModel& camera, const GroundPlane& ground);
 
-// Clusters of the points standing above the floor: indices into `points`,
-// for one link distance (working px). `camera`: the working camera
-// (distorted pixels, as the points), `ground` the floor in its frame.
+// The points standing above the floor that have a position: indices into
+// the points and their positions (camera frame, m). `camera`: the working
+// camera (distorted pixels, as the points), `ground` the floor in its frame.
+struct RaisedPoints {
+  std::vector<int> index;
+  std::vector<Eigen::Vector3d> position;
+};
+RaisedPoints FindRaisedPoints(const std::vector<PointParallax>& points, const CameraModel& camera,
+                              const GroundPlane& ground, const GeometryProposalOptions& options);
+
+// Clusters of the raised points: indices into `points`, for one link
+// distance (working px).
+std::vector<std::vector<int>> ClusterRaisedPoints(const std::vector<PointParallax>& points, const RaisedPoints& raised,
+                                                  float link_distance_px, const GeometryProposalOptions& options);
+// The same, finding the raised points first.
 std::vector<std::vector<int>> ClusterRaisedPoints(const std::vector<PointParallax>& points,
                                                   const CameraModel& camera, const GroundPlane& ground,
                                                   float link_distance_px, const GeometryProposalOptions& options);

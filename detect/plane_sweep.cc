@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
 
@@ -41,10 +42,8 @@ cv::Mat WarpByPlane(const cv::Mat& gray_s, const Eigen::Matrix3d& H, const Camer
   if (src.type() != CV_32F) gray_s.convertTo(src, CV_32F);
   cv::Mat out;
   if (!camera.HasDistortion()) {
-    cv::Mat h(3, 3, CV_64F);
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) h.at<double>(i, j) = H(i, j);
-    }
+    cv::Mat h;
+    cv::eigen2cv(H, h);
     cv::warpPerspective(src, out, h, size_t, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
     return out;
   }
