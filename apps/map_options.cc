@@ -15,6 +15,11 @@ void AddMapOptions(CLI::App* cmd, detect::MapOverrides* map) {
                   "The floor c of --map floored-maximum: the map is divided by max(its maximum, c) (< 0 = the\n"
                   "default, 1.5)")
       ->capture_default_str();
+  cmd->add_option("--map-crowd", map->crowd_limit,
+                  "Crowd limit of the map's boxes: a box overlapping at least this many boxes already kept (at\n"
+                  "IoU > 0.4) is skipped and takes no place among the top 50, so strong obstacles do not fill the\n"
+                  "map's budget (0 = off, the paper's; < 0 = the detector's default, 2)")
+      ->capture_default_str();
   cmd->add_option("--plane-sweep", map->plane_sweep,
                   "Reflections in the map: 'on' (each box's weights times 1 - e, e the plane sweep's evidence that\n"
                   "a pixel lies below the floor: an obstacle's box no longer paints its textured mirror image;\n"

@@ -48,6 +48,10 @@ bool MapOverrides::Check(std::string* why) const {
     if (why) *why = "--map-floor must be > 0 (< 0 = the default)";
     return false;
   }
+  if (crowd_limit < -1) {
+    if (why) *why = "--map-crowd must be >= 0 (0 = off; -1 = the default)";
+    return false;
+  }
   if (!refine.empty() && refine != "none" && refine != "colour" && refine != "tight-box") {
     if (why) *why = "--map-refine must be none, colour or tight-box, not '" + refine + "'";
     return false;
@@ -64,6 +68,7 @@ void MapOverrides::ApplyTo(MapOptions* map) const {
   if (!plane_sweep.empty()) map->plane_sweep.enabled = plane_sweep == "on";
   if (!normalisation.empty()) map->normalisation = MapNormalisationFromString(normalisation);
   if (normalisation_floor > 0) map->normalisation_floor = static_cast<float>(normalisation_floor);
+  if (crowd_limit >= 0) map->crowd_limit = crowd_limit;
 }
 
 bool MapOptions::Check(std::string* why) const {
@@ -76,6 +81,8 @@ bool MapOptions::Check(std::string* why) const {
   if (!(min_score >= 0 && min_score < 1)) return fail("map.min_score must be in [0, 1)");
   if (!(min_blob_share >= 0 && min_blob_share < 0.1)) return fail("map.min_blob_share must be in [0, 0.1)");
   if (!(normalisation_floor > 0)) return fail("map.normalisation_floor must be > 0");
+  if (crowd_limit < 0) return fail("map.crowd_limit must be >= 0 (0 = off)");
+  if (!(crowd_iou > 0 && crowd_iou < nms_iou)) return fail("map.crowd_iou must be in (0, map.nms_iou)");
   if (!refinement.Check(why)) return false;
   return plane_sweep.Check(why);
 }
@@ -97,12 +104,16 @@ std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOp
   for (size_t i : order) {
     if (static_cast<int>(kept.size()) >= options.top_boxes) break;
     bool suppressed = false;
+    int crowd = 0;
     for (size_t k : kept) {
-      if (BoxIoU(cv::Rect2f(boxes[i].box), cv::Rect2f(boxes[k].box)) > options.nms_iou) {
+      const double iou = BoxIoU(cv::Rect2f(boxes[i].box), cv::Rect2f(boxes[k].box));
+      if (iou > options.nms_iou) {
         suppressed = true;
         break;
       }
+      if (iou > options.crowd_iou) ++crowd;
     }
+    if (options.crowd_limit > 0 && crowd >= options.crowd_limit) suppressed = true;
     if (!suppressed) kept.push_back(i);
   }
   return kept;

@@ -44,6 +44,19 @@ struct MapOptions {
   float min_score = 0.25f;  // boxes at or below are dropped (0: none above 0)
   float nms_iou = 0.7f;     // greedy NMS: a box overlapping a better kept one more than this is dropped
   int top_boxes = 50;       // tau_b
+  // Crowd limit (not in the paper; 0 = off): a box that overlaps at least
+  // `crowd_limit` kept boxes at IoU > `crowd_iou` is skipped and takes no
+  // place among the top_boxes. NMS at 0.7 leaves a dozen boxes on every
+  // strong obstacle, most of them parts of it, and in a frame with three
+  // such obstacles they fill tau_b, so a weaker obstacle's boxes (a
+  // cable's at 0.4) never reach the map. Chosen on validation renders
+  // (issue 15 note, session 14): against no limit (71.6 / 73.5 / 55.8 /
+  // 76.9% AGR+AR ITPR on four renders), a limit of 2 gave 74.1 / 74.4 /
+  // 60.8 / 82.4% for 0.15-0.18 more false blobs per frame; 4 gave 72.1 /
+  // 73.5 / 57.6 / 82.4; IoU 0.3 / 0.5 instead of 0.4 gave more false blobs /
+  // less gain.
+  int crowd_limit = 2;
+  float crowd_iou = 0.4f;
   // Chosen on validation renders (issue 15 note, session 13): against the
   // paper's division by the frame's maximum, c = 1.5 gave AGR+AR ITPR 71.6 /
   // 73.5 / 55.8 / 76.9% on four renders (the paper's 71.6 / 72.0 / 47.9 /
@@ -78,6 +91,7 @@ struct MapOverrides {
   std::string plane_sweep;     // "on" or "off" (MapOptions::plane_sweep.enabled)
   std::string normalisation;   // MapNormalisationToString's names
   double normalisation_floor = -1;  // MapOptions::normalisation_floor (> 0)
+  int crowd_limit = -1;        // MapOptions::crowd_limit (0 = off)
   bool Check(std::string* why) const;  // names the bad option
   void ApplyTo(MapOptions* map) const;  // throws UsageError for an unknown refinement
 };
@@ -89,7 +103,8 @@ struct MapBox {
 
 double BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b);
 
-// Indices of the boxes kept (score > min_score, NMS, top_boxes), best first.
+// Indices of the boxes kept (score > min_score, NMS, crowd limit, top_boxes),
+// best first.
 std::vector<size_t> SelectMapBoxes(const std::vector<MapBox>& boxes, const MapOptions& options);
 
 // The map (CV_32F, `size`, values in [0, 1]) from the kept boxes (already

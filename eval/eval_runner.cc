@@ -445,6 +445,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"map_refinement_min_weight", detector_options.map.refinement.min_weight},
                      {"map_refinement_smoothing", detector_options.map.refinement.smoothing},
                      {"map_top_boxes", detector_options.map.top_boxes},
+                     {"map_crowd_limit", detector_options.map.crowd_limit},
                      {"plane_sweep", detector_options.map.plane_sweep.enabled},
                      {"geometry_proposals", detector_options.geometry_proposals.enabled},
                      {"yaw_refinement", detector_options.yaw_refinement.enabled}};

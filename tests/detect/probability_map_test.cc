@@ -1,5 +1,7 @@
 #include "detect/probability_map.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -54,6 +56,50 @@ TEST(ProbabilityMap, SelectionThresholdNmsAndTopK) {
   EXPECT_EQ(SelectMapBoxes(boxes, options), (std::vector<size_t>{1, 4}));
   options.nms_iou = 0.95f;
   EXPECT_EQ(SelectMapBoxes(boxes, options), (std::vector<size_t>{1, 0}));
+}
+
+// Three strong obstacles, each with a pile of boxes (its own box and parts
+// of it, all below the NMS overlap), fill the 50 boxes of the map, and a
+// weaker obstacle's box (0.4) never reaches it; the crowd limit keeps a
+// few boxes per pile and lets the weak one in.
+TEST(ProbabilityMap, CrowdLimitLetsAWeakObstacleIntoAFullMap) {
+  std::vector<MapBox> boxes;
+  for (int object = 0; object < 3; ++object) {
+    const int x0 = 100 * object;
+    boxes.push_back({cv::Rect(x0, 0, 60, 60), 0.9f});
+    for (int part = 0; part < 16; ++part) {  // 30x30 parts on a 10-px grid: IoU <= 0.5 with each other
+      boxes.push_back({cv::Rect(x0 + 10 * (part % 4), 10 * (part / 4), 30, 30), 0.85f - 0.01f * part});
+    }
+  }
+  const size_t weak = boxes.size();
+  boxes.push_back({cv::Rect(0, 200, 80, 20), 0.4f});
+
+  MapOptions paper;
+  paper.crowd_limit = 0;
+  const std::vector<size_t> full = SelectMapBoxes(boxes, paper);
+  ASSERT_EQ(full.size(), 50u);
+  EXPECT_EQ(std::count(full.begin(), full.end(), weak), 0);
+
+  MapOptions crowd;
+  crowd.crowd_limit = 2;
+  const std::vector<size_t> kept = SelectMapBoxes(boxes, crowd);
+  EXPECT_EQ(std::count(kept.begin(), kept.end(), weak), 1);
+  // Every pile keeps its own box and drops parts that crowd two kept boxes.
+  for (int object = 0; object < 3; ++object) {
+    const cv::Rect pile(100 * object, 0, 60, 60);
+    const auto in_pile = std::count_if(kept.begin(), kept.end(),
+                                       [&](size_t i) { return (boxes[i].box & pile).area() > 0; });
+    EXPECT_GE(in_pile, 1);
+    EXPECT_LE(in_pile, 12);
+    EXPECT_NE(std::find(kept.begin(), kept.end(), static_cast<size_t>(17 * object)), kept.end());
+  }
+  // Still in decreasing score.
+  for (size_t i = 1; i < kept.size(); ++i) EXPECT_GE(boxes[kept[i - 1]].score, boxes[kept[i]].score);
+
+  crowd.crowd_limit = -1;
+  std::string why;
+  EXPECT_FALSE(crowd.Check(&why));
+  EXPECT_NE(why.find("crowd_limit"), std::string::npos);
 }
 
 TEST(ProbabilityMap, EmptyIsZero) {
@@ -172,7 +218,9 @@ TEST(MapOverrides, KeepDefaultsUnlessGivenAndNameBadValues) {
   paper.refine = "none";
   paper.min_blob = 0;
   paper.refine_gamma = 1.5;
+  paper.crowd_limit = 0;
   paper.ApplyTo(&map);
+  EXPECT_EQ(map.crowd_limit, 0);
   EXPECT_EQ(map.refinement.method, MapRefinement::kNone);
   EXPECT_EQ(map.min_blob_share, 0.0);
   EXPECT_EQ(map.refinement.gamma, 1.5);
@@ -182,6 +230,10 @@ TEST(MapOverrides, KeepDefaultsUnlessGivenAndNameBadValues) {
   EXPECT_FALSE(bad.Check(&why));
   EXPECT_NE(why.find("--map-min-blob"), std::string::npos);
   bad.min_blob = -1;
+  bad.crowd_limit = -2;
+  EXPECT_FALSE(bad.Check(&why));
+  EXPECT_NE(why.find("--map-crowd"), std::string::npos);
+  bad.crowd_limit = -1;
   bad.refine = "sharpen";
   EXPECT_FALSE(bad.Check(&why));
   EXPECT_NE(why.find("sharpen"), std::string::npos);
