@@ -48,10 +48,6 @@ bool MapOverrides::Check(std::string* why) const {
     if (why) *why = "--map-floor must be > 0 (< 0 = the default)";
     return false;
   }
-  if (crowd_limit < -1) {
-    if (why) *why = "--map-crowd must be >= 0 (0 = off; -1 = the default)";
-    return false;
-  }
   if (!refine.empty() && refine != "none" && refine != "colour" && refine != "tight-box") {
     if (why) *why = "--map-refine must be none, colour or tight-box, not '" + refine + "'";
     return false;

@@ -2,9 +2,11 @@
 
 // Stage 9: the weight-decayed obstacle probability map (the paper's eq. 9,
 // Fig. 6; reference_notes item 9). Boxes scoring above `min_score` are
-// reduced by greedy NMS at IoU `nms_iou` and the `top_boxes` best kept. In
-// decreasing score, each kept box b adds F(b) / k to every pixel p it covers,
-// where k is b's rank among the kept boxes covering p (1 for the best):
+// reduced by greedy NMS at IoU `nms_iou` and the `top_boxes` best kept
+// (by default also skipping boxes crowded by two kept ones: `crowd_limit`,
+// not in the paper). In decreasing score, each kept box b adds F(b) / k to
+// every pixel p it covers, where k is b's rank among the kept boxes
+// covering p (1 for the best):
 //   S(p) = sum_k F(b_k) / k.
 // The paper then divides the map by its maximum (all zero if no box is
 // kept), so a frame without obstacles still shows a blob at 1.0. Variants
@@ -91,7 +93,7 @@ struct MapOverrides {
   std::string plane_sweep;     // "on" or "off" (MapOptions::plane_sweep.enabled)
   std::string normalisation;   // MapNormalisationToString's names
   double normalisation_floor = -1;  // MapOptions::normalisation_floor (> 0)
-  int crowd_limit = -1;        // MapOptions::crowd_limit (0 = off)
+  int crowd_limit = -1;        // MapOptions::crowd_limit (0 = off; < 0 keeps the default)
   bool Check(std::string* why) const;  // names the bad option
   void ApplyTo(MapOptions* map) const;  // throws UsageError for an unknown refinement
 };

@@ -213,6 +213,12 @@ TEST(MapOverrides, KeepDefaultsUnlessGivenAndNameBadValues) {
   EXPECT_EQ(map.refinement.method, defaults.refinement.method);
   EXPECT_EQ(map.min_blob_share, defaults.min_blob_share);
   EXPECT_EQ(map.refinement.gamma, defaults.refinement.gamma);
+  EXPECT_EQ(map.crowd_limit, defaults.crowd_limit);
+  MapOverrides negative;
+  negative.crowd_limit = -5;  // any negative value keeps the default
+  EXPECT_TRUE(negative.Check(&why));
+  negative.ApplyTo(&map);
+  EXPECT_EQ(map.crowd_limit, defaults.crowd_limit);
 
   MapOverrides paper;
   paper.refine = "none";
@@ -230,10 +236,6 @@ TEST(MapOverrides, KeepDefaultsUnlessGivenAndNameBadValues) {
   EXPECT_FALSE(bad.Check(&why));
   EXPECT_NE(why.find("--map-min-blob"), std::string::npos);
   bad.min_blob = -1;
-  bad.crowd_limit = -2;
-  EXPECT_FALSE(bad.Check(&why));
-  EXPECT_NE(why.find("--map-crowd"), std::string::npos);
-  bad.crowd_limit = -1;
   bad.refine = "sharpen";
   EXPECT_FALSE(bad.Check(&why));
   EXPECT_NE(why.find("sharpen"), std::string::npos);
