@@ -292,7 +292,7 @@ void AddTrainCommand(CLI::App& root) {
 void AddDetectCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string model = "data/models/default.orgmodel", calib, output;
+    std::string model = "data/models/default.orgmodel", calib, output, proposal_order = "detector";
     detect::DetectRunOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -326,13 +326,21 @@ void AddDetectCommand(CLI::App& root) {
   AddMapOptions(cmd, &o.map);
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
   cmd->add_flag("--proposals", o.write_proposals,
-                "Also write <frame>_proposals.csv: every proposal the detector scored, before forest\n"
-                "scoring, best objectness first (header x,y,w,h,objectness; full-image pixels)");
+                "Also write <frame>_proposals.csv: every proposal the detector scored (header\n"
+                "x,y,w,h,objectness; full-image pixels), best first by --proposals-order");
+  cmd->add_option("--proposals-order", args->proposal_order,
+                  "Order and objectness column of <frame>_proposals.csv: 'detector' (the detector's score\n"
+                  "of each box, its forest's predicted IoU with an obstacle: the forests re-rank the\n"
+                  "EdgeBoxes pool, so the first rows hold the obstacles' boxes) or 'edgeboxes' (EdgeBoxes'\n"
+                  "objectness, the edge stage's own ranking)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"detector", "edgeboxes"}));
   cmd->callback([args] {
     detect::DetectRunOptions options = args->options;
     options.model_path = args->model;
     options.calib_path = args->calib;
     options.output_dir = args->output;
+    options.proposal_order = detect::ParseProposalOrder(args->proposal_order);
     options.quiet = GetVerbosity() == Verbosity::kQuiet;
     const std::vector<std::filesystem::path> inputs(args->inputs.begin(), args->inputs.end());
     const detect::DetectRunSummary summary = detect::RunDetectImpl(inputs, options);

@@ -103,20 +103,33 @@ cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat
   return overlay;
 }
 
-std::string ProposalsCsv(const FrameResult& result, cv::Size full_size) {
+std::string ProposalOrderName(ProposalOrder order) {
+  return order == ProposalOrder::kDetectorScore ? "detector" : "edgeboxes";
+}
+
+ProposalOrder ParseProposalOrder(const std::string& name) {
+  if (name == "detector") return ProposalOrder::kDetectorScore;
+  if (name == "edgeboxes") return ProposalOrder::kEdgeBoxes;
+  throw Error("proposal order: expected 'detector' or 'edgeboxes', got '" + name + "'");
+}
+
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size, ProposalOrder order) {
+  auto objectness = [order](const ScoredBox& b) {
+    return order == ProposalOrder::kDetectorScore ? b.score : b.objectness;
+  };
   std::vector<const ScoredBox*> proposals;
   for (const ScoredBox& b : result.boxes) {
     if (b.extra_index < 0) proposals.push_back(&b);
   }
   std::stable_sort(proposals.begin(), proposals.end(),
-                   [](const ScoredBox* a, const ScoredBox* b) { return a->objectness > b->objectness; });
+                   [&](const ScoredBox* a, const ScoredBox* b) { return objectness(*a) > objectness(*b); });
   const cv::Rect2f image(0, 0, static_cast<float>(full_size.width), static_cast<float>(full_size.height));
   std::ostringstream out;
   out << "x,y,w,h,objectness\n" << std::fixed;
   for (const ScoredBox* b : proposals) {
     const cv::Rect2f r = b->box & image;
     out << std::setprecision(1) << r.x << "," << r.y << "," << r.width << "," << r.height << ","
-        << std::setprecision(6) << b->objectness << "\n";
+        << std::setprecision(6) << objectness(*b) << "\n";
   }
   return out.str();
 }
@@ -231,7 +244,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
                                MakeOverlay(sequence.ReadImage(i), r, label ? *label : cv::Mat()));
             }
             if (options.write_proposals) {
-              WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"), ProposalsCsv(r, r.probability.size()));
+              WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"), ProposalsCsv(r, r.probability.size(), options.proposal_order));
             }
             jsonl += FrameResultJson(r, selection.root.string(), id.ToString(), frame.name, i) + "\n";
           },

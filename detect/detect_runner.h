@@ -10,8 +10,8 @@
 //                        green, false positives red, false negatives blue (as
 //                        the paper's figures); otherwise obstacles outlined
 //   <frame>_proposals.csv  with --proposals: every proposal the detector
-//                        scored, before forest scoring, best objectness first
-//                        (header x,y,w,h,objectness; full-image pixels)
+//                        scored (header x,y,w,h,objectness; full-image
+//                        pixels), best first by ProposalOrder
 // and OUT/detections.jsonl: one JSON object per frame
 //   {"root", "sequence", "frame", "index", "has_pair", "timings_ms": {...},
 //    "obstacles": [{"box": [x, y, w, h], "score", "mean_probability", "area_px",
@@ -30,6 +30,22 @@
 
 namespace org::detect {
 
+// The order, and the objectness column, of <frame>_proposals.csv.
+//  - kDetectorScore: the detector's score of each box, its forest's
+//    predicted IoU with an obstacle (the score the map is painted with).
+//    The forests re-rank the EdgeBoxes pool (the proposals, and their mirror
+//    splits, of detect/box_proposals.h) the way a second-stage proposal
+//    scorer does: on a 1080p validation render the top 1000 by it hold a
+//    box of IoU >= 0.7 with 70.9% of the obstacles, as many as the whole
+//    pool, against 59.1% for the top 1000 by EdgeBoxes' objectness.
+//  - kEdgeBoxes: EdgeBoxes' objectness (the edge stage's own ranking).
+enum class ProposalOrder { kDetectorScore, kEdgeBoxes };
+
+// "detector" or "edgeboxes" (the --proposals-order values).
+std::string ProposalOrderName(ProposalOrder order);
+// Throws org::Error naming the value and the accepted ones.
+ProposalOrder ParseProposalOrder(const std::string& name);
+
 struct DetectRunOptions {
   std::filesystem::path model_path;   // *.orgmodel
   std::filesystem::path calib_path;   // empty: ROOT/calibration.yaml
@@ -43,6 +59,7 @@ struct DetectRunOptions {
   MapOverrides map;                   // the map's options (empty / < 0: the detector's defaults)
   bool write_images = true;           // prob/mask/overlay PNGs
   bool write_proposals = false;       // <frame>_proposals.csv
+  ProposalOrder proposal_order = ProposalOrder::kDetectorScore;
   int max_frames = 0;                 // per sequence, 0 = all
   bool quiet = false;
   bool Check(std::string* why) const;
@@ -66,10 +83,11 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
 cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat& label);
 
 // The proposals of a result as CSV (see the file comment): the boxes that
-// are proposals (not a caller's extra boxes), in decreasing objectness (ties:
-// the detector's order), x,y,w,h in full-image pixels, clipped to the image
-// of `full_size`.
-std::string ProposalsCsv(const FrameResult& result, cv::Size full_size);
+// are proposals (not a caller's extra boxes), x,y,w,h in full-image pixels,
+// clipped to the image of `full_size`, and the objectness `order` ranks by,
+// in decreasing order (ties: the detector's order).
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size,
+                         ProposalOrder order = ProposalOrder::kDetectorScore);
 
 // JSON line of one frame's result.
 std::string FrameResultJson(const FrameResult& result, const std::string& root, const std::string& sequence,

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
+
 namespace org::detect {
 namespace {
 
@@ -32,7 +34,7 @@ std::vector<std::vector<double>> ParseRows(const std::string& csv, std::string* 
   return rows;
 }
 
-TEST(ProposalsCsv, BestObjectnessFirstInFullImagePixels) {
+TEST(ProposalsCsv, EdgeBoxesOrderIsBestObjectnessFirstInFullImagePixels) {
   FrameResult result;
   // In decreasing forest score, as the detector leaves them; objectness in another order.
   result.boxes = {Proposal(10, 20, 30, 40, 0.2f, 0.9f), Proposal(600, 300, 60, 80, 0.7f, 0.5f),
@@ -41,7 +43,7 @@ TEST(ProposalsCsv, BestObjectnessFirstInFullImagePixels) {
   extra.extra_index = 0;  // a caller's box, not a proposal
   result.boxes.insert(result.boxes.begin(), extra);
   std::string header;
-  const auto rows = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080)), &header);
+  const auto rows = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080), ProposalOrder::kEdgeBoxes), &header);
   EXPECT_EQ(header, "x,y,w,h,objectness");
   ASSERT_EQ(rows.size(), 3u);
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -64,6 +66,45 @@ TEST(ProposalsCsv, BestObjectnessFirstInFullImagePixels) {
   EXPECT_DOUBLE_EQ(rows[1][2], 60);
   EXPECT_DOUBLE_EQ(rows[2][0], 30);
   EXPECT_DOUBLE_EQ(rows[2][3], 120);
+}
+
+// The default order: the detector's score (the forest's predicted IoU with
+// an obstacle) ranks the boxes and is the objectness column, ties kept in
+// the detector's order; the caller's extra box stays out.
+TEST(ProposalsCsv, DetectorOrderRanksByTheForestScore) {
+  FrameResult result;
+  result.boxes = {Proposal(10, 20, 30, 40, 0.2f, 0.5f), Proposal(600, 300, 60, 80, 0.7f, 0.1f),
+                  Proposal(100, 100, 20, 20, 0.5f, 0.9f), Proposal(200, 50, 10, 10, 0.9f, 0.5f)};
+  ScoredBox extra = Proposal(0, 0, 5, 5, 0.9f, 0.95f);
+  extra.extra_index = 0;
+  result.boxes.push_back(extra);
+  std::string header;
+  const auto rows = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080)), &header);
+  EXPECT_EQ(header, "x,y,w,h,objectness");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(rows[0][0], 300);  // score 0.9
+  EXPECT_NEAR(rows[0][4], 0.9, 1e-6);
+  EXPECT_DOUBLE_EQ(rows[1][0], 30);   // score 0.5, first of the tie
+  EXPECT_DOUBLE_EQ(rows[2][0], 600);  // score 0.5, objectness 0.9 does not reorder the tie
+  EXPECT_NEAR(rows[2][4], 0.5, 1e-6);
+  EXPECT_DOUBLE_EQ(rows[3][0], 1800);  // score 0.1, clipped to the image
+  EXPECT_DOUBLE_EQ(rows[3][2], 120);
+  EXPECT_NEAR(rows[3][4], 0.1, 1e-6);
+  EXPECT_EQ(ProposalsCsv(result, cv::Size(1920, 1080), ProposalOrder::kDetectorScore),
+            ProposalsCsv(result, cv::Size(1920, 1080)));
+}
+
+TEST(ProposalOrder, NamesRoundTripAndBadNamesAreNamed) {
+  for (ProposalOrder o : {ProposalOrder::kDetectorScore, ProposalOrder::kEdgeBoxes}) {
+    EXPECT_EQ(ParseProposalOrder(ProposalOrderName(o)), o);
+  }
+  try {
+    ParseProposalOrder("score");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'score'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("edgeboxes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ProposalsCsv, HeaderOnlyWithoutProposals) {

@@ -6,6 +6,8 @@
 #include "detect/edge_model_training.h"
 
 #include <fstream>
+#include <set>
+#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -108,11 +110,45 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
   EXPECT_EQ(options.edges.method, EdgeMethod::kStructuredForest);
 
   ASSERT_EQ(org::testing::RunCommand(binary + " detect " + data.string() + " --model " + (moved / "m.orgmodel").string() +
-                                         " -o " + (dir_->path() / "det").string() + " --no-images",
+                                         " -o " + (dir_->path() / "det").string() + " --no-images --proposals",
                                      &out),
             0)
       << out;
   EXPECT_TRUE(std::filesystem::exists(dir_->path() / "det" / "detections.jsonl"));
+  // --proposals: one CSV per frame, best first by the detector's score; the
+  // EdgeBoxes order lists the same boxes.
+  ASSERT_EQ(org::testing::RunCommand(binary + " detect " + data.string() + " --model " + (moved / "m.orgmodel").string() +
+                                         " -o " + (dir_->path() / "det-eb").string() +
+                                         " --no-images --proposals --proposals-order edgeboxes",
+                                     &out),
+            0)
+      << out;
+  size_t csv_files = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir_->path() / "det")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() < 14 || name.substr(name.size() - 14) != "_proposals.csv") continue;
+    ++csv_files;
+    const auto other = dir_->path() / "det-eb" / std::filesystem::relative(entry.path(), dir_->path() / "det");
+    std::multiset<std::string> boxes[2];
+    for (int k = 0; k < 2; ++k) {
+      std::istringstream in(ReadTextFile(k == 0 ? entry.path() : other));
+      std::string line;
+      std::getline(in, line);
+      EXPECT_EQ(line, "x,y,w,h,objectness") << entry.path();
+      double previous = 1e9;
+      while (std::getline(in, line)) {
+        const size_t comma = line.rfind(',');
+        ASSERT_NE(comma, std::string::npos) << line;
+        const double objectness = std::stod(line.substr(comma + 1));
+        EXPECT_LE(objectness, previous) << entry.path() << ": not best first at " << line;
+        previous = objectness;
+        boxes[k].insert(line.substr(0, comma));
+      }
+    }
+    EXPECT_FALSE(boxes[0].empty()) << entry.path();
+    EXPECT_EQ(boxes[0], boxes[1]) << entry.path();
+  }
+  EXPECT_EQ(csv_files, 6u);
   // Every frame's line says how far the tracks turned its odometry step (null without a pair).
   EXPECT_THAT(ReadTextFile(dir_->path() / "det" / "detections.jsonl"), HasSubstr("\"yaw_correction_rad\":"));
   // Without its edge model the obstacle model cannot run: the error names the file.
