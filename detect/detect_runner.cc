@@ -244,7 +244,8 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
                                MakeOverlay(sequence.ReadImage(i), r, label ? *label : cv::Mat()));
             }
             if (options.write_proposals) {
-              WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"), ProposalsCsv(r, r.probability.size(), options.proposal_order));
+              WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"),
+                              ProposalsCsv(r, r.probability.size(), options.proposal_order));
             }
             jsonl += FrameResultJson(r, selection.root.string(), id.ToString(), frame.name, i) + "\n";
           },
