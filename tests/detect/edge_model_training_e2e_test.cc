@@ -125,8 +125,7 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
       << out;
   size_t csv_files = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir_->path() / "det")) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() < 14 || name.substr(name.size() - 14) != "_proposals.csv") continue;
+    if (!entry.path().filename().string().ends_with("_proposals.csv")) continue;
     ++csv_files;
     const auto other = dir_->path() / "det-eb" / std::filesystem::relative(entry.path(), dir_->path() / "det");
     std::multiset<std::string> boxes[2];
