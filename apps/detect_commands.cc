@@ -326,15 +326,23 @@ void AddDetectCommand(CLI::App& root) {
   AddMapOptions(cmd, &o.map);
   cmd->add_flag("!--no-images", o.write_images, "Write only detections.jsonl (no PNGs)");
   cmd->add_flag("--proposals", o.write_proposals,
-                "Also write <frame>_proposals.csv: every proposal the detector scored (header\n"
-                "x,y,w,h,objectness; full-image pixels), best first by --proposals-order");
+                "Also write <frame>_proposals.csv: every proposal the detector scored, the relocalised\n"
+                "ones included (header x,y,w,h,objectness; full-image pixels), best first by\n"
+                "--proposals-order");
   cmd->add_option("--proposals-order", args->proposal_order,
                   "Order and objectness column of <frame>_proposals.csv: 'detector' (the detector's score\n"
                   "of each box, its forest's predicted IoU with an obstacle: the forests re-rank the\n"
-                  "EdgeBoxes pool, so the first rows hold the obstacles' boxes) or 'edgeboxes' (EdgeBoxes'\n"
-                  "objectness, the edge stage's own ranking)")
+                  "EdgeBoxes pool, so the first rows hold the obstacles' boxes; a relocalised box at 0.3\n"
+                  "times its score) or 'edgeboxes' (EdgeBoxes' objectness, the edge stage's own ranking,\n"
+                  "without the relocalised boxes)")
       ->capture_default_str()
       ->check(CLI::IsMember({"detector", "edgeboxes"}));
+  cmd->add_option("--relocalise", o.relocalise,
+                  "Relocalisation: the side moves (each side one working pixel in or out) of this many best\n"
+                  "boxes are scored too and listed among the proposals, not painted into the map: they\n"
+                  "hedge EdgeBoxes' boxes, which lie on the working grid, for a consumer matching at IoU\n"
+                  "0.7 (detect/box_relocalisation.h; 0 = off; < 0 = the detector's default, 50)")
+      ->capture_default_str();
   cmd->callback([args] {
     detect::DetectRunOptions options = args->options;
     options.model_path = args->model;

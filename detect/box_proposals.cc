@@ -455,15 +455,32 @@ static void RefineBox(const EdgeBoxScorer::State& s, const ProposalOptions& o, f
 
 float EdgeBoxScorer::Score(const cv::Rect2f& rect) const { return Score(rect, options_.min_score); }
 
-float EdgeBoxScorer::Score(const cv::Rect2f& rect, float keep_at_least) const {
-  Scratch scratch(state_->groups.count());
+// The objectness of `rect` (rounded to whole pixels) when >= keep_at_least.
+static float ScoreRect(const EdgeBoxScorer::State& s, const cv::Rect2f& rect, float keep_at_least,
+                       EdgeBoxScorer::Scratch* scratch) {
   Box b;
   b.c0 = static_cast<int>(std::lround(rect.x));
   b.r0 = static_cast<int>(std::lround(rect.y));
   b.c1 = static_cast<int>(std::lround(rect.x + rect.width)) - 1;
   b.r1 = static_cast<int>(std::lround(rect.y + rect.height)) - 1;
   if (b.c1 < b.c0 || b.r1 < b.r0) return 0.f;
-  return ScoreBox(*state_, &b, std::max(keep_at_least, options_.min_score), &scratch);
+  return ScoreBox(s, &b, keep_at_least, scratch);
+}
+
+float EdgeBoxScorer::Score(const cv::Rect2f& rect, float keep_at_least) const {
+  Scratch scratch(state_->groups.count());
+  return ScoreRect(*state_, rect, std::max(keep_at_least, options_.min_score), &scratch);
+}
+
+std::vector<float> EdgeBoxScorer::Score(const std::vector<cv::Rect2f>& boxes) const {
+  std::vector<float> scores(boxes.size(), 0.f);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(boxes.size())), [&](const cv::Range& range) {
+    Scratch scratch(state_->groups.count());
+    for (int i = range.start; i < range.end; ++i) {
+      scores[i] = ScoreRect(*state_, boxes[i], options_.min_score, &scratch);
+    }
+  }, 8);
+  return scores;
 }
 
 namespace {

@@ -190,6 +190,9 @@ class EdgeBoxScorer {
   // The same objectness when it is >= keep_at_least, else 0, stopping at
   // the first bound below it (what screening and refinement do).
   float Score(const cv::Rect2f& box, float keep_at_least) const;
+  // Score(box) of each box, in parallel, with one scratch per task (scoring
+  // boxes one by one allocates it per call).
+  std::vector<float> Score(const std::vector<cv::Rect2f>& boxes) const;
   std::vector<BoxProposal> Propose(ProposalStats* stats = nullptr) const;
   int GroupCount() const;
 

@@ -30,7 +30,7 @@ struct TimedStage {
   const char* label;
   double StageTimings::*field;
 };
-constexpr std::array<TimedStage, 12> kTimedStages = {{
+constexpr std::array<TimedStage, 13> kTimedStages = {{
     {"prepare", "prepare (resize, pyramid)", &StageTimings::prepare},
     {"edges", "edges", &StageTimings::edges},
     {"edge_points", "edge points", &StageTimings::edge_points},
@@ -40,6 +40,7 @@ constexpr std::array<TimedStage, 12> kTimedStages = {{
     {"plane_sweep", "plane sweep", &StageTimings::plane_sweep},
     {"features", "features", &StageTimings::features},
     {"scoring", "scoring (forests)", &StageTimings::scoring},
+    {"relocalisation", "relocalisation", &StageTimings::relocalisation},
     {"map", "map", &StageTimings::map},
     {"instances", "instances", &StageTimings::instances},
     {"total", "total", &StageTimings::total},
@@ -113,13 +114,15 @@ ProposalOrder ParseProposalOrder(const std::string& name) {
   throw Error("proposal order: expected 'detector' or 'edgeboxes', got '" + name + "'");
 }
 
-std::string ProposalsCsv(const FrameResult& result, cv::Size full_size, ProposalOrder order) {
-  auto objectness = [order](const ScoredBox& b) {
-    return order == ProposalOrder::kDetectorScore ? b.score : b.objectness;
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size, ProposalOrder order,
+                         float relocalised_weight) {
+  auto objectness = [&](const ScoredBox& b) {
+    if (order == ProposalOrder::kEdgeBoxes) return b.objectness;
+    return b.relocalised ? relocalised_weight * b.score : b.score;
   };
   std::vector<const ScoredBox*> proposals;
   for (const ScoredBox& b : result.boxes) {
-    if (b.extra_index < 0) proposals.push_back(&b);
+    if (b.extra_index < 0 && !(b.relocalised && order == ProposalOrder::kEdgeBoxes)) proposals.push_back(&b);
   }
   std::stable_sort(proposals.begin(), proposals.end(),
                    [&](const ScoredBox* a, const ScoredBox* b) { return objectness(*a) > objectness(*b); });
@@ -198,6 +201,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   detector_options.instances.mask_threshold = options.mask_threshold;
   options.map.ApplyTo(&detector_options.map);
   detector_options.variant = ScoringVariantFromString(options.variant);
+  if (options.relocalise >= 0) detector_options.relocalisation.count = options.relocalise;
 
   DetectRunSummary summary;
   std::string jsonl;
@@ -245,7 +249,8 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
             }
             if (options.write_proposals) {
               WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"),
-                              ProposalsCsv(r, r.probability.size(), options.proposal_order));
+                              ProposalsCsv(r, r.probability.size(), options.proposal_order,
+                                           detector_options.relocalisation.rank_weight));
             }
             jsonl += FrameResultJson(r, selection.root.string(), id.ToString(), frame.name, i) + "\n";
           },

@@ -10,8 +10,9 @@
 //                        green, false positives red, false negatives blue (as
 //                        the paper's figures); otherwise obstacles outlined
 //   <frame>_proposals.csv  with --proposals: every proposal the detector
-//                        scored (header x,y,w,h,objectness; full-image
-//                        pixels), best first by ProposalOrder
+//                        scored, the relocalised ones included (header
+//                        x,y,w,h,objectness; full-image pixels), best first
+//                        by ProposalOrder
 // and OUT/detections.jsonl: one JSON object per frame
 //   {"root", "sequence", "frame", "index", "has_pair", "timings_ms": {...},
 //    "obstacles": [{"box": [x, y, w, h], "score", "mean_probability", "area_px",
@@ -37,7 +38,8 @@ namespace org::detect {
 //    splits, of detect/box_proposals.h) the way a second-stage proposal
 //    scorer does: on a 1080p validation render the top 1000 by it hold a
 //    box of IoU >= 0.7 with 70.9% of the obstacles, as many as the whole
-//    pool, against 59.1% for the top 1000 by EdgeBoxes' objectness.
+//    pool, against 59.1% for the top 1000 by EdgeBoxes' objectness
+//    (session 15). The relocalised boxes come in at a weight (ProposalsCsv).
 //  - kEdgeBoxes: EdgeBoxes' objectness (the edge stage's own ranking).
 enum class ProposalOrder { kDetectorScore, kEdgeBoxes };
 
@@ -60,6 +62,7 @@ struct DetectRunOptions {
   bool write_images = true;           // prob/mask/overlay PNGs
   bool write_proposals = false;       // <frame>_proposals.csv
   ProposalOrder proposal_order = ProposalOrder::kDetectorScore;
+  int relocalise = -1;                // best boxes side-moved (< 0: the detector's default; 0 = off)
   int max_frames = 0;                 // per sequence, 0 = all
   bool quiet = false;
   bool Check(std::string* why) const;
@@ -85,9 +88,15 @@ cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat
 // The proposals of a result as CSV (see the file comment): the boxes that
 // are proposals (not a caller's extra boxes), x,y,w,h in full-image pixels,
 // clipped to the image of `full_size`, and the objectness `order` ranks by,
-// in decreasing order (ties: the detector's order).
+// in decreasing order (ties: the detector's order). The relocalised boxes
+// (detect/box_relocalisation.h) are listed in the detector order only, at
+// `relocalised_weight` times their score (the column holds that product):
+// near copies of a box listed before them, they come after the distinct
+// boxes of similar score. The edge stage never proposed them, so the
+// EdgeBoxes order leaves them out.
 std::string ProposalsCsv(const FrameResult& result, cv::Size full_size,
-                         ProposalOrder order = ProposalOrder::kDetectorScore);
+                         ProposalOrder order = ProposalOrder::kDetectorScore,
+                         float relocalised_weight = RelocalisationOptions{}.rank_weight);
 
 // JSON line of one frame's result.
 std::string FrameResultJson(const FrameResult& result, const std::string& root, const std::string& sequence,

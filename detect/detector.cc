@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <map>
 #include <optional>
 
@@ -78,7 +79,7 @@ bool DetectorOptions::Check(std::string* why) const {
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
   return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
          tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && geometry_proposals.Check(why) &&
-         map.Check(why) && instances.Check(why);
+         map.Check(why) && instances.Check(why) && relocalisation.Check(why);
 }
 
 DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
@@ -220,7 +221,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   if (options_.max_proposals > 0) {
     proposal_options.max_boxes = std::min(proposal_options.max_boxes, options_.max_proposals);
   }
-  const EdgeBoxScorer scorer(a.edges, proposal_options);
+  a.scorer = std::make_shared<const EdgeBoxScorer>(a.edges, proposal_options);
+  const EdgeBoxScorer& scorer = *a.scorer;
   std::vector<BoxProposal> proposals = scorer.Propose();
   a.timings.proposals = MillisecondsSince(t);
 
@@ -299,10 +301,10 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   }
 
   t = Clock::now();
-  const BoxFeatureExtractor extractor(current.bgr, a.edges.strength);
-  const BoxGeometryIndex geometry(a.parallax, a.work_size);
-  std::optional<FloorPosition> floor;
-  if (calibration_.has_ground) floor.emplace(camera, calibration_.ground);
+  a.describer = std::make_shared<const BoxDescriber>(current.bgr, a.edges.strength, a.parallax, camera,
+                                                     calibration_.has_ground ? &calibration_.ground : nullptr,
+                                                     a.has_pair, f);
+  const BoxDescriber& describer = *a.describer;
   std::vector<std::pair<BoxProposal, int>> boxes;  // (box, extra index)
   for (const BoxProposal& p : proposals) boxes.push_back({p, -1});
   if (extra_work_boxes) {
@@ -322,26 +324,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   std::vector<ScoredBox> all(boxes.size());
   tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
     const auto& [p, extra_index] = boxes[i];
-    ScoredBox& b = all[i];
-    b.extra_index = extra_index;
-    b.work_box = ToPixelRect(p.box, a.work_size);
-    if (b.work_box.area() <= 0) return;
-    b.box = cv::Rect2f(static_cast<float>((b.work_box.x + 0.0) / f), static_cast<float>(b.work_box.y / f),
-                       static_cast<float>(b.work_box.width / f), static_cast<float>(b.work_box.height / f));
-    b.objectness = p.objectness;
-    b.features = extractor.Appearance(b.work_box, p.objectness);
-    if (floor) {
-      const FloorPositionFeatures at = floor->Of(b.work_box);
-      std::copy(at.begin(), at.end(), b.features.begin() + kFirstFloorPositionFeature);
-    }
-    if (a.has_pair) {
-      b.geometry = geometry.Of(b.work_box);
-      b.features[kFeatureHomographyError] = b.geometry.homography_error;
-      b.features[kFeatureDeviationAngle] = b.geometry.deviation_angle;
-      if (calibration_.has_ground) {
-        b.features[kFeatureParallaxHeight] = ParallaxHeight(b.geometry.parallax_ratio, calibration_.ground.distance);
-      }
-    }
+    all[i] = describer.Describe(p.box, p.objectness);
+    all[i].extra_index = extra_index;
   });
   a.boxes.reserve(all.size());
   for (ScoredBox& b : all) {
@@ -365,16 +349,24 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   r.boxes = analysis.boxes;
   const NamedForest& ar = model_.Forest(kForestAR);
   const NamedForest* agr = variant != ScoringVariant::kAR ? &model_.Forest(geometry_forest) : nullptr;
-  tbb::parallel_for(size_t(0), r.boxes.size(), [&](size_t i) {
-    ScoredBox& b = r.boxes[i];
-    b.scored_by = RouteBox(b.geometry, analysis.has_pair, variant, options_.confidence_threshold);
-    const NamedForest& forest = b.scored_by == ScoredBy::kAGR ? *agr : ar;
-    float x[kNumBoxFeatures];
-    for (size_t k = 0; k < forest.feature_indices.size(); ++k) x[k] = b.features[forest.feature_indices[k]];
-    b.score = forest.forest.Predict(x);
-  });
-  std::stable_sort(r.boxes.begin(), r.boxes.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
+  auto score_boxes = [&](std::vector<ScoredBox>* boxes) {
+    tbb::parallel_for(size_t(0), boxes->size(), [&](size_t i) {
+      ScoredBox& b = (*boxes)[i];
+      b.scored_by = RouteBox(b.geometry, analysis.has_pair, variant, options_.confidence_threshold);
+      const NamedForest& forest = b.scored_by == ScoredBy::kAGR ? *agr : ar;
+      float x[kNumBoxFeatures];
+      for (size_t k = 0; k < forest.feature_indices.size(); ++k) x[k] = b.features[forest.feature_indices[k]];
+      b.score = forest.forest.Predict(x);
+    });
+    std::stable_sort(boxes->begin(), boxes->end(), [](const auto& x, const auto& y) { return x.score > y.score; });
+  };
+  score_boxes(&r.boxes);
   r.timings.scoring = MillisecondsSince(t);
+
+  t = Clock::now();
+  std::vector<ScoredBox> moves = Relocalise(analysis, r.boxes);
+  score_boxes(&moves);
+  r.timings.relocalisation = MillisecondsSince(t);
 
   t = Clock::now();
   std::vector<MapBox> map_boxes;
@@ -410,8 +402,31 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   r.mask = ThresholdMap(r.probability, options_.instances.mask_threshold);
   r.instances = ExtractInstances(r.mask, r.probability, calibration_, options_.instances);
   r.timings.instances = MillisecondsSince(t);
+
+  // The moves join the boxes (in decreasing score) after the map was made of the pool's.
+  std::vector<ScoredBox> merged;
+  merged.reserve(r.boxes.size() + moves.size());
+  std::merge(std::make_move_iterator(r.boxes.begin()), std::make_move_iterator(r.boxes.end()),
+             std::make_move_iterator(moves.begin()), std::make_move_iterator(moves.end()), std::back_inserter(merged),
+             [](const ScoredBox& x, const ScoredBox& y) { return x.score > y.score; });
+  r.boxes = std::move(merged);
   r.timings.total = analysis.timings.total + MillisecondsSince(start);
   return r;
+}
+
+std::vector<ScoredBox> Detector::Relocalise(const FrameAnalysis& analysis, const std::vector<ScoredBox>& scored) const {
+  if (options_.relocalisation.count == 0 || !analysis.scorer || !analysis.describer) return {};
+  std::vector<size_t> parent;
+  const std::vector<cv::Rect> candidates =
+      RelocalisationCandidates(scored, analysis.work_size, options_.relocalisation, &parent);
+  std::vector<cv::Rect2f> boxes(candidates.begin(), candidates.end());
+  const std::vector<float> objectness = analysis.scorer->Score(boxes);
+  std::vector<ScoredBox> moves(boxes.size());
+  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
+    moves[i] = analysis.describer->Describe(boxes[i], objectness[i]);
+    moves[i].relocalised = true;
+  });
+  return moves;
 }
 
 FrameResult Detector::Process(const FrameContext& current, const FrameContext* previous,

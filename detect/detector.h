@@ -47,8 +47,10 @@
 #include "capture/dataset/sequence.h"
 #include "core/calibration_bundle.h"
 #include "core/rigid3.h"
+#include "detect/box_description.h"
 #include "detect/box_features.h"
 #include "detect/box_proposals.h"
+#include "detect/box_relocalisation.h"
 #include "detect/edge_map.h"
 #include "detect/edge_points.h"
 #include "detect/frame_pairing.h"
@@ -79,7 +81,6 @@ std::string GeometryForestOf(ScoringVariant v);
 // AR when the frame has no partner, the box holds no tracked edge point or
 // its confidence is below tau_gc, else AGR; kAGR and the ablations ignore the
 // confidence; kAR always uses AR.
-enum class ScoredBy;
 ScoredBy RouteBox(const BoxGeometry& geometry, bool has_pair, ScoringVariant variant, double tau_gc);
 
 // Where the ground homography comes from.
@@ -109,6 +110,7 @@ struct DetectorOptions {
   GeometryProposalOptions geometry_proposals;  // boxes from the points above the floor (paired frames)
   double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box (the authors'; org train's 0)
   MapOptions map;                     // score > 0.25, NMS 0.7, top 50 (tau_b)
+  RelocalisationOptions relocalisation;  // side moves of the 50 best boxes, scored after the pool
   InstanceOptions instances;          // mask threshold, minimum area
   ScoringVariant variant = ScoringVariant::kAGRPlusAR;
   HomographySource homography_source = HomographySource::kOdometry;
@@ -131,23 +133,10 @@ struct FrameContext {
 };
 
 // Which forest scored a box (kAGR: the variant's geometry forest).
-enum class ScoredBy { kAR, kAGR };
-
-struct ScoredBox {
-  cv::Rect2f box;               // full-image pixels
-  cv::Rect work_box;            // working pixels (what the features saw)
-  float score = 0;              // predicted IoU with an obstacle
-  float objectness = 0;
-  ScoredBy scored_by = ScoredBy::kAR;
-  BoxGeometry geometry;
-  BoxFeatureVector features{};
-  int extra_index = -1;         // >= 0: the caller's extra box of that index, not a proposal
-};
-
 // Stage timings of one frame (ms).
 struct StageTimings {
   double prepare = 0, edges = 0, edge_points = 0, proposals = 0, tracking = 0, parallax = 0,
-         plane_sweep = 0, features = 0, scoring = 0, map = 0, instances = 0, total = 0;
+         plane_sweep = 0, features = 0, scoring = 0, relocalisation = 0, map = 0, instances = 0, total = 0;
 };
 
 // Everything before scoring: reusable by several scoring variants.
@@ -163,6 +152,10 @@ struct FrameAnalysis {
   std::vector<EdgePoint> edge_points;
   std::vector<PointParallax> parallax;
   std::vector<ScoredBox> boxes; // features and geometry filled, score 0
+  // The frame's objectness scorer and box describer, for boxes scored after
+  // the pool (relocalisation); shared by copies of the analysis.
+  std::shared_ptr<const EdgeBoxScorer> scorer;
+  std::shared_ptr<const BoxDescriber> describer;
   // CV_32F, working size: plane_sweep.h's evidence that a pixel lies below
   // the floor (paired frames, odometry homography, map.plane_sweep on).
   cv::Mat below_floor_evidence;
@@ -172,7 +165,7 @@ struct FrameAnalysis {
 struct FrameResult {
   cv::Mat probability;          // CV_32F, full image size, in [0, 1]
   cv::Mat mask;                 // CV_8U, full size, 255 = obstacle
-  std::vector<ScoredBox> boxes; // every scored proposal, in decreasing score
+  std::vector<ScoredBox> boxes; // every scored proposal (relocalised ones too), in decreasing score
   std::vector<ScoredBox> map_boxes;  // those kept for the map (after NMS, top tau_b)
   std::vector<ObstacleInstance> instances;
   bool has_pair = false;
@@ -212,6 +205,10 @@ class Detector {
                         const std::vector<cv::Rect>* extra_work_boxes = nullptr) const;
   // Scores, map, mask and instances of an analysed frame.
   FrameResult Score(const FrameAnalysis& analysis, ScoringVariant variant) const;
+  // The relocalised boxes of an analysed frame (detect/box_relocalisation.h):
+  // the side moves of the best of `scored` (in decreasing score), described,
+  // not yet scored; none when options().relocalisation.count is 0.
+  std::vector<ScoredBox> Relocalise(const FrameAnalysis& analysis, const std::vector<ScoredBox>& scored) const;
   // Analyze + Score with options().variant.
   FrameResult Process(const FrameContext& current, const FrameContext* previous,
                       const Eigen::Matrix3d* external_homography = nullptr) const;

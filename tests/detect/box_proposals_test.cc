@@ -119,6 +119,24 @@ TEST_F(BoxProposals, ScoreFavoursTheObject) {
   EXPECT_GT(scorer.GroupCount(), 4);
 }
 
+// The batch form scores each box as the one-box form does.
+TEST_F(BoxProposals, BatchScoresAreTheOneByOneScores) {
+  const EdgeBoxScorer scorer(*edges_);
+  std::vector<cv::Rect2f> boxes = Boxes();
+  boxes.resize(std::min<size_t>(boxes.size(), 200));
+  boxes.push_back(cv::Rect2f(60, 36, 68, 58));
+  boxes.push_back(cv::Rect2f(5, 5, 0.2f, 0.2f));  // rounds to nothing: 0
+  const std::vector<float> batch = scorer.Score(boxes);
+  ASSERT_EQ(batch.size(), boxes.size());
+  int positive = 0;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    EXPECT_EQ(batch[i], scorer.Score(boxes[i])) << boxes[i];
+    positive += batch[i] > 0;
+  }
+  EXPECT_GT(positive, 10);
+  EXPECT_EQ(batch.back(), 0.f);
+}
+
 TEST_F(BoxProposals, AgreesWithOpenCvEdgeBoxes) {
   // OpenCV's EdgeBoxes with the same parameters on the same edge map.
   const ProposalOptions o;

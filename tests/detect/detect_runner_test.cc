@@ -107,6 +107,26 @@ TEST(ProposalOrder, NamesRoundTripAndBadNamesAreNamed) {
   }
 }
 
+// A relocalised box is listed at the weight times its score in the
+// detector order (the column holds the product) and not at all in the
+// EdgeBoxes order.
+TEST(ProposalsCsv, RelocalisedBoxesComeAtTheirWeightAndOnlyInTheDetectorOrder) {
+  FrameResult result;
+  ScoredBox move = Proposal(11, 20, 29, 40, 0.3f, 0.95f);
+  move.relocalised = true;
+  result.boxes = {move, Proposal(10, 20, 30, 40, 0.2f, 0.9f), Proposal(100, 100, 20, 20, 0.5f, 0.4f)};
+  std::string header;
+  const auto rows = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080), ProposalOrder::kDetectorScore, 0.3f), &header);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_DOUBLE_EQ(rows[0][0], 30);   // the pool's best box first
+  EXPECT_DOUBLE_EQ(rows[1][0], 300);  // then 0.4 > 0.3 x 0.95
+  EXPECT_DOUBLE_EQ(rows[2][0], 33);   // the move
+  EXPECT_NEAR(rows[2][4], 0.3 * 0.95, 1e-6);
+  const auto edge_rows = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080), ProposalOrder::kEdgeBoxes), &header);
+  ASSERT_EQ(edge_rows.size(), 2u);
+  for (const auto& row : edge_rows) EXPECT_NE(row[0], 33);
+}
+
 TEST(ProposalsCsv, HeaderOnlyWithoutProposals) {
   EXPECT_EQ(ProposalsCsv(FrameResult(), cv::Size(640, 480)), "x,y,w,h,objectness\n");
 }

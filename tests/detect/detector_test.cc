@@ -244,6 +244,55 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
 // Boxes get their floor position from the calibration's ground plane (lower
 // in the image: nearer); a model that reads it refuses a calibration
 // without one, a model of the paper's features does not.
+// Relocalisation: the side moves of the best boxes are scored like the
+// pool's boxes (the describer gives a pool box its own features back, a
+// move's objectness is the scorer's) and listed among the boxes, in
+// decreasing score, but the map, mask and instances are the pool's alone.
+TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
+  const sim::SimSequence seq = BoxAhead(0.6);
+  DetectorOptions options;
+  options.working_width = 320;
+  options.variant = ScoringVariant::kAR;
+  const ObstacleModel model = ModelReading({kFeatureCentreX, kFeatureCentreY});
+  DetectorOptions off_options = options;
+  off_options.relocalisation.count = 0;
+  const Detector with(options, seq.calibration, model), off(off_options, seq.calibration, model);
+  const FrameContext s = with.Prepare(seq.images[0], seq.odom_from_base[0]);
+  const FrameContext t = with.Prepare(seq.images[2], seq.odom_from_base[2]);
+  const FrameAnalysis analysis = with.Analyze(t, &s);
+  ASSERT_TRUE(analysis.describer && analysis.scorer);
+  for (size_t i = 0; i < std::min<size_t>(analysis.boxes.size(), 20); ++i) {
+    const ScoredBox& b = analysis.boxes[i];
+    const ScoredBox again = analysis.describer->Describe(cv::Rect2f(b.work_box), b.objectness);
+    EXPECT_EQ(again.work_box, b.work_box);
+    EXPECT_EQ(again.box, b.box);
+    for (int k = 0; k < kNumBoxFeatures; ++k) EXPECT_EQ(again.features[k], b.features[k]) << "feature " << k;
+  }
+  const FrameResult r = with.Score(analysis, ScoringVariant::kAR);
+  const FrameResult r_off = off.Score(analysis, ScoringVariant::kAR);
+  size_t moves = 0;
+  std::vector<cv::Rect2f> move_boxes;
+  for (size_t i = 0; i < r.boxes.size(); ++i) {
+    if (i > 0) EXPECT_GE(r.boxes[i - 1].score, r.boxes[i].score);
+    if (!r.boxes[i].relocalised) continue;
+    ++moves;
+    move_boxes.push_back(cv::Rect2f(r.boxes[i].work_box));
+  }
+  EXPECT_GT(moves, 8u * 40u) << "the 50 best boxes' moves, less those in the pool";
+  EXPECT_LE(moves, 8u * 50u);
+  EXPECT_EQ(r.boxes.size(), r_off.boxes.size() + moves);
+  const std::vector<float> objectness = analysis.scorer->Score(move_boxes);
+  size_t j = 0;
+  for (const ScoredBox& b : r.boxes) {
+    if (b.relocalised) EXPECT_FLOAT_EQ(b.objectness, objectness[j++]);
+  }
+  for (const ScoredBox& b : r.map_boxes) EXPECT_FALSE(b.relocalised);
+  ASSERT_EQ(r.map_boxes.size(), r_off.map_boxes.size());
+  EXPECT_EQ(cv::norm(r.probability, r_off.probability, cv::NORM_INF), 0.0);
+  EXPECT_EQ(r.instances.size(), r_off.instances.size());
+  for (const ScoredBox& b : r_off.boxes) EXPECT_FALSE(b.relocalised);
+}
+
 TEST(Detector, FloorPositionComesFromTheGroundPlane) {
   sim::SimSequenceSpec spec;
   spec.frames = 1;

@@ -5,6 +5,7 @@
 
 #include "detect/edge_model_training.h"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -116,7 +117,7 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
       << out;
   EXPECT_TRUE(std::filesystem::exists(dir_->path() / "det" / "detections.jsonl"));
   // --proposals: one CSV per frame, best first by the detector's score; the
-  // EdgeBoxes order lists the same boxes.
+  // EdgeBoxes order lists the same boxes but the relocalised ones.
   ASSERT_EQ(org::testing::RunCommand(binary + " detect " + data.string() + " --model " + (moved / "m.orgmodel").string() +
                                          " -o " + (dir_->path() / "det-eb").string() +
                                          " --no-images --proposals --proposals-order edgeboxes",
@@ -144,8 +145,11 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
         boxes[k].insert(line.substr(0, comma));
       }
     }
-    EXPECT_FALSE(boxes[0].empty()) << entry.path();
-    EXPECT_EQ(boxes[0], boxes[1]) << entry.path();
+    EXPECT_FALSE(boxes[1].empty()) << entry.path();
+    // The detector order lists the pool and the relocalised boxes (side
+    // moves of the best), the EdgeBoxes order the pool alone.
+    EXPECT_TRUE(std::includes(boxes[0].begin(), boxes[0].end(), boxes[1].begin(), boxes[1].end())) << entry.path();
+    EXPECT_GT(boxes[0].size(), boxes[1].size()) << entry.path();
   }
   EXPECT_EQ(csv_files, 6u);
   // Every frame's line says how far the tracks turned its odometry step (null without a pair).

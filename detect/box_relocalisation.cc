@@ -1,0 +1,74 @@
+#include "detect/box_relocalisation.h"
+
+#include <unordered_set>
+
+namespace org::detect {
+namespace {
+
+struct RectHash {
+  size_t operator()(const cv::Rect& r) const {
+    size_t h = static_cast<size_t>(r.x);
+    for (int v : {r.y, r.width, r.height}) h = h * 1000003u ^ static_cast<size_t>(v);
+    return h;
+  }
+};
+
+}  // namespace
+
+bool RelocalisationOptions::Check(std::string* why) const {
+  if (count < 0) {
+    *why = "relocalisation count must be >= 0 (0 = off), got " + std::to_string(count);
+    return false;
+  }
+  if (step_px < 1) {
+    *why = "relocalisation step must be >= 1 working px, got " + std::to_string(step_px);
+    return false;
+  }
+  if (!(rank_weight > 0.f && rank_weight <= 1.f)) {
+    *why = "relocalisation rank weight must be in (0, 1], got " + std::to_string(rank_weight);
+    return false;
+  }
+  return true;
+}
+
+std::vector<cv::Rect> SideMoves(const cv::Rect& box, cv::Size image_size, int step) {
+  const cv::Rect image(0, 0, image_size.width, image_size.height);
+  std::vector<cv::Rect> moves;
+  moves.reserve(8);
+  for (int d : {-step, step}) {  // -step: the side moves out, +step: in
+    const int x0 = box.x, y0 = box.y, x1 = box.x + box.width, y1 = box.y + box.height;
+    const cv::Rect candidates[4] = {
+        cv::Rect(cv::Point(x0 + d, y0), cv::Point(x1, y1)),  // left side
+        cv::Rect(cv::Point(x0, y0 + d), cv::Point(x1, y1)),  // top
+        cv::Rect(cv::Point(x0, y0), cv::Point(x1 - d, y1)),  // right
+        cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1 - d)),  // bottom
+    };
+    for (const cv::Rect& c : candidates) {
+      const cv::Rect m = c & image;
+      if (m.width >= 2 && m.height >= 2 && m != box) moves.push_back(m);
+    }
+  }
+  return moves;
+}
+
+std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& scored, cv::Size image_size,
+                                               const RelocalisationOptions& options, std::vector<size_t>* parent) {
+  std::unordered_set<cv::Rect, RectHash> seen;
+  for (const ScoredBox& b : scored) seen.insert(b.work_box);
+  std::vector<cv::Rect> out;
+  parent->clear();
+  int moved = 0;
+  for (size_t i = 0; i < scored.size() && moved < options.count; ++i) {
+    const ScoredBox& b = scored[i];
+    if (b.extra_index >= 0 || b.relocalised || b.work_box.area() <= 0) continue;
+    ++moved;
+    for (const cv::Rect& m : SideMoves(b.work_box, image_size, options.step_px)) {
+      if (!seen.insert(m).second) continue;
+      out.push_back(m);
+      parent->push_back(i);
+    }
+  }
+  return out;
+}
+
+}  // namespace org::detect
