@@ -66,6 +66,12 @@ ScoredBy RouteBox(const BoxGeometry& geometry, bool has_pair, ScoringVariant var
   return ScoredBy::kAGR;
 }
 
+ProposalOptions DetectionProposalOptions() {
+  ProposalOptions options;
+  options.beta = 0.85f;
+  return options;
+}
+
 bool DetectorOptions::Check(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;

@@ -95,13 +95,24 @@ enum class HomographySource {
 // scale.
 cv::Size WorkingSize(cv::Size full_size, int working_width);
 
+// The proposal options of detection: EdgeBoxes' (box_proposals.h) but NMS
+// at beta 0.85 rather than 0.75. The forests re-rank the pool, so the boxes
+// NMS at 0.75 removes (near copies of a better box, IoU 0.75-0.85) are the
+// ones that fit an obstacle at IoU 0.7 where the better box misses it. On
+// 1920x1080, 1280x720 and 640x360 validation renders (issue 14 note, session
+// 16) it raised the obstacles with a box of IoU >= 0.7 among the first 1000
+// rows of the proposals by 0.4 to 2.6 points, with ITPR at FPR 2% the same
+// or up to 0.9 points higher and MIFP up to 0.09 higher. Training keeps 0.75
+// (TrainingDetectorDefaults: the shipped forests were trained on that pool).
+ProposalOptions DetectionProposalOptions();
+
 struct DetectorOptions {
   int working_width = 640;       // px; the image is resized to this width (0 = full size)
   int tracking_width = 0;        // px; LK runs on the image resized to this width (0 = the working width;
                                  // at most the input's own width: no upsampling)
   EdgeOptions edges;
   EdgePointOptions points;
-  ProposalOptions proposals;
+  ProposalOptions proposals = DetectionProposalOptions();
   int max_proposals = 3000;      // strongest proposals scored (0 = all)
   PairingOptions pairing;
   TrackerOptions tracker;

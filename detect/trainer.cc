@@ -20,6 +20,9 @@ namespace org::detect {
 DetectorOptions TrainingDetectorDefaults() {
   DetectorOptions options;
   options.proposals.mirror_splits = options.max_proposals;
+  // The pool of EdgeBoxes' NMS at 0.75, as the shipped forests were trained
+  // on (detection's 0.85, DetectionProposalOptions, was measured at detection only).
+  options.proposals.beta = ProposalOptions().beta;
   options.confidence_threshold = 0;  // AGR scores every box with geometry (TrainOptions::agr_min_confidence)
   options.map.plane_sweep.enabled = false;  // training reads box scores, never the map (detection's default: on)
   return options;
