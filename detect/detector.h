@@ -11,7 +11,9 @@
 //            --> per-box homography error, deviation angle, parallax height, confidence
 //   --> box features (+ floor position) --> forest scores (AGR when the box has geometry and
 //   confidence >= tau_gc, else AR; the model's tau_gc, 0 for models trained
-//   since session 11) --> weight-decayed probability map (boxes
+//   since session 11; then the side moves of the 50 best boxes, scored the
+//   same way and listed among the boxes but never painted: relocalisation,
+//   box_relocalisation.h) --> weight-decayed probability map (boxes
 //   > 0.25, NMS 0.7, top 50) --> mask (map > threshold) --> obstacle
 //   instances (8-connected) with their floor footprint in the base frame.
 //
