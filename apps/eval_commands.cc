@@ -13,7 +13,9 @@
 #include "apps/map_options.h"
 #include "core/error.h"
 #include "core/logging.h"
+#include "core/atomic_file.h"
 #include "eval/eval_runner.h"
+#include "eval/proposal_recall.h"
 
 namespace org::apps {
 namespace {
@@ -45,6 +47,63 @@ int RunEval(const EvalCommand& cmd) {
   return 0;
 }
 
+struct EvalProposalsCommand {
+  std::vector<std::string> roots;
+  std::string split = "test";
+  std::string proposals_dir;
+  std::string json_path;
+  eval::ProposalRecallOptions options;
+};
+
+// org eval proposals: the recall table of org detect --proposals' CSVs.
+void AddEvalProposalsCommand(CLI::App& eval) {
+  auto cmd = std::make_shared<EvalProposalsCommand>();
+  CLI::App* sub = eval.add_subcommand(
+      "proposals",
+      "Proposal recall of the <frame>_proposals.csv files that `org detect --proposals` wrote,\n"
+      "scored as a check outside the project scores them: obstacle instances are the 8-connected\n"
+      "components of label > 1 at the image's own size, and one is found by the first N rows of\n"
+      "its frame's CSV when one of them has box IoU >= t with its bounding box. Prints recall (%)\n"
+      "for every N of --tops and t of --ious, over all instances, the small ones (< --small-area\n"
+      "px at 1920x1080, scaled by the image area) and the others, and per obstacle type on\n"
+      "rendered roots (ROOT/sim_<split>.json). Labelled frames without a CSV are left out and\n"
+      "counted.\n"
+      "Example: org detect data/val --split test --proposals --no-images -o det/ &&\n"
+      "         org eval proposals data/val --proposals det/");
+  AddDatasetInputs(sub, "roots", &cmd->roots, &cmd->split, "Split to score")->check(CLI::ExistingPath)->required();
+  sub->add_option("--proposals", cmd->proposals_dir,
+                  "The output folder of org detect --proposals (its <split>/<scene>/<seq>/ folders)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--tops", cmd->options.tops, "Rows counted, increasing, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--ious", cmd->options.ious, "Box IoU a match needs, comma-separated")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--small-area", cmd->options.small_area_1080p,
+                  "Instances under this many px at 1920x1080 are small")
+      ->capture_default_str();
+  sub->add_option("--json", cmd->json_path, "Also write the table as JSON to this file");
+  sub->callback([cmd] {
+    std::string why;
+    if (!cmd->options.Check(&why)) throw UsageError("eval proposals: " + why);
+    std::vector<std::filesystem::path> roots(cmd->roots.begin(), cmd->roots.end());
+    const eval::ProposalRecallRun run = eval::RunProposalRecall(roots, cmd->split, cmd->proposals_dir, cmd->options,
+                                                                GetVerbosity() == Verbosity::kQuiet);
+    std::fputs(run.recall.Table().c_str(), stdout);
+    std::printf("%zu of %zu labelled frames scored (%zu without a CSV, left out)\n", run.recall.frames(),
+                run.labelled_frames, run.missing_csv);
+    if (!cmd->json_path.empty()) {
+      nlohmann::json j = run.recall.Json();
+      j["labelled_frames"] = run.labelled_frames;
+      j["missing_csv"] = run.missing_csv;
+      WriteFileAtomic(cmd->json_path, j.dump(2) + "\n");
+      std::printf("wrote %s\n", cmd->json_path.c_str());
+    }
+  });
+}
+
 }  // namespace
 
 void AddEvalCommands(CLI::App& root) {
@@ -63,11 +122,14 @@ void AddEvalCommands(CLI::App& root) {
       "frames with a partner frame and over those without, at its operating point (all variants'\n"
       "are in report.json).\n"
       "Example: org eval data/sim-test --model model.orgmodel -o eval/ --variants");
-  AddDatasetInputs(eval, "roots", &cmd->roots, &o.split, "Split to evaluate")->check(CLI::ExistingPath);
-  eval->add_option("--model", o.model_path, "Trained model (*.orgmodel, from org train)")->required()->check(CLI::ExistingFile);
+  AddDatasetInputs(eval, "roots", &cmd->roots, &o.split, "Split to evaluate")
+      ->required(false)  // not with `org eval proposals`: the callback checks
+      ->check(CLI::ExistingPath);
+  eval->add_option("--model", o.model_path, "Trained model (*.orgmodel, from org train; required)")
+      ->check(CLI::ExistingFile);
   eval->add_option("--calib", o.calib_path, "Calibration bundle for every root (default: ROOT/calibration.yaml)")
       ->check(CLI::ExistingFile);
-  eval->add_option("-o,--output", o.output_dir, "Output folder (created)")->required();
+  eval->add_option("-o,--output", o.output_dir, "Output folder (created; required)");
   eval->add_flag("--variants", o.variants,
                  "Run the paper's ablation side by side: AR, AGR w/o homography error, AGR w/o deviation\n"
                  "angle, AGR, AGR+AR, plus the baseline AGR+AR with H from feature matches (RANSAC)");
@@ -167,7 +229,14 @@ void AddEvalCommands(CLI::App& root) {
                  "obstacle, at a wall, on the floor); writes OUTDIR/diagnosis.json (each instance with its\n"
                  "frame, box, cause and type).\n"
                  "Diagnoses --variant, or AGR+AR with --variants; keeps every frame's map in memory");
-  eval->callback([cmd] { RunEval(*cmd); });
+  AddEvalProposalsCommand(*eval);
+  eval->callback([cmd, eval] {
+    if (eval->got_subcommand("proposals")) return;
+    if (cmd->roots.empty()) throw UsageError("eval: give at least one dataset root (or `org eval proposals ...`)");
+    if (cmd->options.model_path.empty()) throw UsageError("eval: --model is required");
+    if (cmd->options.output_dir.empty()) throw UsageError("eval: -o/--output is required");
+    RunEval(*cmd);
+  });
 }
 
 }  // namespace org::apps

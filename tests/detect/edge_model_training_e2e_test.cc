@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <gmock/gmock.h>
+#include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
 
 #include "core/atomic_file.h"
@@ -152,6 +153,18 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
     EXPECT_GT(boxes[0].size(), boxes[1].size()) << entry.path();
   }
   EXPECT_EQ(csv_files, 6u);
+  // org eval proposals scores those CSVs against the labels.
+  ASSERT_EQ(org::testing::RunCommand(binary + " eval proposals " + data.string() + " --split '' --proposals " +
+                                         (dir_->path() / "det").string() + " --json " +
+                                         (dir_->path() / "recall.json").string(),
+                                     &out),
+            0)
+      << out;
+  EXPECT_THAT(out, HasSubstr("proposal recall (%)"));
+  const nlohmann::json recall = nlohmann::json::parse(ReadTextFile(dir_->path() / "recall.json"));
+  EXPECT_GT(recall["frames"].get<int>(), 0) << out;
+  EXPECT_EQ(recall["missing_csv"].get<int>(), 0) << out;
+  EXPECT_GT(recall["groups"]["all"]["instances"].get<int>(), 0) << out;
   // Every frame's line says how far the tracks turned its odometry step (null without a pair).
   EXPECT_THAT(ReadTextFile(dir_->path() / "det" / "detections.jsonl"), HasSubstr("\"yaw_correction_rad\":"));
   // Without its edge model the obstacle model cannot run: the error names the file.
