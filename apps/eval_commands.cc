@@ -121,6 +121,7 @@ void AddEvalCommands(CLI::App& root) {
       "obstacle type (rendered roots: ROOT/sim_<split>.json) and by size, and ITPR/MIFP/TPR over the\n"
       "frames with a partner frame and over those without, at its operating point (all variants'\n"
       "are in report.json).\n"
+      "`org eval proposals` scores the proposals CSVs of `org detect --proposals` (see its --help).\n"
       "Example: org eval data/sim-test --model model.orgmodel -o eval/ --variants");
   AddDatasetInputs(eval, "roots", &cmd->roots, &o.split, "Split to evaluate")
       ->required(false)  // not with `org eval proposals`: the callback checks

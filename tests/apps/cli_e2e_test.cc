@@ -56,6 +56,15 @@ TEST_F(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(status, 2);
   Org("dataset info", &status);  // roots are required
   EXPECT_EQ(status, 2);
+  // org eval checks its own required flags (so that `org eval proposals` parses).
+  EXPECT_THAT(Org("eval", &status), HasSubstr("dataset root"));
+  EXPECT_EQ(status, 2);
+  testing::TestDir dir;
+  EXPECT_THAT(Org("eval " + dir.path().string() + " -o " + (dir / "out").string(), &status),
+              HasSubstr("--model is required"));
+  EXPECT_EQ(status, 2);
+  EXPECT_THAT(Org("eval proposals " + dir.path().string(), &status), HasSubstr("--proposals"));
+  EXPECT_EQ(status, 2);
 }
 
 TEST_F(Cli, MissingDatasetExitsWith1AndSaysWhy) {
