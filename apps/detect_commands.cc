@@ -343,6 +343,11 @@ void AddDetectCommand(CLI::App& root) {
                   "hedge EdgeBoxes' boxes, which lie on the working grid, for a consumer matching at IoU\n"
                   "0.7 (detect/box_relocalisation.h; 0 = off; < 0 = the detector's default, 50)")
       ->capture_default_str();
+  cmd->add_option("--proposal-nms", o.proposal_nms,
+                  "IoU above which EdgeBoxes' NMS drops a proposal for a better one (<= 0 = detection's\n"
+                  "0.85: the forests re-rank the pool, and the near copies are what IoU 0.7 needs; the\n"
+                  "forests were trained on 0.75, which gives slightly fewer false blobs)")
+      ->capture_default_str();
   cmd->callback([args] {
     detect::DetectRunOptions options = args->options;
     options.model_path = args->model;
@@ -361,6 +366,7 @@ void AddBenchCommand(CLI::App& root) {
   struct Args {
     std::string model = "data/models/default.orgmodel", root;
     int width = 1920, height = 1080, repeats = 5, working_width = 0, tracking_width = 0, max_proposals = -1;
+    float proposal_nms = -1;
     int tracker_points = -1, tracker_window = -1, tracker_iterations = -1;
     detect::MapOverrides map;
   };
@@ -381,6 +387,9 @@ void AddBenchCommand(CLI::App& root) {
   cmd->add_option("--tracking-width", args->tracking_width,
                   "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
       ->capture_default_str();
+  cmd->add_option("--proposal-nms", args->proposal_nms,
+                  "EdgeBoxes' NMS IoU (<= 0 = detection's 0.85; the forests were trained on 0.75)")
+      ->capture_default_str();
   cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
       ->capture_default_str();
   cmd->add_option("--tracker-points", args->tracker_points,
@@ -398,6 +407,7 @@ void AddBenchCommand(CLI::App& root) {
     if (args->working_width > 0) options.working_width = args->working_width;
     if (args->tracking_width > 0) options.tracking_width = args->tracking_width;
     if (args->max_proposals >= 0) options.max_proposals = args->max_proposals;
+    if (args->proposal_nms > 0) options.proposals.beta = args->proposal_nms;
     if (args->tracker_points >= 0) options.tracker.max_points = args->tracker_points;
     if (args->tracker_window >= 0) options.tracker.window = args->tracker_window;
     if (args->tracker_iterations >= 0) options.tracker.max_iterations = args->tracker_iterations;

@@ -63,6 +63,7 @@ struct DetectRunOptions {
   bool write_proposals = false;       // <frame>_proposals.csv
   ProposalOrder proposal_order = ProposalOrder::kDetectorScore;
   int relocalise = -1;                // best boxes side-moved (< 0: the detector's default; 0 = off)
+  float proposal_nms = -1;            // ProposalOptions::beta (<= 0: detection's, DetectionProposalOptions)
   int max_frames = 0;                 // per sequence, 0 = all
   bool quiet = false;
   bool Check(std::string* why) const;

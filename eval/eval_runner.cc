@@ -210,6 +210,7 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
+  else if (!(proposal_nms <= 1)) *why = "proposal NMS must be <= 1 (<= 0 = detection's 0.85)";
   else if (!map_overrides.Check(why)) return false;
   else if (yaw_refinement != "model" && yaw_refinement != "on" && yaw_refinement != "off")
     *why = "yaw refinement must be model, on or off, not '" + yaw_refinement + "'";
@@ -236,6 +237,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.refine_at_least_max_boxes) detector_options.proposals.refine_at_least_max_boxes = true;
   if (options.refine_best_direction) detector_options.proposals.refine_best_direction = true;
   if (options.large_boxes >= 0) detector_options.proposals.large_boxes = options.large_boxes;
+  if (options.proposal_nms > 0) detector_options.proposals.beta = options.proposal_nms;
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   if (options.yaw_refinement != "model") detector_options.yaw_refinement.enabled = options.yaw_refinement == "on";
@@ -436,6 +438,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"refine_at_least_max_boxes", detector_options.proposals.refine_at_least_max_boxes},
                      {"refine_best_direction", detector_options.proposals.refine_best_direction},
                      {"large_boxes", detector_options.proposals.large_boxes},
+                     {"proposal_nms", detector_options.proposals.beta},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
                      {"map_floor", detector_options.map.normalisation_floor},
                      {"map_min_score", detector_options.map.min_score},

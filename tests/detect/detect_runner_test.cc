@@ -127,6 +127,19 @@ TEST(ProposalsCsv, RelocalisedBoxesComeAtTheirWeightAndOnlyInTheDetectorOrder) {
   for (const auto& row : edge_rows) EXPECT_NE(row[0], 33);
 }
 
+TEST(DetectRunOptions, ProposalNmsAtMostOne) {
+  DetectRunOptions o;
+  o.model_path = "m.orgmodel";
+  o.output_dir = "out";
+  std::string why;
+  EXPECT_TRUE(o.Check(&why)) << why;
+  o.proposal_nms = 0.75f;
+  EXPECT_TRUE(o.Check(&why)) << why;
+  o.proposal_nms = 1.5f;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("--proposal-nms"), std::string::npos) << why;
+}
+
 TEST(ProposalsCsv, HeaderOnlyWithoutProposals) {
   EXPECT_EQ(ProposalsCsv(FrameResult(), cv::Size(640, 480)), "x,y,w,h,objectness\n");
 }
