@@ -1,6 +1,7 @@
 #include "eval/proposal_recall.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -78,13 +79,15 @@ std::vector<cv::Rect2f> ParseProposalsCsv(const std::string& text, const std::st
         ok = false;
         break;
       }
-      if (used != field.size()) {
+      if (used != field.size() || !std::isfinite(v[n])) {
         ok = false;
         break;
       }
       ++n;
     }
-    if (!ok || n != 5) throw FormatError(file, number, "expected five numbers x,y,w,h,objectness, got '" + line + "'");
+    if (!ok || n != 5) {
+      throw FormatError(file, number, "expected five finite numbers x,y,w,h,objectness, got '" + line + "'");
+    }
     if (v[2] < 0 || v[3] < 0) throw FormatError(file, number, "negative width or height in '" + line + "'");
     rows.emplace_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
                       static_cast<float>(v[3]));

@@ -33,8 +33,8 @@ struct ProposalRecallOptions {
 
 // The boxes of a proposals CSV (header x,y,w,h,objectness), in file order.
 // Throws org::FormatError naming `file`, the line and what was expected
-// (a missing or different header, a row without five numbers, a negative
-// width or height).
+// (a missing or different header, a row without five finite numbers, a
+// negative width or height).
 std::vector<cv::Rect2f> ParseProposalsCsv(const std::string& text, const std::string& file);
 
 class ProposalRecall {

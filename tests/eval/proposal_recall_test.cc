@@ -30,11 +30,13 @@ TEST(ParseProposalsCsv, BadInputNamesTheFileAndLine) {
   const std::string short_row = ErrorOf([] { ParseProposalsCsv("x,y,w,h,objectness\n1,2,3,4,0.5\n1,2,3,4\n", "b.csv"); });
   EXPECT_THAT(short_row, HasSubstr("b.csv"));
   EXPECT_THAT(short_row, HasSubstr("3"));
-  EXPECT_THAT(short_row, HasSubstr("five numbers"));
+  EXPECT_THAT(short_row, HasSubstr("five finite numbers"));
   EXPECT_THAT(ErrorOf([] { ParseProposalsCsv("x,y,w,h,objectness\n1,2,3,4,0.5,6\n", "c.csv"); }),
-              HasSubstr("five numbers"));
+              HasSubstr("five finite numbers"));
   EXPECT_THAT(ErrorOf([] { ParseProposalsCsv("x,y,w,h,objectness\n1,2,abc,4,0.5\n", "c.csv"); }),
-              HasSubstr("five numbers"));
+              HasSubstr("five finite numbers"));
+  EXPECT_THAT(ErrorOf([] { ParseProposalsCsv("x,y,w,h,objectness\n1,2,nan,4,0.5\n", "c.csv"); }),
+              HasSubstr("five finite numbers"));
   EXPECT_THAT(ErrorOf([] { ParseProposalsCsv("x,y,w,h,objectness\n1,2,-3,4,0.5\n", "c.csv"); }),
               HasSubstr("negative"));
 }
