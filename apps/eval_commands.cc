@@ -86,8 +86,6 @@ void AddEvalProposalsCommand(CLI::App& eval) {
       ->capture_default_str();
   sub->add_option("--json", cmd->json_path, "Also write the table as JSON to this file");
   sub->callback([cmd] {
-    std::string why;
-    if (!cmd->options.Check(&why)) throw UsageError("eval proposals: " + why);
     std::vector<std::filesystem::path> roots(cmd->roots.begin(), cmd->roots.end());
     const eval::ProposalRecallRun run = eval::RunProposalRecall(roots, cmd->split, cmd->proposals_dir, cmd->options,
                                                                 GetVerbosity() == Verbosity::kQuiet);

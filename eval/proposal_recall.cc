@@ -5,24 +5,19 @@
 #include <cstdio>
 #include <sstream>
 
-#include <opencv2/imgproc.hpp>
 
 #include "capture/dataset/sequence.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/progress.h"
+#include "detect/probability_map.h"
+#include "detect/training_samples.h"
 #include "eval/instance_breakdown.h"
 
 namespace org::eval {
 namespace {
 
 constexpr const char* kHeader = "x,y,w,h,objectness";
-
-double BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b) {
-  const double inter = (a & b).area();
-  const double uni = static_cast<double>(a.area()) + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
 
 }  // namespace
 
@@ -111,16 +106,14 @@ void ProposalRecall::AddFrame(const cv::Mat& label, const std::vector<cv::Rect2f
   ORG_CHECK(label.type() == CV_8U) << "proposal recall: the label must be 8-bit";
   ++frames_;
   for (const char* g : {"all", "small", "large"}) groups_.try_emplace(g);
-  cv::Mat ids, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(label > 1, ids, stats, centroids, 8, CV_32S);
-  const std::vector<int> majority = types.empty() ? std::vector<int>() : MajorityLabels(label, ids, n);
+  const detect::ObstacleInstancesOfLabel instances = detect::LabelInstances(label);
+  const int n = static_cast<int>(instances.boxes.size()) + 1;  // components, 0 the background
+  const std::vector<int> majority =
+      types.empty() ? std::vector<int>() : MajorityLabels(label, instances.components, n);
   const double small_area = options_.small_area_1080p * label.total() / (1920.0 * 1080.0);
   const size_t nt = options_.tops.size();
   for (int k = 1; k < n; ++k) {
-    const cv::Rect2f box(static_cast<float>(stats.at<int>(k, cv::CC_STAT_LEFT)),
-                         static_cast<float>(stats.at<int>(k, cv::CC_STAT_TOP)),
-                         static_cast<float>(stats.at<int>(k, cv::CC_STAT_WIDTH)),
-                         static_cast<float>(stats.at<int>(k, cv::CC_STAT_HEIGHT)));
+    const cv::Rect2f box(instances.boxes[k - 1]);
     // best[j]: the best IoU among the first tops[j] rows.
     std::vector<double> best(nt, 0.0);
     double running = 0;
@@ -128,7 +121,7 @@ void ProposalRecall::AddFrame(const cv::Mat& label, const std::vector<cv::Rect2f
     for (size_t r = 0; r < rows.size() && j < nt; ++r) {
       while (j < nt && static_cast<int>(r) >= options_.tops[j]) best[j++] = running;
       if (j == nt) break;
-      running = std::max(running, BoxIoU(rows[r], box));
+      running = std::max(running, detect::BoxIoU(rows[r], box));
     }
     for (; j < nt; ++j) best[j] = running;
     std::vector<bool> found(options_.ious.size() * nt);
@@ -136,7 +129,7 @@ void ProposalRecall::AddFrame(const cv::Mat& label, const std::vector<cv::Rect2f
       for (size_t t = 0; t < nt; ++t) found[i * nt + t] = best[t] >= options_.ious[i];
     }
     Count("all", found);
-    Count(stats.at<int>(k, cv::CC_STAT_AREA) < small_area ? "small" : "large", found);
+    Count(instances.areas[k - 1] < small_area ? "small" : "large", found);
     if (!types.empty()) {
       const std::string type = TypeOfLabel(types, majority[k]);
       if (std::find(types_.begin(), types_.end(), type) == types_.end()) types_.push_back(type);
