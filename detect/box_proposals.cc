@@ -571,7 +571,7 @@ static std::vector<Box> ScreenWindows(const EdgeBoxScorer::State& s, const std::
 // none. The first and last rows
 // holding a pixel of such a group are found by walking the row runs inward
 // from the top and bottom sides; then the columns, between those rows.
-static Box TightenBox(const EdgeBoxScorer::State& s, const Box& box, int inset) {
+static Box TightenBox(const EdgeBoxScorer::State& s, const Box& box, int inset, bool to_border) {
   if (box.c1 - box.c0 < 2 || box.r1 - box.r0 < 2) return box;
   auto interior = [&](int j) {
     return j > 0 && s.group_x0[j] > box.c0 && s.group_x1[j] < box.c1 && s.group_y0[j] > box.r0 &&
@@ -602,6 +602,12 @@ static Box TightenBox(const EdgeBoxScorer::State& s, const Box& box, int inset) 
   while (!column_holds(left)) ++left;
   int right = box.c1 - 1;
   while (!column_holds(right)) --right;
+  if (to_border) {  // ProposalOptions::tighten_to_border
+    if (box.r0 == 0 && top == 1) top = 0;
+    if (box.c0 == 0 && left == 1) left = 0;
+    if (box.r1 == s.rows - 1 && bottom == s.rows - 2) bottom = s.rows - 1;
+    if (box.c1 == s.cols - 1 && right == s.cols - 2) right = s.cols - 1;
+  }
   Box out = box;
   // The inset keeps at least one pixel in each direction.
   const int inset_c = std::min(inset, (right - left) / 2), inset_r = std::min(inset, (bottom - top) / 2);
@@ -663,7 +669,7 @@ static std::vector<Box> TightenAndSuppress(const EdgeBoxScorer::State& s, const 
   const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
   cv::parallel_for_(cv::Range(0, static_cast<int>(kept.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
-      const Box t = TightenBox(s, kept[i], o.tighten_inset_px);  // same score
+      const Box t = TightenBox(s, kept[i], o.tighten_inset_px, o.tighten_to_border);  // same score
       if (WithinSizeLimits(t, o, min_area)) kept[i] = t;
     }
   }, 16);

@@ -86,6 +86,13 @@ struct ProposalOptions {
   // retrained with it found fewer of them (ITPR 14.4% against 17.4% at 0,
   // within noise), so it is off.
   int tighten_inset_px = 0;
+  // Edge groups leave out the image's one-pixel border (edge_groups.h), so
+  // a box side on the border tightens to the pixel next to it even when the
+  // box's groups reach that pixel: an object cut by the image then loses a
+  // working pixel, 3 px at 1920x1080. true keeps such a side on the border.
+  // Detection's (DetectionProposalOptions); false, the behaviour the shipped
+  // forests were trained with, stays training's.
+  bool tighten_to_border = false;
   // Mirror splits (detect/mirror_splits.h): the upper part of each of this
   // many best boxes is proposed too, for an obstacle that EdgeBoxes sees
   // together with its reflection as one object; they come on top of

@@ -104,8 +104,10 @@ cv::Size WorkingSize(cv::Size full_size, int working_width);
 // 1920x1080, 1280x720 and 640x360 validation renders (issue 14 note, session
 // 16) it raised the obstacles with a box of IoU >= 0.7 among the first 1000
 // rows of the proposals by 0.4 to 2.6 points, with ITPR at FPR 2% the same
-// or up to 0.9 points higher and MIFP up to 0.09 higher. Training keeps 0.75
-// (TrainingDetectorDefaults: the shipped forests were trained on that pool).
+// or up to 0.9 points higher and MIFP up to 0.09 higher. And tightened sides
+// stay on the image border (ProposalOptions::tighten_to_border). Training
+// keeps 0.75 and the old tightening (TrainingDetectorDefaults: the shipped
+// forests were trained on that pool).
 ProposalOptions DetectionProposalOptions();
 
 struct DetectorOptions {

@@ -55,7 +55,10 @@ std::unique_ptr<EdgeDetector> CreateEdgeDetector(const EdgeOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw UsageError("edge options: " + why);
   if (options.method == EdgeMethod::kStructuredForest) {
-    return std::make_unique<StructuredEdgeDetector>(options.model_path, /*use_opencv=*/false, options.forest_gain);
+    StructuredEdgeDetectorOptions forest;
+    forest.gain = options.forest_gain;
+    if (!options.full_border_votes) forest.borders = ForestBorders::None();
+    return std::make_unique<StructuredEdgeDetector>(options.model_path, forest);
   }
   return std::make_unique<GradientEdgeDetector>(options.gradient);
 }

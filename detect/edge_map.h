@@ -81,6 +81,15 @@ struct EdgeOptions {
   // obstacles with a proposal of box IoU >= 0.7 in the top 1000 from 64.7%
   // to 69.3%; 3 gave 68.6%.
   float forest_gain = 2.f;
+  // kStructuredForest: the pixels at the bottom and side borders get all
+  // the forest's votes (ForestBorders, structured_edges.h), so an obstacle
+  // cut by the image keeps its outline to the border; false gives OpenCV's
+  // fading borders (the behaviour before; the shipped model was trained on
+  // them). On the four validation renders (issue 14 note, session 17) the
+  // obstacles cut by a border with a box of IoU >= 0.7 among the first 1000
+  // proposals went from 17 of 41 to 26, all obstacles from 78.2% to 79.0%
+  // (the mean of the four); ITPR with the shipped model moved by -0.8 to 0.
+  bool full_border_votes = true;
   bool Check(std::string* why) const;
 };
 

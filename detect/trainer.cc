@@ -23,6 +23,13 @@ DetectorOptions TrainingDetectorDefaults() {
   // The pool of EdgeBoxes' NMS at 0.75, as the shipped forests were trained
   // on (detection's 0.85, DetectionProposalOptions, was measured at detection only).
   options.proposals.beta = ProposalOptions().beta;
+  // Likewise the boxes and edges at the image border (detection's:
+  // ProposalOptions::tighten_to_border, EdgeOptions::full_border_votes).
+  // Forests retrained on detection's (scripts/train-default-model, same
+  // seed) scored ITPR 77.7 / 73.2 / 69.4 against 80.3 / 76.2 / 68.6 for the
+  // shipped ones on three validation renders (issue 14 note, session 17).
+  options.proposals.tighten_to_border = false;
+  options.edges.full_border_votes = false;
   options.confidence_threshold = 0;  // AGR scores every box with geometry (TrainOptions::agr_min_confidence)
   options.map.plane_sweep.enabled = false;  // training reads box scores, never the map (detection's default: on)
   return options;

@@ -200,6 +200,48 @@ TEST(EdgeBoxTightening, SmallAndThinObjectsGetTightBoxes) {
   }
 }
 
+// An object the image border cuts: its edges stop at the pixel next to the
+// border (edge groups leave the border pixel out), and its tightened box
+// still reaches the border, where the object's labelled pixels do
+// (tighten_to_border; without it the side stops a pixel short).
+TEST(EdgeBoxTightening, ObjectsCutByTheBorderKeepTheirBoxToIt) {
+  const std::vector<cv::Rect> objects = {{100, 150, 40, 30}, {290, 60, 30, 36}, {0, 20, 24, 30}};
+  cv::Mat image(180, 320, CV_8UC3);
+  cv::RNG rng(8);
+  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(150, 140, 150), cv::Scalar(4, 4, 4));
+  for (const cv::Rect& r : objects) cv::rectangle(image, r, cv::Scalar(40, 40, 200), cv::FILLED);
+  const EdgeMap edges = CreateEdgeDetector({})->Detect(image);
+  auto best_boxes = [&](bool to_border) {
+    ProposalOptions o;
+    o.max_boxes = 50;
+    o.tighten_to_border = to_border;
+    std::vector<cv::Rect2f> boxes, best;
+    for (const BoxProposal& p : ProposeBoxes(edges, o)) boxes.push_back(p.box);
+    for (const cv::Rect& object : objects) {
+      const auto it = std::max_element(boxes.begin(), boxes.end(), [&](const cv::Rect2f& a, const cv::Rect2f& b) {
+        return IoU(a, cv::Rect2f(object)) < IoU(b, cv::Rect2f(object));
+      });
+      best.push_back(it == boxes.end() ? cv::Rect2f() : *it);
+    }
+    return best;
+  };
+  const std::vector<cv::Rect2f> kept = best_boxes(true), short_of_it = best_boxes(false);
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const cv::Rect& object = objects[i];
+    const cv::Rect2f& best = kept[i];
+    EXPECT_GE(IoU(best, cv::Rect2f(object)), 0.9f) << object << " best " << best;
+    if (object.x == 0) {
+      EXPECT_EQ(best.x, 0.f) << object << " best " << best;
+      EXPECT_EQ(short_of_it[i].x, 1.f) << object << " without: " << short_of_it[i];
+    }
+    if (object.br().x == image.cols) EXPECT_EQ(best.br().x, image.cols) << object << " best " << best;
+    if (object.br().y == image.rows) {
+      EXPECT_EQ(best.br().y, image.rows) << object << " best " << best;
+      EXPECT_EQ(short_of_it[i].br().y, image.rows - 1) << object << " without: " << short_of_it[i];
+    }
+  }
+}
+
 // A random edge map: random rectangles and lines drawn on a rendered image
 // with noise, then the default edge detector (real groups and affinities).
 EdgeMap RandomEdgeMap(int seed, cv::Size size = cv::Size(240, 136)) {

@@ -11,6 +11,7 @@
 #include "detect/edge_map.h"
 #include "detect/structured_edge_features.h"
 #include "detect/structured_edge_trainer.h"
+#include "detect/structured_edges.h"
 #include "tests/support/test_dir.h"
 
 namespace org::detect {
@@ -236,6 +237,69 @@ TEST(StructuredEdgeForestFile, OpenCvReadsOurModelAndAgrees) {
     const cv::Mat fast = forest.PredictDense(test.rgb);
     EXPECT_LT(cv::norm(fast, theirs, cv::NORM_L1) / cv::norm(theirs, cv::NORM_L1), 1e-3) << size;
   }
+}
+
+TEST(StructuredEdgeDetector, BorderVoteMarginIsAPatchInWholeTreeCycles) {
+  StructuredEdgeOptions o;  // stride 2, inner patch 16
+  o.trees_to_evaluate = 4;  // a cycle of 8 locations: 16 px
+  EXPECT_EQ(BorderVoteMargin(o), 16);
+  o.trees_to_evaluate = 2;  // 8 px: two cycles
+  EXPECT_EQ(BorderVoteMargin(o), 16);
+  o.trees_to_evaluate = 3;  // 12 px: two cycles
+  EXPECT_EQ(BorderVoteMargin(o), 24);
+}
+
+// An object cut by the bottom and left borders keeps its outline to the
+// border with the padded sides; OpenCV's borders fade it; the top border
+// (not padded) and the interior are the same either way.
+TEST(StructuredEdgeDetector, PaddedBordersGetAllTheirVotes) {
+  org::testing::TestDir dir;
+  const auto path = dir.path() / "edges.yml.gz";
+  TrainedForest().Save(path);
+  const cv::Size size(128, 160);
+  const cv::Rect object(0, 64, 44, 96);  // leaves the image at the bottom and the left
+  const EdgeTrainingFrame frame = TexturedFrameWithObject(size, object, 4242);
+  cv::Mat bgr;
+  frame.rgb.convertTo(bgr, CV_8U, 255.0);
+  cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
+  StructuredEdgeDetectorOptions full, faded;
+  faded.borders = ForestBorders::None();
+  const EdgeMap a = StructuredEdgeDetector(path.string(), full).Detect(bgr);
+  const EdgeMap b = StructuredEdgeDetector(path.string(), faded).Detect(bgr);
+  // The object's right side (x = 43/44) and top side (y = 63/64): the
+  // strongest response per row (column) near the side.
+  auto side_rows = [](const cv::Mat& e, int r0, int r1) {
+    double m = 0;
+    for (int r = r0; r < r1; ++r) {
+      double v;
+      cv::minMaxLoc(e(cv::Rect(41, r, 6, 1)), nullptr, &v);
+      m += v;
+    }
+    return m / (r1 - r0);
+  };
+  auto side_cols = [](const cv::Mat& e, int c0, int c1) {
+    double m = 0;
+    for (int c = c0; c < c1; ++c) {
+      double v;
+      cv::minMaxLoc(e(cv::Rect(c, 61, 1, 6)), nullptr, &v);
+      m += v;
+    }
+    return m / (c1 - c0);
+  };
+  const double middle = side_rows(a.strength, 80, 112);
+  ASSERT_GT(middle, 0.05);
+  EXPECT_EQ(side_rows(b.strength, 80, 112), middle);  // the interior is unchanged
+  // The last rows before the bottom border (edge groups skip the border pixel itself).
+  EXPECT_GT(side_rows(a.strength, 152, 159), 0.6 * middle);
+  EXPECT_LT(side_rows(b.strength, 152, 159), 0.4 * middle);
+  const double top_side = side_cols(a.strength, 24, 40);
+  ASSERT_GT(top_side, 0.05);
+  EXPECT_GT(side_cols(a.strength, 1, 8), 0.6 * top_side);
+  EXPECT_LT(side_cols(b.strength, 1, 8), 0.4 * top_side);
+  // Far from the padded borders everything is the same, the top border included.
+  const cv::Rect away(40, 0, size.width - 80, size.height - 40);
+  EXPECT_EQ(cv::norm(a.strength(away), b.strength(away), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.orientation(away), b.orientation(away), cv::NORM_INF), 0.0);
 }
 
 TEST(StructuredEdgeForestFile, BadFilesNameTheProblem) {
