@@ -292,7 +292,7 @@ void AddTrainCommand(CLI::App& root) {
 void AddDetectCommand(CLI::App& root) {
   struct Args {
     std::vector<std::string> inputs;
-    std::string model = "data/models/default.orgmodel", calib, output, proposal_order = "detector";
+    std::string model = "data/models/default.orgmodel", calib, output, proposal_order = "fused";
     detect::DetectRunOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -330,13 +330,16 @@ void AddDetectCommand(CLI::App& root) {
                 "ones included (header x,y,w,h,objectness; full-image pixels), best first by\n"
                 "--proposals-order");
   cmd->add_option("--proposals-order", args->proposal_order,
-                  "Order and objectness column of <frame>_proposals.csv: 'detector' (the detector's score\n"
-                  "of each box, its forest's predicted IoU with an obstacle: the forests re-rank the\n"
-                  "EdgeBoxes pool, so the first rows hold the obstacles' boxes; a relocalised box at 0.3\n"
+                  "Order and objectness column of <frame>_proposals.csv: 'fused' (reciprocal rank fusion of\n"
+                  "the two below, 1/(400 + detector rank) + 0.3/(400 + EdgeBoxes rank), scaled so that a box\n"
+                  "first in both has 1: the detector's order for its first hundreds of boxes, with\n"
+                  "EdgeBoxes' best brought in, for the obstacles the forests rank badly on a look they were\n"
+                  "not trained on), 'detector' (the detector's score of each box, its forest's predicted\n"
+                  "IoU with an obstacle: the forests re-rank the EdgeBoxes pool; a relocalised box at 0.3\n"
                   "times its score) or 'edgeboxes' (EdgeBoxes' objectness, the edge stage's own ranking,\n"
-                  "without the relocalised boxes)")
+                  "without the relocalised boxes); detect/proposal_ranking.h")
       ->capture_default_str()
-      ->check(CLI::IsMember({"detector", "edgeboxes"}));
+      ->check(CLI::IsMember({"fused", "detector", "edgeboxes"}));
   cmd->add_option("--relocalise", o.relocalise,
                   "Relocalisation: the side moves (each side one working pixel in or out) of this many best\n"
                   "boxes are scored too and listed among the proposals, not painted into the map: they\n"

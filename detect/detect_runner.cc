@@ -105,35 +105,15 @@ cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat
   return overlay;
 }
 
-std::string ProposalOrderName(ProposalOrder order) {
-  return order == ProposalOrder::kDetectorScore ? "detector" : "edgeboxes";
-}
-
-ProposalOrder ParseProposalOrder(const std::string& name) {
-  if (name == "detector") return ProposalOrder::kDetectorScore;
-  if (name == "edgeboxes") return ProposalOrder::kEdgeBoxes;
-  throw Error("proposal order: expected 'detector' or 'edgeboxes', got '" + name + "'");
-}
-
-std::string ProposalsCsv(const FrameResult& result, cv::Size full_size, ProposalOrder order,
-                         float relocalised_weight) {
-  auto objectness = [&](const ScoredBox& b) {
-    if (order == ProposalOrder::kEdgeBoxes) return b.objectness;
-    return b.relocalised ? relocalised_weight * b.score : b.score;
-  };
-  std::vector<const ScoredBox*> proposals;
-  for (const ScoredBox& b : result.boxes) {
-    if (b.extra_index < 0 && !(b.relocalised && order == ProposalOrder::kEdgeBoxes)) proposals.push_back(&b);
-  }
-  std::stable_sort(proposals.begin(), proposals.end(),
-                   [&](const ScoredBox* a, const ScoredBox* b) { return objectness(*a) > objectness(*b); });
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size, const ProposalRankingOptions& ranking) {
+  const std::vector<RankedProposal> proposals = RankProposals(result.boxes, ranking);
   const cv::Rect2f image(0, 0, static_cast<float>(full_size.width), static_cast<float>(full_size.height));
   std::ostringstream out;
   out << "x,y,w,h,objectness\n" << std::fixed;
-  for (const ScoredBox* b : proposals) {
-    const cv::Rect2f r = b->box & image;
+  for (const RankedProposal& p : proposals) {
+    const cv::Rect2f r = p.box->box & image;
     out << std::setprecision(1) << r.x << "," << r.y << "," << r.width << "," << r.height << ","
-        << std::setprecision(6) << objectness(*b) << "\n";
+        << std::setprecision(6) << p.value << "\n";
   }
   return out.str();
 }
@@ -204,6 +184,9 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   detector_options.variant = ScoringVariantFromString(options.variant);
   if (options.relocalise >= 0) detector_options.relocalisation.count = options.relocalise;
   if (options.proposal_nms > 0) detector_options.proposals.beta = options.proposal_nms;
+  ProposalRankingOptions ranking;
+  ranking.order = options.proposal_order;
+  ranking.relocalised_weight = detector_options.relocalisation.rank_weight;
 
   DetectRunSummary summary;
   std::string jsonl;
@@ -251,8 +234,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
             }
             if (options.write_proposals) {
               WriteFileAtomic(out_dir / (frame.name + "_proposals.csv"),
-                              ProposalsCsv(r, r.probability.size(), options.proposal_order,
-                                           detector_options.relocalisation.rank_weight));
+                              ProposalsCsv(r, r.probability.size(), ranking));
             }
             jsonl += FrameResultJson(r, selection.root.string(), id.ToString(), frame.name, i) + "\n";
           },

@@ -12,7 +12,7 @@
 //   <frame>_proposals.csv  with --proposals: every proposal the detector
 //                        scored, the relocalised ones included (header
 //                        x,y,w,h,objectness; full-image pixels), best first
-//                        by ProposalOrder
+//                        by ProposalOrder (detect/proposal_ranking.h)
 // and OUT/detections.jsonl: one JSON object per frame
 //   {"root", "sequence", "frame", "index", "has_pair", "timings_ms": {...},
 //    "obstacles": [{"box": [x, y, w, h], "score", "mean_probability", "area_px",
@@ -28,25 +28,9 @@
 #include <vector>
 
 #include "detect/detector.h"
+#include "detect/proposal_ranking.h"
 
 namespace org::detect {
-
-// The order, and the objectness column, of <frame>_proposals.csv.
-//  - kDetectorScore: the detector's score of each box, its forest's
-//    predicted IoU with an obstacle (the score the map is painted with).
-//    The forests re-rank the EdgeBoxes pool (the proposals, and their mirror
-//    splits, of detect/box_proposals.h) the way a second-stage proposal
-//    scorer does: on a 1080p validation render the top 1000 by it hold a
-//    box of IoU >= 0.7 with 70.9% of the obstacles, as many as the whole
-//    pool, against 59.1% for the top 1000 by EdgeBoxes' objectness
-//    (session 15). The relocalised boxes come in at a weight (ProposalsCsv).
-//  - kEdgeBoxes: EdgeBoxes' objectness (the edge stage's own ranking).
-enum class ProposalOrder { kDetectorScore, kEdgeBoxes };
-
-// "detector" or "edgeboxes" (the --proposals-order values).
-std::string ProposalOrderName(ProposalOrder order);
-// Throws org::Error naming the value and the accepted ones.
-ProposalOrder ParseProposalOrder(const std::string& name);
 
 struct DetectRunOptions {
   std::filesystem::path model_path;   // *.orgmodel
@@ -61,7 +45,7 @@ struct DetectRunOptions {
   MapOverrides map;                   // the map's options (empty / < 0: the detector's defaults)
   bool write_images = true;           // prob/mask/overlay PNGs
   bool write_proposals = false;       // <frame>_proposals.csv
-  ProposalOrder proposal_order = ProposalOrder::kDetectorScore;
+  ProposalOrder proposal_order = ProposalOrder::kFused;
   int relocalise = -1;                // best boxes side-moved (< 0: the detector's default; 0 = off)
   float proposal_nms = -1;            // ProposalOptions::beta (<= 0: detection's, DetectionProposalOptions)
   int max_frames = 0;                 // per sequence, 0 = all
@@ -87,17 +71,10 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
 cv::Mat MakeOverlay(const cv::Mat& bgr, const FrameResult& result, const cv::Mat& label);
 
 // The proposals of a result as CSV (see the file comment): the boxes that
-// are proposals (not a caller's extra boxes), x,y,w,h in full-image pixels,
-// clipped to the image of `full_size`, and the objectness `order` ranks by,
-// in decreasing order (ties: the detector's order). The relocalised boxes
-// (detect/box_relocalisation.h) are listed in the detector order only, at
-// `relocalised_weight` times their score (the column holds that product):
-// near copies of a box listed before them, they come after the distinct
-// boxes of similar score. The edge stage never proposed them, so the
-// EdgeBoxes order leaves them out.
-std::string ProposalsCsv(const FrameResult& result, cv::Size full_size,
-                         ProposalOrder order = ProposalOrder::kDetectorScore,
-                         float relocalised_weight = RelocalisationOptions{}.rank_weight);
+// are proposals (not a caller's extra boxes) in the order of `ranking`
+// (detect/proposal_ranking.h), x,y,w,h in full-image pixels, clipped to the
+// image of `full_size`, and the order's value as the objectness column.
+std::string ProposalsCsv(const FrameResult& result, cv::Size full_size, const ProposalRankingOptions& ranking = {});
 
 // JSON line of one frame's result.
 std::string FrameResultJson(const FrameResult& result, const std::string& root, const std::string& sequence,

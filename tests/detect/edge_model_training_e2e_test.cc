@@ -117,8 +117,8 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
             0)
       << out;
   EXPECT_TRUE(std::filesystem::exists(dir_->path() / "det" / "detections.jsonl"));
-  // --proposals: one CSV per frame, best first by the detector's score; the
-  // EdgeBoxes order lists the same boxes but the relocalised ones.
+  // --proposals: one CSV per frame, best first by the default (fused) order;
+  // the EdgeBoxes order lists the same boxes but the relocalised ones.
   ASSERT_EQ(org::testing::RunCommand(binary + " detect " + data.string() + " --model " + (moved / "m.orgmodel").string() +
                                          " -o " + (dir_->path() / "det-eb").string() +
                                          " --no-images --proposals --proposals-order edgeboxes",
@@ -147,8 +147,8 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
       }
     }
     EXPECT_FALSE(boxes[1].empty()) << entry.path();
-    // The detector order lists the pool and the relocalised boxes (side
-    // moves of the best), the EdgeBoxes order the pool alone.
+    // The fused order lists the pool and the relocalised boxes (side moves
+    // of the best), the EdgeBoxes order the pool alone.
     EXPECT_TRUE(std::includes(boxes[0].begin(), boxes[0].end(), boxes[1].begin(), boxes[1].end())) << entry.path();
     EXPECT_GT(boxes[0].size(), boxes[1].size()) << entry.path();
   }
