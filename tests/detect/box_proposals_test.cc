@@ -156,6 +156,15 @@ TEST_F(BoxProposals, AgreesWithOpenCvEdgeBoxes) {
   EXPECT_LT(proposals_->size(), rects.size() * 3);
 }
 
+// Flat red rectangles on a 320x180 floor of faint noise (`seed`).
+cv::Mat RedObjectsOnAGrainyFloor(const std::vector<cv::Rect>& objects, int seed) {
+  cv::Mat image(180, 320, CV_8UC3);
+  cv::RNG rng(seed);
+  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(150, 140, 150), cv::Scalar(4, 4, 4));
+  for (const cv::Rect& r : objects) cv::rectangle(image, r, cv::Scalar(40, 40, 200), cv::FILLED);
+  return image;
+}
+
 // Small and thin objects at the working size (a 16 x 8 px wallet, a 4 x 20 px
 // stool leg, a 10 x 10 px box) on a grainy floor, few boxes, one refined:
 // most of the detector's boxes are unrefined windows (refine_top 1000 of
@@ -163,11 +172,7 @@ TEST_F(BoxProposals, AgreesWithOpenCvEdgeBoxes) {
 // edges. With the inset, the edges (just outside a narrow object) go too.
 TEST(EdgeBoxTightening, SmallAndThinObjectsGetTightBoxes) {
   const std::vector<cv::Rect> objects = {{60, 50, 16, 8}, {150, 40, 4, 20}, {230, 110, 10, 10}};
-  cv::Mat image(180, 320, CV_8UC3);
-  cv::RNG rng(5);
-  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(150, 140, 150), cv::Scalar(4, 4, 4));
-  for (const cv::Rect& r : objects) cv::rectangle(image, r, cv::Scalar(40, 40, 200), cv::FILLED);
-  const EdgeMap edges = CreateEdgeDetector({})->Detect(image);
+  const EdgeMap edges = CreateEdgeDetector({})->Detect(RedObjectsOnAGrainyFloor(objects, 5));
   auto boxes_of = [&](bool tighten, int inset, int refine_top) {
     ProposalOptions o;
     o.max_boxes = 30;
@@ -206,10 +211,7 @@ TEST(EdgeBoxTightening, SmallAndThinObjectsGetTightBoxes) {
 // (tighten_to_border; without it the side stops a pixel short).
 TEST(EdgeBoxTightening, ObjectsCutByTheBorderKeepTheirBoxToIt) {
   const std::vector<cv::Rect> objects = {{100, 150, 40, 30}, {290, 60, 30, 36}, {0, 20, 24, 30}};
-  cv::Mat image(180, 320, CV_8UC3);
-  cv::RNG rng(8);
-  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(150, 140, 150), cv::Scalar(4, 4, 4));
-  for (const cv::Rect& r : objects) cv::rectangle(image, r, cv::Scalar(40, 40, 200), cv::FILLED);
+  const cv::Mat image = RedObjectsOnAGrainyFloor(objects, 8);
   const EdgeMap edges = CreateEdgeDetector({})->Detect(image);
   auto best_boxes = [&](bool to_border) {
     ProposalOptions o;
