@@ -331,7 +331,7 @@ void AddDetectCommand(CLI::App& root) {
                 "--proposals-order");
   cmd->add_option("--proposals-order", args->proposal_order,
                   "Order and objectness column of <frame>_proposals.csv: 'fused' (reciprocal rank fusion of\n"
-                  "the two below, 1/(400 + detector rank) + 0.3/(400 + EdgeBoxes rank), scaled so that a box\n"
+                  "the two below, 1/(400 + detector rank) + 0.2/(400 + EdgeBoxes rank), scaled so that a box\n"
                   "first in both has 1: the detector's order for its first hundreds of boxes, with\n"
                   "EdgeBoxes' best brought in, for the obstacles the forests rank badly on a look they were\n"
                   "not trained on), 'detector' (the detector's score of each box, its forest's predicted\n"

@@ -24,10 +24,12 @@
 //    trained on they rank thin ones badly (cables on a plain-look 1280x720
 //    render: a box of IoU >= 0.7 in the top 1000 for 21% by the detector,
 //    42% by EdgeBoxes). A large k keeps the fusion close to the detector's
-//    order for its first hundreds of boxes and brings in EdgeBoxes' best.
-//    k 400, w 0.3: issue 14 note, session 17 (top 1000 at IoU 0.7 on four
-//    validation renders 80.6 / 85.8 / 72.7 / 77.0 by the detector, 80.6 /
-//    86.3 / 77.7 / 76.6 fused).
+//    order for its first hundreds of boxes and brings in EdgeBoxes' best;
+//    the price is the detector's boxes of ranks 800-1000, pushed past 1000.
+//    k 400, w 0.2 (issue 14 note, session 17): top 1000 at IoU 0.7 on five
+//    validation renders 80.6 / 85.8 / 72.7 / 77.0 / 70.2 by the detector,
+//    80.6 / 86.3 / 74.4 / 77.0 / 70.2 fused; w 0.3 gave 80.6 / 86.3 / 77.7 /
+//    76.6 / 68.1.
 
 #include <string>
 #include <vector>
@@ -47,7 +49,7 @@ struct ProposalRankingOptions {
   ProposalOrder order = ProposalOrder::kFused;
   float relocalised_weight = 0.3f;   // RelocalisationOptions::rank_weight
   float fusion_k = 400.f;            // kFused: k
-  float fusion_edgeboxes_weight = 0.3f;  // kFused: w
+  float fusion_edgeboxes_weight = 0.2f;  // kFused: w
   bool Check(std::string* why) const;
 };
 

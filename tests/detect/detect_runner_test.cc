@@ -95,7 +95,7 @@ TEST(ProposalsCsv, DetectorOrderRanksByTheForestScore) {
 // The default order fuses the two: here the detector's second box is
 // EdgeBoxes' last and EdgeBoxes' first is the detector's third. With a
 // small k the ranks weigh heavily: 1/(1 + r_d) + 2/(1 + r_e) puts the
-// EdgeBoxes favourite first; with the default k (400) and w (0.3) the
+// EdgeBoxes favourite first; with the default k (400) and w (0.2) the
 // detector's order holds for so few boxes.
 TEST(ProposalsCsv, FusedOrderMixesTheDetectorsAndEdgeBoxesRanks) {
   FrameResult result;
@@ -117,8 +117,8 @@ TEST(ProposalsCsv, FusedOrderMixesTheDetectorsAndEdgeBoxesRanks) {
   const auto defaults = ParseRows(ProposalsCsv(result, cv::Size(1920, 1080)), &header);
   ASSERT_EQ(defaults.size(), 3u);
   EXPECT_DOUBLE_EQ(defaults[0][0], 30);  // first in the detector's order and second in EdgeBoxes'
-  EXPECT_NEAR(defaults[0][4], (1.0 / 400 + 0.3 / 401) * 400 / 1.3, 1e-6);
-  EXPECT_DOUBLE_EQ(defaults[1][0], 1800);  // 1/401 + 0.3/402 beats 1/402 + 0.3/400
+  EXPECT_NEAR(defaults[0][4], (1.0 / 400 + 0.2 / 401) * 400 / 1.2, 1e-6);
+  EXPECT_DOUBLE_EQ(defaults[1][0], 1800);  // 1/401 + 0.2/402 beats 1/402 + 0.2/400
   EXPECT_DOUBLE_EQ(defaults[2][0], 300);
 }
 
