@@ -348,7 +348,7 @@ void AddDetectCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--proposal-nms", o.proposal_nms,
                   "IoU above which EdgeBoxes' NMS drops a proposal for a better one (<= 0 = detection's\n"
-                  "0.85: the forests re-rank the pool, and the near copies are what IoU 0.7 needs; the\n"
+                  "0.9: the forests re-rank the pool, and the near copies are what IoU 0.7 needs; the\n"
                   "forests were trained on 0.75, which gives slightly fewer false blobs)")
       ->capture_default_str();
   cmd->callback([args] {
@@ -391,7 +391,7 @@ void AddBenchCommand(CLI::App& root) {
                   "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
       ->capture_default_str();
   cmd->add_option("--proposal-nms", args->proposal_nms,
-                  "EdgeBoxes' NMS IoU (<= 0 = detection's 0.85; the forests were trained on 0.75)")
+                  "EdgeBoxes' NMS IoU (<= 0 = detection's 0.9; the forests were trained on 0.75)")
       ->capture_default_str();
   cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
       ->capture_default_str();

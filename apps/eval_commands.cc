@@ -173,7 +173,7 @@ void AddEvalCommands(CLI::App& root) {
                  "trained; see `org train --refine-max-boxes`)");
   eval->add_option("--proposal-nms", o.proposal_nms,
                    "IoU above which EdgeBoxes' NMS drops a proposal for a better one (<= 0 = detection's\n"
-                   "0.85; the forests were trained on 0.75, which gives slightly fewer false blobs and\n"
+                   "0.9; the forests were trained on 0.75, which gives slightly fewer false blobs and\n"
                    "fewer boxes at IoU 0.7; detect/detector.h DetectionProposalOptions)")
       ->capture_default_str();
   eval->add_option("--large-boxes", o.large_boxes,

@@ -68,7 +68,7 @@ bool DetectRunOptions::Check(std::string* why) const {
   if (!(mask_threshold >= 0 && mask_threshold < 1)) return fail("--mask-threshold must be in [0, 1)");
   if (min_travel_m < 0) return fail("--min-travel must be >= 0");
   if (max_frames < 0) return fail("--max-frames must be >= 0");
-  if (!(proposal_nms <= 1)) return fail("--proposal-nms must be <= 1 (<= 0 = detection's 0.85)");
+  if (!(proposal_nms <= 1)) return fail("--proposal-nms must be <= 1 (<= 0 = detection's 0.9)");
   return map.Check(why);
 }
 

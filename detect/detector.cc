@@ -68,7 +68,7 @@ ScoredBy RouteBox(const BoxGeometry& geometry, bool has_pair, ScoringVariant var
 
 ProposalOptions DetectionProposalOptions() {
   ProposalOptions options;
-  options.beta = 0.85f;
+  options.beta = 0.9f;
   options.tighten_to_border = true;
   return options;
 }

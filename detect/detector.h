@@ -98,13 +98,15 @@ enum class HomographySource {
 cv::Size WorkingSize(cv::Size full_size, int working_width);
 
 // The proposal options of detection: EdgeBoxes' (box_proposals.h) but NMS
-// at beta 0.85 rather than 0.75. The forests re-rank the pool, so the boxes
-// NMS at 0.75 removes (near copies of a better box, IoU 0.75-0.85) are the
+// at beta 0.9 rather than 0.75. The forests re-rank the pool, so the boxes
+// NMS at 0.75 removes (near copies of a better box, IoU 0.75-0.9) are the
 // ones that fit an obstacle at IoU 0.7 where the better box misses it. On
-// 1920x1080, 1280x720 and 640x360 validation renders (issue 14 note, session
-// 16) it raised the obstacles with a box of IoU >= 0.7 among the first 1000
-// rows of the proposals by 0.4 to 2.6 points, with ITPR at FPR 2% the same
-// or up to 0.9 points higher and MIFP up to 0.09 higher. And tightened sides
+// 1920x1080, 1280x720 and 640x360 validation renders (issue 14 note,
+// session 16) 0.85 raised the obstacles with a box of IoU >= 0.7 among the
+// first 1000 rows of the proposals by 0.4 to 2.6 points, with ITPR at FPR 2%
+// the same or up to 0.9 points higher and MIFP up to 0.09 higher; on five
+// renders (session 17, with the borders and the fused order) 0.9 raised
+// them by -0.9 to +2.1 points (up on four), ITPR by 0 to +0.8. And tightened sides
 // stay on the image border (ProposalOptions::tighten_to_border). Training
 // keeps 0.75 and the old tightening (TrainingDetectorDefaults: the shipped
 // forests were trained on that pool).

@@ -26,10 +26,10 @@
 //    42% by EdgeBoxes). A large k keeps the fusion close to the detector's
 //    order for its first hundreds of boxes and brings in EdgeBoxes' best;
 //    the price is the detector's boxes of ranks 800-1000, pushed past 1000.
-//    k 400, w 0.2 (issue 14 note, session 17): top 1000 at IoU 0.7 on five
-//    validation renders 80.6 / 85.8 / 72.7 / 77.0 / 70.2 by the detector,
-//    80.6 / 86.3 / 74.4 / 77.0 / 70.2 fused; w 0.3 gave 80.6 / 86.3 / 77.7 /
-//    76.6 / 68.1.
+//    k 400, w 0.2 (issue 14 note, session 17; detection's NMS then at 0.85):
+//    top 1000 at IoU 0.7 on five validation renders 80.6 / 85.8 / 72.7 /
+//    77.0 / 70.2 by the detector, 80.6 / 86.3 / 74.4 / 77.0 / 70.2 fused;
+//    w 0.3 gave 80.6 / 86.3 / 77.7 / 76.6 / 68.1.
 
 #include <string>
 #include <vector>

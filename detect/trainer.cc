@@ -21,7 +21,7 @@ DetectorOptions TrainingDetectorDefaults() {
   DetectorOptions options;
   options.proposals.mirror_splits = options.max_proposals;
   // The pool of EdgeBoxes' NMS at 0.75, as the shipped forests were trained
-  // on (detection's 0.85, DetectionProposalOptions, was measured at detection only).
+  // on (detection's 0.9, DetectionProposalOptions, was measured at detection only).
   options.proposals.beta = ProposalOptions().beta;
   // Likewise the boxes and edges at the image border (detection's:
   // ProposalOptions::tighten_to_border, EdgeOptions::full_border_votes).

@@ -210,7 +210,7 @@ bool EvalOptions::Check(std::string* why) const {
   else if (!(common_pair_travel_m >= 0)) *why = "common pair travel must be >= 0 m (0 = off)";
   else if (!(lost_fb_error >= 0)) *why = "lost fb error must be >= 0 px (0 = the detector's default)";
   else if (!(map_min_score < 1)) *why = "map min score must be < 1 (< 0 = the paper's 0.25)";
-  else if (!(proposal_nms <= 1)) *why = "proposal NMS must be <= 1 (<= 0 = detection's 0.85)";
+  else if (!(proposal_nms <= 1)) *why = "proposal NMS must be <= 1 (<= 0 = detection's 0.9)";
   else if (!map_overrides.Check(why)) return false;
   else if (yaw_refinement != "model" && yaw_refinement != "on" && yaw_refinement != "off")
     *why = "yaw refinement must be model, on or off, not '" + yaw_refinement + "'";
