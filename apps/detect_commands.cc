@@ -11,6 +11,7 @@
 #include "apps/command_groups.h"
 #include "apps/dataset_inputs.h"
 #include "apps/map_options.h"
+#include "apps/proposal_options.h"
 #include "capture/dataset/sequence.h"
 #include "core/error.h"
 #include "core/logging.h"
@@ -346,11 +347,7 @@ void AddDetectCommand(CLI::App& root) {
                   "hedge EdgeBoxes' boxes, which lie on the working grid, for a consumer matching at IoU\n"
                   "0.7 (detect/box_relocalisation.h; 0 = off; < 0 = the detector's default, 50)")
       ->capture_default_str();
-  cmd->add_option("--proposal-nms", o.proposal_nms,
-                  "IoU above which EdgeBoxes' NMS drops a proposal for a better one (<= 0 = detection's\n"
-                  "0.9: the forests re-rank the pool, and the near copies are what IoU 0.7 needs; the\n"
-                  "forests were trained on 0.75, which gives slightly fewer false blobs)")
-      ->capture_default_str();
+  AddProposalNmsOption(cmd, &o.proposal_nms);
   cmd->callback([args] {
     detect::DetectRunOptions options = args->options;
     options.model_path = args->model;
@@ -390,9 +387,7 @@ void AddBenchCommand(CLI::App& root) {
   cmd->add_option("--tracking-width", args->tracking_width,
                   "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
       ->capture_default_str();
-  cmd->add_option("--proposal-nms", args->proposal_nms,
-                  "EdgeBoxes' NMS IoU (<= 0 = detection's 0.9; the forests were trained on 0.75)")
-      ->capture_default_str();
+  AddProposalNmsOption(cmd, &args->proposal_nms);
   cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
       ->capture_default_str();
   cmd->add_option("--tracker-points", args->tracker_points,

@@ -11,6 +11,7 @@
 #include "apps/command_groups.h"
 #include "apps/dataset_inputs.h"
 #include "apps/map_options.h"
+#include "apps/proposal_options.h"
 #include "core/error.h"
 #include "core/logging.h"
 #include "core/atomic_file.h"
@@ -171,11 +172,7 @@ void AddEvalCommands(CLI::App& root) {
   eval->add_flag("--refine-max-boxes", o.refine_at_least_max_boxes,
                  "Proposals: refine as many sliding windows as proposals are kept (off = the model's, as\n"
                  "trained; see `org train --refine-max-boxes`)");
-  eval->add_option("--proposal-nms", o.proposal_nms,
-                   "IoU above which EdgeBoxes' NMS drops a proposal for a better one (<= 0 = detection's\n"
-                   "0.9; the forests were trained on 0.75, which gives slightly fewer false blobs and\n"
-                   "fewer boxes at IoU 0.7; detect/detector.h DetectionProposalOptions)")
-      ->capture_default_str();
+  AddProposalNmsOption(eval, &o.proposal_nms);
   eval->add_option("--large-boxes", o.large_boxes,
                    "Proposals: boxes kept from the large-box search on top of the others (< 0 = the model's, as\n"
                    "trained; 0 = off; see `org train --large-boxes`)")
