@@ -348,6 +348,7 @@ void AddDetectCommand(CLI::App& root) {
                   "0.7 (detect/box_relocalisation.h; 0 = off; < 0 = the detector's default, 50)")
       ->capture_default_str();
   AddProposalNmsOption(cmd, &o.proposal_nms);
+  AddFarFloorOptions(cmd, &o.far_floor);
   cmd->callback([args] {
     detect::DetectRunOptions options = args->options;
     options.model_path = args->model;
@@ -367,6 +368,7 @@ void AddBenchCommand(CLI::App& root) {
     std::string model = "data/models/default.orgmodel", root;
     int width = 1920, height = 1080, repeats = 5, working_width = 0, tracking_width = 0, max_proposals = -1;
     float proposal_nms = -1;
+    detect::FarFloorOverrides far_floor;
     int tracker_points = -1, tracker_window = -1, tracker_iterations = -1;
     detect::MapOverrides map;
   };
@@ -388,6 +390,7 @@ void AddBenchCommand(CLI::App& root) {
                   "Width in px of the images LK tracks on (0 = the model's; the model's 0 = the working width)")
       ->capture_default_str();
   AddProposalNmsOption(cmd, &args->proposal_nms);
+  AddFarFloorOptions(cmd, &args->far_floor);
   cmd->add_option("--max-proposals", args->max_proposals, "Proposals scored (-1 = the default)")
       ->capture_default_str();
   cmd->add_option("--tracker-points", args->tracker_points,
@@ -406,6 +409,7 @@ void AddBenchCommand(CLI::App& root) {
     if (args->tracking_width > 0) options.tracking_width = args->tracking_width;
     if (args->max_proposals >= 0) options.max_proposals = args->max_proposals;
     if (args->proposal_nms > 0) options.proposals.beta = args->proposal_nms;
+    args->far_floor.ApplyTo(&options.far_floor);
     if (args->tracker_points >= 0) options.tracker.max_points = args->tracker_points;
     if (args->tracker_window >= 0) options.tracker.window = args->tracker_window;
     if (args->tracker_iterations >= 0) options.tracker.max_iterations = args->tracker_iterations;

@@ -173,6 +173,7 @@ void AddEvalCommands(CLI::App& root) {
                  "Proposals: refine as many sliding windows as proposals are kept (off = the model's, as\n"
                  "trained; see `org train --refine-max-boxes`)");
   AddProposalNmsOption(eval, &o.proposal_nms);
+  AddFarFloorOptions(eval, &o.far_floor);
   eval->add_option("--large-boxes", o.large_boxes,
                    "Proposals: boxes kept from the large-box search on top of the others (< 0 = the model's, as\n"
                    "trained; 0 = off; see `org train --large-boxes`)")

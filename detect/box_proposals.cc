@@ -38,6 +38,10 @@ bool ProposalOptions::Check(std::string* why) const {
   if (!(cluster_min_mag >= 0.f)) out << "proposals.cluster_min_mag must be >= 0, got " << cluster_min_mag << "; ";
   if (!(max_aspect_ratio >= 1.f)) out << "proposals.max_aspect_ratio must be >= 1, got " << max_aspect_ratio << "; ";
   if (!(min_box_area_1080p >= 1.f)) out << "proposals.min_box_area_1080p must be >= 1, got " << min_box_area_1080p << "; ";
+  if (!(max_box_area_1080p == 0.f || max_box_area_1080p >= min_box_area_1080p)) {
+    out << "proposals.max_box_area_1080p must be 0 (no limit) or >= min_box_area_1080p (" << min_box_area_1080p
+        << "), got " << max_box_area_1080p << "; ";
+  }
   if (!(gamma > 0.f)) out << "proposals.gamma must be > 0, got " << gamma << "; ";
   if (!(kappa > 0.f)) out << "proposals.kappa must be > 0, got " << kappa << "; ";
   if (why) *why = out.str();
@@ -53,6 +57,11 @@ float MinBoxArea(const ProposalOptions& options, cv::Size image_size) {
   return options.min_box_area_1080p * static_cast<float>(image_size.area()) / (1920.f * 1080.f);
 }
 
+float MaxBoxArea(const ProposalOptions& options, cv::Size image_size) {
+  if (options.max_box_area_1080p <= 0.f) return std::numeric_limits<float>::infinity();
+  return options.max_box_area_1080p * static_cast<float>(image_size.area()) / (1920.f * 1080.f);
+}
+
 ProposalOptions LargeBoxSearchOptions(const ProposalOptions& options, cv::Size image_size) {
   ProposalOptions large = options;
   const float side = options.large_min_side * static_cast<float>(std::min(image_size.width, image_size.height));
@@ -64,8 +73,10 @@ ProposalOptions LargeBoxSearchOptions(const ProposalOptions& options, cv::Size i
   return large;
 }
 
-bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area) {
-  return width * height >= min_area && std::max(width / height, height / width) <= options.max_aspect_ratio;
+bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area, float max_area) {
+  const float area = width * height;
+  return area >= min_area && area <= max_area &&
+         std::max(width / height, height / width) <= options.max_aspect_ratio;
 }
 
 namespace {
@@ -499,13 +510,17 @@ std::vector<WindowTask> WindowGrid(const ProposalOptions& o, int rows, int cols,
   const float ar_step = (1.f + alpha) / (2.f * alpha);
   const float min_area = MinBoxArea(o, cv::Size(cols, rows));
   const float min_size = std::sqrt(std::max(min_area, 4.f));
+  // Windows up to a refinement's reach above the largest area (a side moves
+  // by at most half the step between scales, so 1 / alpha in area).
+  const float max_window_area = MaxBoxArea(o, cv::Size(cols, rows)) / alpha;
   const int ar_radius = static_cast<int>(std::log(o.max_aspect_ratio) / std::log(ar_step * ar_step));
   const int scale_count = static_cast<int>(std::ceil(std::log(std::max(cols, rows) / min_size) / std::log(scale_step)));
   std::vector<WindowTask> tasks;
   for (int si = 0; si < scale_count; ++si) {
+    const float size = min_size * std::pow(scale_step, static_cast<float>(si));
+    if (size * size > max_window_area) break;
     for (int a = 0; a <= 2 * ar_radius; ++a) {
       const float ar = std::pow(ar_step, static_cast<float>(a - ar_radius));
-      const float size = min_size * std::pow(scale_step, static_cast<float>(si));
       const int bh = static_cast<int>(size / ar), bw = static_cast<int>(size * ar);
       const int kr = std::max(2, static_cast<int>(bh * step_ratio));
       const int kc = std::max(2, static_cast<int>(bw * step_ratio));
@@ -656,8 +671,8 @@ static std::vector<Box> GreedyNms(const std::vector<Box>& boxes, const ProposalO
   return kept;
 }
 
-static bool WithinSizeLimits(const Box& b, const ProposalOptions& o, float min_area) {
-  return WithinSizeLimits(static_cast<float>(b.Width()), static_cast<float>(b.Height()), o, min_area);
+static bool WithinSizeLimits(const Box& b, const ProposalOptions& o, float min_area, float max_area) {
+  return WithinSizeLimits(static_cast<float>(b.Width()), static_cast<float>(b.Height()), o, min_area, max_area);
 }
 
 // ProposalOptions::tighten on the boxes NMS kept (in decreasing score): each
@@ -667,10 +682,11 @@ static bool WithinSizeLimits(const Box& b, const ProposalOptions& o, float min_a
 static std::vector<Box> TightenAndSuppress(const EdgeBoxScorer::State& s, const ProposalOptions& o,
                                            std::vector<Box> kept) {
   const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
+  const float max_area = MaxBoxArea(o, cv::Size(s.cols, s.rows));
   cv::parallel_for_(cv::Range(0, static_cast<int>(kept.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
       const Box t = TightenBox(s, kept[i], o.tighten_inset_px, o.tighten_to_border);  // same score
-      if (WithinSizeLimits(t, o, min_area)) kept[i] = t;
+      if (WithinSizeLimits(t, o, min_area, max_area)) kept[i] = t;
     }
   }, 16);
   return GreedyNms(kept, o);
@@ -695,8 +711,9 @@ static std::vector<Box> RefineAndSuppress(const EdgeBoxScorer::State& s, const P
   stats->refine_ms += MillisecondsSince(phase);
   phase = Clock::now();
   const float min_area = MinBoxArea(o, cv::Size(s.cols, s.rows));
+  const float max_area = MaxBoxArea(o, cv::Size(s.cols, s.rows));
   boxes.erase(std::remove_if(boxes.begin(), boxes.end(),
-                             [&](const Box& b) { return !WithinSizeLimits(b, o, min_area); }),
+                             [&](const Box& b) { return !WithinSizeLimits(b, o, min_area, max_area); }),
               boxes.end());
   std::sort(boxes.begin(), boxes.end(), Better);
 

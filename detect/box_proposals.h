@@ -7,6 +7,7 @@
 // perimeter^kappa. Parameters of reference_notes, pipeline item 2, with
 // areas given at 1920x1080 and scaled to the working image size.
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct ProposalOptions {
   float cluster_min_mag = 0.5f;
   float max_aspect_ratio = 6.f;
   float min_box_area_1080p = 600.f;  // px at 1920x1080, scaled by the image area
+  // At most this area (px at 1920x1080, scaled likewise; 0 = no limit):
+  // windows larger than it by more than a refinement can shrink them are not
+  // searched (the far-floor search, far_floor_proposals.h, wants only small boxes).
+  float max_box_area_1080p = 0.f;
   float gamma = 2.f;       // affinity sensitivity
   float kappa = 1.7f;      // box size normalisation
   // Refinement: the original stops when both steps are <= 2 px (about +-4 px
@@ -123,15 +128,18 @@ int RefineCount(const ProposalOptions& options);
 
 // min_box_area_1080p scaled to an image of `image_size` (px).
 float MinBoxArea(const ProposalOptions& options, cv::Size image_size);
+// max_box_area_1080p scaled likewise; infinity when it is 0.
+float MaxBoxArea(const ProposalOptions& options, cv::Size image_size);
 
 // The options of the large-box search (ProposalOptions::large_boxes) in an
 // image of `image_size`: its least box area is (large_min_side times the
 // shorter side)^2, its max_boxes large_boxes, no mirror splits.
 ProposalOptions LargeBoxSearchOptions(const ProposalOptions& options, cv::Size image_size);
 
-// Whether a width x height px box meets the size limits: area >= min_area
-// (MinBoxArea) and aspect ratio <= max_aspect_ratio.
-bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area);
+// Whether a width x height px box meets the size limits: min_area <= area
+// <= max_area (MinBoxArea, MaxBoxArea) and aspect ratio <= max_aspect_ratio.
+bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area,
+                      float max_area = std::numeric_limits<float>::infinity());
 
 struct ProposalStats {
   size_t candidates = 0;  // sliding-window boxes looked at (twice when retried)

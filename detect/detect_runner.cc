@@ -30,11 +30,12 @@ struct TimedStage {
   const char* label;
   double StageTimings::*field;
 };
-constexpr std::array<TimedStage, 13> kTimedStages = {{
+constexpr std::array<TimedStage, 14> kTimedStages = {{
     {"prepare", "prepare (resize, pyramid)", &StageTimings::prepare},
     {"edges", "edges", &StageTimings::edges},
     {"edge_points", "edge points", &StageTimings::edge_points},
     {"proposals", "proposals", &StageTimings::proposals},
+    {"far_floor", "far-floor proposals", &StageTimings::far_floor},
     {"tracking", "tracking (LK fwd+bwd)", &StageTimings::tracking},
     {"parallax", "parallax", &StageTimings::parallax},
     {"plane_sweep", "plane sweep", &StageTimings::plane_sweep},
@@ -184,6 +185,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   detector_options.variant = ScoringVariantFromString(options.variant);
   if (options.relocalise >= 0) detector_options.relocalisation.count = options.relocalise;
   if (options.proposal_nms > 0) detector_options.proposals.beta = options.proposal_nms;
+  options.far_floor.ApplyTo(&detector_options.far_floor);
   ProposalRankingOptions ranking;
   ranking.order = options.proposal_order;
   ranking.relocalised_weight = detector_options.relocalisation.rank_weight;

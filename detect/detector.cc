@@ -84,7 +84,7 @@ bool DetectorOptions::Check(std::string* why) const {
   if (tracking_width > 0 && tracking_width < 32) return fail("tracking_width must be >= 32 px");
   if (max_proposals < 0) return fail("max_proposals must be >= 0 (0 = all)");
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
-  return edges.Check(why) && points.Check(why) && proposals.Check(why) && pairing.Check(why) &&
+  return edges.Check(why) && points.Check(why) && proposals.Check(why) && far_floor.Check(why) && pairing.Check(why) &&
          tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && geometry_proposals.Check(why) &&
          map.Check(why) && instances.Check(why) && relocalisation.Check(why);
 }
@@ -202,6 +202,10 @@ FrameContext Detector::Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base)
     if (track != bgr.size()) cv::resize(gray, gray, track, 0, 0, cv::INTER_AREA);
     context.tracking = BuildTrackingImage(gray, options_.tracker);
   }
+  if (options_.far_floor.enabled && calibration_.has_ground) {
+    const cv::Range rows = FarFloorRows(WorkingCamera(bgr.size()), calibration_.ground, work, options_.far_floor);
+    context.far_floor = CutFarFloorBand(bgr, work, rows, options_.far_floor);
+  }
   return context;
 }
 
@@ -232,6 +236,25 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   const EdgeBoxScorer& scorer = *a.scorer;
   std::vector<BoxProposal> proposals = scorer.Propose();
   a.timings.proposals = MillisecondsSince(t);
+  // The far floor's boxes: full-image pixels (their finer sides), and the
+  // same in working pixels with the working edges' objectness.
+  std::vector<std::pair<BoxProposal, cv::Rect2f>> far_floor;
+  if (!current.far_floor.empty()) {
+    t = Clock::now();
+    const FarFloorBand& band = current.far_floor;
+    const EdgeMap band_edges = options_.far_floor.edges == FarFloorEdges::kGuided
+                                   ? GuidedFarFloorEdges(band, a.edges, f)
+                                   : edge_detector_->Detect(band.bgr);
+    const double frame_area =
+        (a.full_size.width / band.full_from_band_x) * (a.full_size.height / band.full_from_band_y);
+    const ProposalOptions search = FarFloorSearchOptions(proposal_options, options_.far_floor, band.bgr.size(), frame_area);
+    for (const cv::Rect2f& full : ProposeOnFarFloor(band, band_edges, search)) {
+      const cv::Rect2f work(static_cast<float>(full.x * f), static_cast<float>(full.y * f),
+                            static_cast<float>(full.width * f), static_cast<float>(full.height * f));
+      far_floor.push_back({{work, scorer.Score(work)}, full});
+    }
+    a.timings.far_floor = MillisecondsSince(t);
+  }
 
   const CameraModel camera = WorkingCamera(a.full_size);
   a.has_pair = previous != nullptr;
@@ -314,6 +337,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   const BoxDescriber& describer = *a.describer;
   std::vector<std::pair<BoxProposal, int>> boxes;  // (box, extra index)
   for (const BoxProposal& p : proposals) boxes.push_back({p, -1});
+  for (const auto& [p, full] : far_floor) boxes.push_back({p, -1});
   if (extra_work_boxes) {
     for (size_t k = 0; k < extra_work_boxes->size(); ++k) {
       BoxProposal extra{cv::Rect2f((*extra_work_boxes)[k]), 0.f};
@@ -333,6 +357,10 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
     const auto& [p, extra_index] = boxes[i];
     all[i] = describer.Describe(p.box, p.objectness);
     all[i].extra_index = extra_index;
+    // The far floor's boxes come right after the proposals and keep their finer sides.
+    if (i >= proposals.size() && i - proposals.size() < far_floor.size() && all[i].work_box.area() > 0) {
+      all[i].box = far_floor[i - proposals.size()].second;
+    }
   });
   a.boxes.reserve(all.size());
   for (ScoredBox& b : all) {

@@ -3,6 +3,8 @@
 // The obstacle detector of the paper (Xue et al., IJCV 2023), end to end:
 //
 //   image t --> edges --> edge points --> box proposals ----------+
+//                 \--> far-floor proposals (the far floor's band at  |
+//                      1.75 times the working scale, far_floor_proposals.h)
 //                              |                                  |
 //   image s (earlier frame, paired by travelled distance)         v
 //        \-> forward-backward LK of the edge points --> the odometry step's
@@ -55,6 +57,7 @@
 #include "detect/box_relocalisation.h"
 #include "detect/edge_map.h"
 #include "detect/edge_points.h"
+#include "detect/far_floor_proposals.h"
 #include "detect/frame_pairing.h"
 #include "detect/obstacle_model.h"
 #include "detect/obstacle_instances.h"
@@ -120,6 +123,7 @@ struct DetectorOptions {
   EdgePointOptions points;
   ProposalOptions proposals = DetectionProposalOptions();
   int max_proposals = 3000;      // strongest proposals scored (0 = all)
+  FarFloorOptions far_floor;     // finer proposals for the far floor's small obstacles (with a ground plane)
   PairingOptions pairing;
   TrackerOptions tracker;
   YawRefinementOptions yaw_refinement;  // the step's yaw from the tracks (odometry homography only)
@@ -147,12 +151,13 @@ struct FrameContext {
   TrackingImage tracking;       // at the tracking size (TrackingSize)
   Rigid3 odom_from_base;
   cv::Size full_size;           // the input image's size
+  FarFloorBand far_floor;       // the far floor at a finer scale (empty: off, no ground plane, no finer look)
 };
 
 // Which forest scored a box (kAGR: the variant's geometry forest).
 // Stage timings of one frame (ms).
 struct StageTimings {
-  double prepare = 0, edges = 0, edge_points = 0, proposals = 0, tracking = 0, parallax = 0,
+  double prepare = 0, edges = 0, edge_points = 0, proposals = 0, far_floor = 0, tracking = 0, parallax = 0,
          plane_sweep = 0, features = 0, scoring = 0, relocalisation = 0, map = 0, instances = 0, total = 0;
 };
 

@@ -23,6 +23,10 @@ namespace org::detect {
 struct EdgeMap {
   cv::Mat strength;
   cv::Mat orientation;
+  // The strength before thinning (CV_32F, [0, 1]): the structured forest's
+  // probabilities, the gradient detector's dense strength (empty where a
+  // detector has none). The far-floor stage's guided edges read it.
+  cv::Mat soft;
 };
 
 enum class EdgeMethod {

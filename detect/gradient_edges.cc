@@ -158,11 +158,13 @@ EdgeMap GradientEdgeDetector::Detect(const cv::Mat& bgr) const {
     edges.strength = SuppressNonMaxima(dense, gradient_normal, options_.nms_radius, margin, min_strength);
     ZeroBorderAndWeak(&edges.strength, min_strength);
     edges.orientation = ComputeEdgeOrientation(dense, edges.strength);
+    edges.soft = dense;
   } else {
     const cv::Mat dense = DenseStrength(bgr);
     edges.orientation = ComputeEdgeOrientation(dense);
     edges.strength = SuppressNonMaxima(dense, edges.orientation, options_.nms_radius, margin, min_strength);
     ZeroBorderAndWeak(&edges.strength, min_strength);
+    edges.soft = dense;
   }
   if (options_.aggregation == EdgeAggregation::kFragments) {
     BlendWithFragmentMeans(&edges.strength, static_cast<float>(options_.min_strength),

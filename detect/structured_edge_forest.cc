@@ -288,18 +288,31 @@ cv::Mat StructuredEdgeForest::PredictDense(const cv::Mat& rgb, bool opencv_chann
   });
   const float vote = 2.f * o.stride * o.stride / (o.inner_size * o.inner_size) / nte;
   const int inner = o.inner_size;
-  for (int i = 0; i < height; ++i) {
-    for (int j = 0; j < width; ++j) {
-      for (int k = 0; k < nte; ++k) {
-        const StructuredEdgeTree& tree = trees[((i + j) % (2 * nte) + k) % nt];
-        const auto& bins = tree.boundary[leaves[(static_cast<size_t>(i) * width + j) * nte + k]];
-        for (uint16_t b : bins) {
-          const int row = i * o.stride + b % inner, col = j * o.stride + b / inner;
-          if (row < out.rows && col < out.cols) out.at<float>(row, col) += vote;
+  // Votes, in stripes of output rows side by side: a stripe takes the
+  // locations whose inner patch reaches its rows and adds their votes there
+  // only, in the serial loop's (i, j, k) order, so every pixel sums its
+  // votes in the same order as one loop would (bit-identical).
+  constexpr int kStripes = 4;
+  const int stripe_rows = (out.rows + kStripes - 1) / kStripes;
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& range) {
+    for (int stripe = range.start; stripe < range.end; ++stripe) {
+      const int row0 = stripe * stripe_rows, row1 = std::min(out.rows, row0 + stripe_rows);
+      const int i0 = std::max(0, (row0 - inner + 1 + o.stride - 1) / o.stride);
+      const int i1 = std::min(height, (row1 + o.stride - 1) / o.stride);  // i * stride < row1
+      for (int i = i0; i < i1; ++i) {
+        for (int j = 0; j < width; ++j) {
+          for (int k = 0; k < nte; ++k) {
+            const StructuredEdgeTree& tree = trees[((i + j) % (2 * nte) + k) % nt];
+            const auto& bins = tree.boundary[leaves[(static_cast<size_t>(i) * width + j) * nte + k]];
+            for (uint16_t b : bins) {
+              const int row = i * o.stride + b % inner, col = j * o.stride + b / inner;
+              if (row >= row0 && row < row1 && col < out.cols) out.at<float>(row, col) += vote;
+            }
+          }
         }
       }
     }
-  }
+  }, kStripes);
   return TriangleSmooth(out, 1);
 }
 

@@ -45,6 +45,7 @@ EdgeMap StructuredEdgeDetector::Detect(const cv::Mat& bgr) const {
   edges.strength = SuppressNonMaxima(dense, edges.orientation, 2, 1.f);
   cv::min(cv::max(edges.strength, 0.0), 1.0, edges.strength);
   BlendWithFragmentMeans(&edges.strength, 0.02f, options_.fragment_weight);
+  cv::min(cv::max(dense, 0.0), 1.0, edges.soft);
   return edges;
 }
 

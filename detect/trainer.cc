@@ -30,6 +30,7 @@ DetectorOptions TrainingDetectorDefaults() {
   // shipped ones on three validation renders (issue 14 note, session 17).
   options.proposals.tighten_to_border = false;
   options.edges.full_border_votes = false;
+  options.far_floor.enabled = false;  // detection's finer far-floor boxes (far_floor_proposals.h); not in the shipped forests' pool
   options.confidence_threshold = 0;  // AGR scores every box with geometry (TrainOptions::agr_min_confidence)
   options.map.plane_sweep.enabled = false;  // training reads box scores, never the map (detection's default: on)
   return options;

@@ -238,6 +238,7 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
   if (options.refine_best_direction) detector_options.proposals.refine_best_direction = true;
   if (options.large_boxes >= 0) detector_options.proposals.large_boxes = options.large_boxes;
   if (options.proposal_nms > 0) detector_options.proposals.beta = options.proposal_nms;
+  options.far_floor.ApplyTo(&detector_options.far_floor);
   if (options.lost_fb_error > 0) detector_options.parallax.lost_fb_error = static_cast<float>(options.lost_fb_error);
   if (options.confidence_threshold >= 0) detector_options.confidence_threshold = options.confidence_threshold;
   if (options.yaw_refinement != "model") detector_options.yaw_refinement.enabled = options.yaw_refinement == "on";
@@ -439,6 +440,8 @@ EvalReport RunEvalImpl(const std::vector<std::filesystem::path>& roots, const Ev
                      {"refine_best_direction", detector_options.proposals.refine_best_direction},
                      {"large_boxes", detector_options.proposals.large_boxes},
                      {"proposal_nms", detector_options.proposals.beta},
+                     {"far_floor", detector_options.far_floor.enabled},
+                     {"far_floor_scale", detector_options.far_floor.scale},
                      {"map", detect::MapNormalisationToString(detector_options.map.normalisation)},
                      {"map_floor", detector_options.map.normalisation_floor},
                      {"map_min_score", detector_options.map.min_score},

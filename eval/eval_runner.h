@@ -62,6 +62,7 @@ struct EvalOptions {
   bool refine_best_direction = false;
   int large_boxes = -1;  // ProposalOptions::large_boxes (< 0 = the model's)
   float proposal_nms = -1;  // ProposalOptions::beta (<= 0 = detection's, DetectionProposalOptions)
+  detect::FarFloorOverrides far_floor;  // the far-floor proposals' options (empty / < 0: the detector's)
   // > 0: evaluate only the labelled frames that have a partner at this
   // travel, so that runs with different min_travel_m score the same frames.
   double common_pair_travel_m = 0;

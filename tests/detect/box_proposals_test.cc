@@ -91,6 +91,26 @@ TEST_F(BoxProposals, Deterministic) {
   }
 }
 
+// A largest box area: every box within it, the three objects (about 3000
+// px of the 320x180 image) still boxed; without it, larger boxes come too.
+TEST_F(BoxProposals, MaxBoxAreaKeepsTheSmallBoxesOnly) {
+  ProposalOptions options;
+  options.max_box_area_1080p = 4000.f * (1920.f * 1080.f) / (320.f * 180.f);  // 4000 px here
+  EXPECT_NEAR(MaxBoxArea(options, cv::Size(320, 180)), 4000.f, 0.5f);
+  const std::vector<BoxProposal> small = ProposeBoxes(*edges_, options);
+  ASSERT_FALSE(small.empty());
+  std::vector<cv::Rect2f> boxes;
+  for (const BoxProposal& p : small) {
+    EXPECT_LE(p.box.area(), 4000.f) << p.box;
+    boxes.push_back(p.box);
+  }
+  for (const cv::Rect& object : kObjects) EXPECT_GT(BestIoU(boxes, object, 20), 0.8f) << object;
+  size_t larger = 0;
+  for (const BoxProposal& p : *proposals_) larger += p.box.area() > 4000.f;
+  EXPECT_GT(larger, 0u);
+  EXPECT_TRUE(std::isinf(MaxBoxArea(ProposalOptions(), cv::Size(320, 180))));
+}
+
 TEST_F(BoxProposals, NmsAndMaxBoxes) {
   for (bool tighten : {false, true}) {
     ProposalOptions options;
@@ -471,6 +491,10 @@ TEST(BoxProposalOptions, Check) {
   options.large_min_side = 0.f;
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("large_min_side"), std::string::npos);
+  options.large_min_side = 0.15f;
+  options.max_box_area_1080p = 100.f;  // below min_box_area_1080p
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("max_box_area_1080p"), std::string::npos);
   EdgeMap edges{cv::Mat(50, 50, CV_32F, cv::Scalar(0)), cv::Mat(50, 50, CV_32F, cv::Scalar(0))};
   EXPECT_THROW(ProposeBoxes(edges, options), UsageError);
   EXPECT_TRUE(ProposeBoxes(edges).empty());

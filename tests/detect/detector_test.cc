@@ -133,6 +133,68 @@ TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
   EXPECT_EQ(with.Analyze(t, nullptr).boxes.size(), plain.Analyze(t, nullptr).boxes.size());
 }
 
+// Far-floor proposals: on a 1280x720 frame, twice the working width, with a ground
+// plane, the band's boxes come after the edge boxes, keep their finer sides
+// in full-image pixels (off the working grid of 2 px), lie in the band's
+// rows, and one fits the wallet 2.5 m ahead (IoU > 0.5); without a ground plane or a
+// finer look there are none.
+TEST(Detector, FarFloorBoxesComeWithTheirFinerSides) {
+  sim::SimSequenceSpec spec;
+  spec.width = 1280;
+  spec.height = 720;
+  spec.frames = 1;
+  spec.obstacles = {sim::ObstacleType::kWallet};
+  spec.obstacle_distance = 2.5;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  DetectorOptions options;
+  options.working_width = 640;
+  options.far_floor.enabled = false;
+  const Detector off(options, seq.calibration, ObstacleModel());
+  options.far_floor.enabled = true;
+  // The band's own edges (gradient, as the working ones here): the guided
+  // edges follow the working edges, whose gradient flavour resolves a
+  // wallet worse than the learned ones (far_floor_proposals_test.cc checks them).
+  options.far_floor.edges = FarFloorEdges::kDetector;
+  const Detector on(options, seq.calibration, ObstacleModel());
+  const FrameContext context = on.Prepare(seq.images[0], seq.odom_from_base[0]);
+  ASSERT_FALSE(context.far_floor.empty());
+  EXPECT_EQ(context.far_floor.bgr.cols, 1120);  // 1.75 times the working width
+  const FrameAnalysis a_off = off.Analyze(off.Prepare(seq.images[0], seq.odom_from_base[0]), nullptr);
+  const FrameAnalysis a_on = on.Analyze(context, nullptr);
+  ASSERT_GT(a_on.boxes.size(), a_off.boxes.size());
+  EXPECT_GT(a_on.timings.far_floor, 0.0);
+  const cv::Rect2f obstacle(cv::boundingRect(seq.labels[0] >= 2));
+  ASSERT_GT(obstacle.area(), 50.f);
+  double best_working = 0, best_far = 0;  // box IoU with the wallet's label
+  int off_grid = 0;
+  const cv::Rect& rows = context.far_floor.full_rows;
+  for (size_t i = 0; i < a_on.boxes.size(); ++i) {
+    const ScoredBox& b = a_on.boxes[i];
+    const double iou = BoxIoU(b.box, obstacle);
+    if (i < a_off.boxes.size()) {
+      best_working = std::max(best_working, iou);
+      continue;
+    }
+    best_far = std::max(best_far, iou);
+    off_grid += std::fmod(b.box.x, 2.f) != 0.f || std::fmod(b.box.y, 2.f) != 0.f;
+    EXPECT_GE(b.box.y, rows.y);
+    EXPECT_LE(b.box.y + b.box.height, rows.y + rows.height);
+    EXPECT_NEAR(b.work_box.x, b.box.x / 2, 1.0) << "the features see the box at the working scale";
+  }
+  EXPECT_GT(off_grid, 0);
+  // The wallet and its reflection make one blob to gradient edges; a band
+  // box still fits the wallet alone (box mapping checked: a wrong scale or
+  // offset would leave it nowhere near).
+  EXPECT_GT(best_far, 0.5) << "obstacle " << obstacle << ", best working box " << best_working;
+  CalibrationBundle no_ground = seq.calibration;
+  no_ground.has_ground = false;
+  const Detector blind(options, no_ground, ObstacleModel());
+  EXPECT_TRUE(blind.Prepare(seq.images[0], seq.odom_from_base[0]).far_floor.empty());
+  options.working_width = 1280;
+  const Detector full(options, seq.calibration, ObstacleModel());
+  EXPECT_TRUE(full.Prepare(seq.images[0], seq.odom_from_base[0]).far_floor.empty()) << "no finer look at 1280";
+}
+
 // The plane sweep's evidence is computed for paired frames when the map
 // uses it (the default), and its reflection on the glossy floor reads as
 // below it more than the obstacle does.
