@@ -70,6 +70,10 @@ bool RowsAtDistance(const CameraModel& camera, const GroundPlane& ground, cv::Si
     const double lateral = distance * (-4.0 + 8.0 * i / (kSamples - 1));  // up to 76 degrees to each side
     const Eigen::Vector3d p = foot + distance * forward + lateral * right + height * n;
     if (p.z() <= 1e-3) continue;
+    // Outside the view before distortion: skipped (a distortion polynomial
+    // can fold such points back into the image).
+    const double pinhole_x = camera.fx * p.x() / p.z() + camera.cx;
+    if (pinhole_x < -0.25 * size.width || pinhole_x > 1.25 * size.width) continue;
     const Eigen::Vector2d px = camera.Project(p);
     if (!(px.x() >= 0 && px.x() < size.width) || !std::isfinite(px.y())) continue;
     *lowest = any ? std::max(*lowest, px.y()) : px.y();
