@@ -381,7 +381,7 @@ EdgeMap SquareOnTexture(const cv::Rect& square, int fragments, float texture_str
     put(square.x, y, 0.6f, vertical);
     put(square.br().x - 1, y, 0.6f, vertical);
   }
-  return {strength, orientation};
+  return {strength, orientation, {}};
 }
 
 TEST(EdgeBoxRefinement, LargeStraightSidedObjectGetsItsBox) {
@@ -444,7 +444,7 @@ EdgeMap SquareAmongClutter(const cv::Rect& square, int clutter) {
     ++placed;
   }
   outline(square, 0.6f);
-  return {strength, orientation};
+  return {strength, orientation, {}};
 }
 
 TEST(EdgeBoxLargeBoxes, LargeFlatObjectGetsItsBoxOnTopOfMaxBoxes) {
@@ -495,7 +495,7 @@ TEST(BoxProposalOptions, Check) {
   options.max_box_area_1080p = 100.f;  // below min_box_area_1080p
   EXPECT_FALSE(options.Check(&why));
   EXPECT_NE(why.find("max_box_area_1080p"), std::string::npos);
-  EdgeMap edges{cv::Mat(50, 50, CV_32F, cv::Scalar(0)), cv::Mat(50, 50, CV_32F, cv::Scalar(0))};
+  EdgeMap edges{cv::Mat(50, 50, CV_32F, cv::Scalar(0)), cv::Mat(50, 50, CV_32F, cv::Scalar(0)), {}};
   EXPECT_THROW(ProposeBoxes(edges, options), UsageError);
   EXPECT_TRUE(ProposeBoxes(edges).empty());
 }

@@ -58,7 +58,7 @@ TEST(EdgePoints, MinStrengthAndEmptyMaps) {
   options.min_strength = 0.5f;
   options.keep_fraction = 1.0;
   EXPECT_EQ(SelectEdgePoints(TenSegments(), options).size(), 6u * 20u);  // strengths 0.52 .. 0.92
-  EdgeMap empty{cv::Mat(10, 10, CV_32F, cv::Scalar(0)), cv::Mat(10, 10, CV_32F, cv::Scalar(0))};
+  EdgeMap empty{cv::Mat(10, 10, CV_32F, cv::Scalar(0)), cv::Mat(10, 10, CV_32F, cv::Scalar(0)), {}};
   EXPECT_TRUE(SelectEdgePoints(empty).empty());
   options.keep_fraction = 0;
   EXPECT_THROW(SelectEdgePoints(TenSegments(), options), Error);
