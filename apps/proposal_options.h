@@ -13,8 +13,9 @@ namespace org::apps {
 // <= 0 keeps detection's default.
 CLI::Option* AddProposalNmsOption(CLI::App* cmd, float* beta);
 
-// --far-floor, --far-floor-scale, --far-floor-near, --far-floor-far,
-// --far-floor-boxes: the finer far-floor proposals (detect/far_floor_proposals.h).
+// --far-floor, --far-floor-edges, --far-floor-scale, --far-floor-near,
+// --far-floor-far, --far-floor-boxes: the finer far-floor proposals
+// (detect/far_floor_proposals.h) into *overrides.
 void AddFarFloorOptions(CLI::App* cmd, detect::FarFloorOverrides* overrides);
 
 }  // namespace org::apps
