@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "detect/floor_position.h"
 
 namespace org::detect {
 
@@ -55,20 +56,13 @@ namespace {
 // Rows where the floor points at `distance` ahead (raised by `height`)
 // appear, across the field of view: the lowest and highest of those inside
 // the image's columns; false when none is.
-bool RowsAtDistance(const CameraModel& camera, const GroundPlane& ground, cv::Size size, double distance,
-                    double height, double* lowest, double* highest) {
-  const Eigen::Vector3d n = ground.normal.normalized();
-  const Eigen::Vector3d foot = -ground.distance * n;
-  const Eigen::Vector3d z(0, 0, 1);
-  Eigen::Vector3d forward = z - z.dot(n) * n;
-  if (forward.norm() < 1e-6) return false;  // looking straight down: no "ahead"
-  forward.normalize();
-  const Eigen::Vector3d right = forward.cross(n);
+bool RowsAtDistance(const CameraModel& camera, const FloorFrame& floor, cv::Size size, double distance, double height,
+                    double* lowest, double* highest) {
   bool any = false;
   constexpr int kSamples = 121;
   for (int i = 0; i < kSamples; ++i) {
     const double lateral = distance * (-4.0 + 8.0 * i / (kSamples - 1));  // up to 76 degrees to each side
-    const Eigen::Vector3d p = foot + distance * forward + lateral * right + height * n;
+    const Eigen::Vector3d p = floor.foot + distance * floor.forward + lateral * floor.right + height * floor.normal;
     if (p.z() <= 1e-3) continue;
     // Outside the view before distortion: skipped (a distortion polynomial
     // can fold such points back into the image).
@@ -87,10 +81,12 @@ bool RowsAtDistance(const CameraModel& camera, const GroundPlane& ground, cv::Si
 
 cv::Range FarFloorRows(const CameraModel& camera, const GroundPlane& ground, cv::Size work_size,
                        const FarFloorOptions& options) {
+  const std::optional<FloorFrame> floor = FloorFrameOf(ground);
+  if (!floor) return cv::Range(0, 0);  // looking straight down: no "ahead"
   double near_low = 0, near_high = 0, far_low = 0, far_high = 0;
-  const bool near_seen = RowsAtDistance(camera, ground, work_size, options.near_distance, 0, &near_low, &near_high);
+  const bool near_seen = RowsAtDistance(camera, *floor, work_size, options.near_distance, 0, &near_low, &near_high);
   const bool far_seen =
-      RowsAtDistance(camera, ground, work_size, options.far_distance, options.max_height, &far_low, &far_high);
+      RowsAtDistance(camera, *floor, work_size, options.far_distance, options.max_height, &far_low, &far_high);
   if (!near_seen && !far_seen) return cv::Range(0, 0);
   // A side not seen lies beyond the image (the near floor below it, the far
   // floor above it), as the camera looks down at the floor ahead.

@@ -7,16 +7,25 @@
 
 namespace org::detect {
 
+std::optional<FloorFrame> FloorFrameOf(const GroundPlane& ground) {
+  FloorFrame frame;
+  frame.normal = ground.normal.normalized();
+  frame.foot = -ground.distance * frame.normal;
+  const Eigen::Vector3d z(0, 0, 1);
+  frame.forward = z - z.dot(frame.normal) * frame.normal;
+  if (frame.forward.norm() <= 1e-6) return std::nullopt;
+  frame.forward.normalize();
+  frame.right = frame.forward.cross(frame.normal);
+  return frame;
+}
+
 FloorPosition::FloorPosition(const CameraModel& camera, const GroundPlane& ground)
-    : camera_(camera), normal_(ground.normal.normalized()), height_(ground.distance) {
+    : camera_(camera), height_(ground.distance) {
   const std::string why = ground.Validate();
   ORG_CHECK(why.empty()) << "floor position: bad ground plane: " << why;
-  foot_ = -height_ * normal_;
-  const Eigen::Vector3d z(0, 0, 1);
-  forward_ = z - z.dot(normal_) * normal_;
-  ORG_CHECK(forward_.norm() > 1e-6) << "floor position: the camera looks straight at the floor";
-  forward_.normalize();
-  right_ = forward_.cross(normal_);
+  const std::optional<FloorFrame> frame = FloorFrameOf(ground);
+  ORG_CHECK(frame.has_value()) << "floor position: the camera looks straight at the floor";
+  floor_ = *frame;
 }
 
 FloorPositionFeatures FloorPosition::Of(const cv::Rect& box) const {
@@ -24,17 +33,17 @@ FloorPositionFeatures FloorPosition::Of(const cv::Rect& box) const {
   const Eigen::Vector3d ray = camera_.Unproject(bottom_centre);
 
   double distance = kMaxFloorDistance, range = kMaxFloorDistance;
-  const double along_normal = normal_.dot(ray);
+  const double along_normal = floor_.normal.dot(ray);
   if (along_normal < 0) {
     const Eigen::Vector3d on_floor = (-height_ / along_normal) * ray;
-    const double forward = (on_floor - foot_).dot(forward_);
+    const double forward = (on_floor - floor_.foot).dot(floor_.forward);
     if (forward < kMaxFloorDistance) {
       distance = std::max(0.0, forward);
       range = std::min(on_floor.norm(), kMaxFloorDistance);
     }
   }
-  const Eigen::Vector3d laid = ray - along_normal * normal_;
-  const double bearing = std::atan2(laid.dot(right_), laid.dot(forward_));
+  const Eigen::Vector3d laid = ray - along_normal * floor_.normal;
+  const double bearing = std::atan2(laid.dot(floor_.right), laid.dot(floor_.forward));
   return {static_cast<float>(distance), static_cast<float>(bearing),
           static_cast<float>(box.width * range / camera_.fx), static_cast<float>(box.height * range / camera_.fy)};
 }

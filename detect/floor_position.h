@@ -28,6 +28,7 @@
 // gets a nearer distance and a larger size than the object would.
 
 #include <array>
+#include <optional>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -42,6 +43,14 @@ inline constexpr double kMaxFloorDistance = 20.0;  // metres; beyond any indoor 
 
 using FloorPositionFeatures = std::array<float, kNumFloorPositionFeatures>;
 
+// The floor's axes as the camera sees them (camera frame): the unit normal
+// n, the camera's foot F = -d n, the forward axis f and the right axis l
+// above. nullopt when the optical axis is along the normal (no forward).
+struct FloorFrame {
+  Eigen::Vector3d normal, foot, forward, right;
+};
+std::optional<FloorFrame> FloorFrameOf(const GroundPlane& ground);
+
 class FloorPosition {
  public:
   // `camera`: the camera of the working image (CameraModel::Scaled);
@@ -53,7 +62,7 @@ class FloorPosition {
 
  private:
   CameraModel camera_;
-  Eigen::Vector3d normal_, foot_, forward_, right_;
+  FloorFrame floor_;
   double height_;
 };
 
