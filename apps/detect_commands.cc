@@ -342,10 +342,12 @@ void AddDetectCommand(CLI::App& root) {
       ->capture_default_str()
       ->check(CLI::IsMember({"fused", "detector", "edgeboxes"}));
   cmd->add_option("--relocalise", o.relocalise,
-                  "Relocalisation: the side moves (each side one working pixel in or out) of this many best\n"
-                  "boxes are scored too and listed among the proposals, not painted into the map: they\n"
-                  "hedge EdgeBoxes' boxes, which lie on the working grid, for a consumer matching at IoU\n"
-                  "0.7 (detect/box_relocalisation.h; 0 = off; < 0 = the detector's default, 50)")
+                  "Relocalisation: the side moves (each side one working pixel in or out) and share moves\n"
+                  "(the bottom side in by a quarter and a half of the height, the top by a quarter: a box\n"
+                  "reaching into the obstacle's reflection or shadow) of this many best boxes are scored\n"
+                  "too and listed among the proposals, not painted into the map: they hedge EdgeBoxes'\n"
+                  "boxes for a consumer matching at IoU 0.7 (detect/box_relocalisation.h; 0 = off; < 0 =\n"
+                  "the detector's default, 50)")
       ->capture_default_str();
   AddProposalNmsOption(cmd, &o.proposal_nms);
   AddFarFloorOptions(cmd, &o.far_floor);

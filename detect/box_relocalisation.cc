@@ -1,6 +1,8 @@
 #include "detect/box_relocalisation.h"
 
+#include <cmath>
 #include <unordered_set>
+#include <utility>
 
 namespace org::detect {
 namespace {
@@ -23,6 +25,14 @@ bool RelocalisationOptions::Check(std::string* why) const {
   if (step_px < 1) {
     *why = "relocalisation step must be >= 1 working px, got " + std::to_string(step_px);
     return false;
+  }
+  for (const auto& [name, shares] : {std::pair{"bottom", &bottom_shares}, std::pair{"top", &top_shares}}) {
+    for (float share : *shares) {
+      if (!(share > 0.f && share < 1.f)) {
+        *why = std::string("relocalisation ") + name + " shares must lie in (0, 1), got " + std::to_string(share);
+        return false;
+      }
+    }
   }
   if (!(rank_weight > 0.f && rank_weight <= 1.f)) {
     *why = "relocalisation rank weight must be in (0, 1], got " + std::to_string(rank_weight);
@@ -51,6 +61,20 @@ std::vector<cv::Rect> SideMoves(const cv::Rect& box, cv::Size image_size, int st
   return moves;
 }
 
+std::vector<cv::Rect> ShareMoves(const cv::Rect& box, const std::vector<float>& bottom_shares,
+                                 const std::vector<float>& top_shares) {
+  std::vector<cv::Rect> moves;
+  moves.reserve(bottom_shares.size() + top_shares.size());
+  auto add = [&](int top, int bottom) {
+    const cv::Rect m(box.x, top, box.width, bottom - top);
+    if (m.height >= 2 && m != box) moves.push_back(m);
+  };
+  const int y0 = box.y, y1 = box.y + box.height;
+  for (float share : bottom_shares) add(y0, y1 - static_cast<int>(std::lround(share * box.height)));
+  for (float share : top_shares) add(y0 + static_cast<int>(std::lround(share * box.height)), y1);
+  return moves;
+}
+
 std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& scored, cv::Size image_size,
                                                const RelocalisationOptions& options, std::vector<size_t>* parent) {
   std::unordered_set<cv::Rect, RectHash> seen;
@@ -62,7 +86,9 @@ std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& sco
     const ScoredBox& b = scored[i];
     if (b.extra_index >= 0 || b.relocalised || b.work_box.area() <= 0) continue;
     ++moved;
-    for (const cv::Rect& m : SideMoves(b.work_box, image_size, options.step_px)) {
+    std::vector<cv::Rect> box_moves = SideMoves(b.work_box, image_size, options.step_px);
+    for (const cv::Rect& m : ShareMoves(b.work_box, options.bottom_shares, options.top_shares)) box_moves.push_back(m);
+    for (const cv::Rect& m : box_moves) {
       if (!seen.insert(m).second) continue;
       out.push_back(m);
       parent->push_back(i);

@@ -1,6 +1,7 @@
 #pragma once
 
-// Relocalisation: side moves of the best-scored boxes, scored after the pool.
+// Relocalisation: side and share moves of the best-scored boxes, scored after
+// the pool.
 //
 // EdgeBoxes puts a box's sides on the working pixels whose edges it scores,
 // so every proposal lies on the working grid (3 px at 1920x1080 seen at 640)
@@ -22,6 +23,24 @@
 // boxes, listed at 0.3 times their score, raised the obstacles with a box of
 // IoU >= 0.7 among the first 1000 rows from 72.7% to 77.7% and from 82.0% to
 // 83.7%, the small ones (< 1000 px) from 12.5% to 31.2% and 36.4% to 45.5%.
+//
+// Share moves. A box can also be off by a share of its size, not a pixel:
+// on a glossy floor the outline of an obstacle runs on into its mirror
+// image or its shadow below the contact line, and EdgeBoxes' best box then
+// reaches down into them (a cable on the floor, a stool's legs: the best
+// box 1.3-2 times the obstacle's height, box IoU 0.4-0.6); a box can also
+// take in a strip of the wall base or background above. So each moved box
+// also gets its bottom side moved in by each of `bottom_shares` of its
+// height and its top side by each of `top_shares`, scored and listed as the
+// side moves are; the forests, which see the geometry of the box's lower
+// part (above or below the floor), tell which one fits. On the five
+// validation renders (issue 14 note, session 19) the bottom moved in by a
+// quarter and a half and the top by a quarter raised the obstacles with a
+// box of IoU >= 0.7 in the first 1000 rows from 690 to 698 of 848 (the
+// small ones on the 640x360 render from 29.6% to 40.7%); the left and right
+// sides moved in the same way lost as many as they found (other boxes
+// pushed past row 1000), a count of 100 boxes found no more than 50, and
+// listing the share moves at their full score no more than at rank_weight.
 
 #include <string>
 #include <vector>
@@ -36,6 +55,10 @@ struct RelocalisationOptions {
   int count = 50;            // best boxes (by score) moved; 0 = off
   int step_px = 1;           // working pixels a side moves
   float rank_weight = 0.3f;  // a move's weight in the proposals' detector order
+  // Share moves: the bottom side in by these shares of the box height, the
+  // top side likewise (each in (0, 1); empty = none).
+  std::vector<float> bottom_shares = {0.25f, 0.5f};
+  std::vector<float> top_shares = {0.25f};
   bool Check(std::string* why) const;
 };
 
@@ -45,9 +68,17 @@ struct RelocalisationOptions {
 // clipping leaves equal to `box`, are dropped.
 std::vector<cv::Rect> SideMoves(const cv::Rect& box, cv::Size image_size, int step);
 
-// The boxes to score: the side moves of the first `options.count` boxes of
-// `scored` (in decreasing score) that are proposals (not the caller's extra
-// boxes, not moves themselves), each once, and none whose working box is in
+// The share moves of `box` (working pixels): its bottom side moved in by
+// each of `bottom_shares` of its height (rounded to a pixel), then its top
+// side by each of `top_shares`; moves that leave the box under 2 px high or
+// equal to `box` are dropped.
+std::vector<cv::Rect> ShareMoves(const cv::Rect& box, const std::vector<float>& bottom_shares,
+                                 const std::vector<float>& top_shares);
+
+// The boxes to score: the side moves and share moves of the first
+// `options.count` boxes of `scored` (in decreasing score) that are proposals
+// (not the caller's extra boxes, not moves themselves), each once, and none
+// whose working box is in
 // `scored` already. `parent[i]` is the index in `scored` of the box the i-th
 // move came from (its first, when several give it).
 std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& scored, cv::Size image_size,

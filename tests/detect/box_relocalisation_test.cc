@@ -69,6 +69,8 @@ TEST(RelocalisationCandidates, MovesTheBestProposalsOnce) {
   scored[0].extra_index = 0;  // the caller's box: skipped
   RelocalisationOptions options;
   options.count = 2;
+  options.bottom_shares.clear();  // side moves only (the share moves: the next test)
+  options.top_shares.clear();
   std::vector<size_t> parent;
   const std::vector<cv::Rect> moves = RelocalisationCandidates(scored, cv::Size(640, 360), options, &parent);
   ASSERT_EQ(moves.size(), parent.size());
@@ -88,6 +90,39 @@ TEST(RelocalisationCandidates, MovesTheBestProposalsOnce) {
   EXPECT_TRUE(RelocalisationCandidates(scored, cv::Size(640, 360), options, &parent).empty());
 }
 
+// The bottom side in by each bottom share of the height, the top by each top
+// share, nothing else moved; too thin a result or no change is dropped.
+TEST(ShareMoves, MoveTheBottomAndTopInByTheirShares) {
+  const cv::Rect box(100, 50, 30, 40);
+  const std::vector<cv::Rect> moves = ShareMoves(box, {0.25f, 0.5f}, {0.25f});
+  ASSERT_EQ(moves.size(), 3u);
+  EXPECT_EQ(moves[0], cv::Rect(100, 50, 30, 30));  // bottom in by 10 px
+  EXPECT_EQ(moves[1], cv::Rect(100, 50, 30, 20));  // by 20 px: the upper half
+  EXPECT_EQ(moves[2], cv::Rect(100, 60, 30, 30));  // top in by 10 px
+  // 3 px high: a quarter rounds to 1 px (2 px left), a half to 2 px (1 px
+  // left: dropped); 0.1 of 3 px rounds to 0 (no move: dropped).
+  const std::vector<cv::Rect> thin = ShareMoves(cv::Rect(0, 0, 10, 3), {0.25f, 0.5f, 0.1f}, {0.25f});
+  ASSERT_EQ(thin.size(), 2u);
+  EXPECT_EQ(thin[0], cv::Rect(0, 0, 10, 2));
+  EXPECT_EQ(thin[1], cv::Rect(0, 1, 10, 2));
+  EXPECT_TRUE(ShareMoves(box, {}, {}).empty());
+}
+
+// With the default shares every moved box also gets its share moves, after
+// its side moves and with it as their parent.
+TEST(RelocalisationCandidates, AddTheShareMovesOfEachMovedBox) {
+  const std::vector<ScoredBox> scored = {Box(10, 10, 40, 40, 0.9f), Box(200, 100, 30, 20, 0.6f)};
+  RelocalisationOptions options;
+  options.count = 1;
+  std::vector<size_t> parent;
+  const std::vector<cv::Rect> moves = RelocalisationCandidates(scored, cv::Size(640, 360), options, &parent);
+  ASSERT_EQ(moves.size(), 8u + 3u);
+  for (size_t p : parent) EXPECT_EQ(p, 0u);
+  EXPECT_EQ(moves[8], cv::Rect(10, 10, 40, 30));
+  EXPECT_EQ(moves[9], cv::Rect(10, 10, 40, 20));
+  EXPECT_EQ(moves[10], cv::Rect(10, 20, 40, 30));
+}
+
 TEST(RelocalisationOptions, Check) {
   RelocalisationOptions o;
   std::string why;
@@ -102,6 +137,16 @@ TEST(RelocalisationOptions, Check) {
   o = RelocalisationOptions();
   o.count = -1;
   EXPECT_FALSE(o.Check(&why));
+  for (float bad : {0.f, 1.f, -0.25f}) {
+    o = RelocalisationOptions();
+    o.bottom_shares = {0.25f, bad};
+    EXPECT_FALSE(o.Check(&why)) << bad;
+    EXPECT_NE(why.find("bottom shares"), std::string::npos) << why;
+    o = RelocalisationOptions();
+    o.top_shares = {bad};
+    EXPECT_FALSE(o.Check(&why)) << bad;
+    EXPECT_NE(why.find("top shares"), std::string::npos) << why;
+  }
 }
 
 }  // namespace

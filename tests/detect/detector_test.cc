@@ -335,18 +335,24 @@ TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
   size_t moves = 0;
   std::vector<cv::Rect2f> move_boxes;
   for (size_t i = 0; i < r.boxes.size(); ++i) {
-    if (i > 0) EXPECT_GE(r.boxes[i - 1].score, r.boxes[i].score);
+    if (i > 0) {
+      EXPECT_GE(r.boxes[i - 1].score, r.boxes[i].score);
+    }
     if (!r.boxes[i].relocalised) continue;
     ++moves;
     move_boxes.push_back(cv::Rect2f(r.boxes[i].work_box));
   }
-  EXPECT_GT(moves, 8u * 40u) << "the 50 best boxes' moves, less those in the pool";
-  EXPECT_LE(moves, 8u * 50u);
+  // Eight side moves and three share moves of each of the 50 best boxes,
+  // less those in the pool.
+  EXPECT_GT(moves, 11u * 40u);
+  EXPECT_LE(moves, 11u * 50u);
   EXPECT_EQ(r.boxes.size(), r_off.boxes.size() + moves);
   const std::vector<float> objectness = analysis.scorer->Score(move_boxes);
   size_t j = 0;
   for (const ScoredBox& b : r.boxes) {
-    if (b.relocalised) EXPECT_FLOAT_EQ(b.objectness, objectness[j++]);
+    if (b.relocalised) {
+      EXPECT_FLOAT_EQ(b.objectness, objectness[j++]);
+    }
   }
   for (const ScoredBox& b : r.map_boxes) EXPECT_FALSE(b.relocalised);
   ASSERT_EQ(r.map_boxes.size(), r_off.map_boxes.size());
