@@ -385,14 +385,33 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   const NamedForest& ar = model_.Forest(kForestAR);
   const NamedForest* agr = variant != ScoringVariant::kAR ? &model_.Forest(geometry_forest) : nullptr;
   auto score_boxes = [&](std::vector<ScoredBox>* boxes) {
-    tbb::parallel_for(size_t(0), boxes->size(), [&](size_t i) {
+    // Each forest scores its boxes in blocks, tree by tree (PredictBatch).
+    std::vector<size_t> routed[2];  // indices of the boxes the AR, the AGR forest scores
+    for (size_t i = 0; i < boxes->size(); ++i) {
       ScoredBox& b = (*boxes)[i];
       b.scored_by = RouteBox(b.geometry, analysis.has_pair, variant, options_.confidence_threshold);
-      const NamedForest& forest = b.scored_by == ScoredBy::kAGR ? *agr : ar;
-      float x[kNumBoxFeatures];
-      for (size_t k = 0; k < forest.feature_indices.size(); ++k) x[k] = b.features[forest.feature_indices[k]];
-      b.score = forest.forest.Predict(x);
-    });
+      routed[b.scored_by == ScoredBy::kAGR ? 1 : 0].push_back(i);
+    }
+    for (int f = 0; f < 2; ++f) {
+      const std::vector<size_t>& indices = routed[f];
+      if (indices.empty()) continue;
+      const NamedForest& forest = f == 1 ? *agr : ar;
+      const size_t dims = forest.feature_indices.size();
+      ORG_CHECK(dims <= static_cast<size_t>(kNumBoxFeatures))
+          << "a forest reads " << dims << " features, more than the " << kNumBoxFeatures << " a box has";
+      constexpr size_t kBlock = 256;
+      tbb::parallel_for(size_t(0), (indices.size() + kBlock - 1) / kBlock, [&](size_t block) {
+        const size_t begin = block * kBlock, count = std::min(kBlock, indices.size() - begin);
+        float x[kBlock * kNumBoxFeatures] = {};
+        float score[kBlock];
+        for (size_t i = 0; i < count; ++i) {
+          const ScoredBox& b = (*boxes)[indices[begin + i]];
+          for (size_t k = 0; k < dims; ++k) x[i * dims + k] = b.features[forest.feature_indices[k]];
+        }
+        forest.forest.PredictBatch(x, dims, count, score);
+        for (size_t i = 0; i < count; ++i) (*boxes)[indices[begin + i]].score = score[i];
+      });
+    }
     std::stable_sort(boxes->begin(), boxes->end(), [](const auto& x, const auto& y) { return x.score > y.score; });
   };
   score_boxes(&r.boxes);

@@ -64,6 +64,12 @@ class RegressionForest {
 
   // Mean of the trees' predictions for one sample of num_features() values.
   float Predict(const float* features) const;
+  // Predict() of `n` samples, row i at features + i * stride, into out[i]:
+  // the same values to the bit (each sample sums its trees in the same
+  // order), computed tree by tree over the batch, so that a tree's nodes
+  // (~100 KB for 20 000 samples) stay in cache while the batch walks it
+  // instead of every sample fetching all the trees' nodes (several MB).
+  void PredictBatch(const float* features, size_t stride, size_t n, float* out) const;
   bool empty() const { return trees_.empty(); }
   int num_features() const { return num_features_; }
   int num_trees() const { return static_cast<int>(trees_.size()); }

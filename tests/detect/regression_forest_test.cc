@@ -82,6 +82,28 @@ TEST(RegressionForest, IdenticalForAnyNumberOfThreads) {
   EXPECT_EQ(one_summary.oob_mse, four_summary.oob_mse);
 }
 
+// The batch gives Predict()'s values to the bit, for a batch that is no
+// multiple of its block, rows wider than the forest's features, and none.
+TEST(RegressionForest, PredictBatchEqualsPredictToTheBit) {
+  ForestOptions options;
+  options.num_trees = 20;
+  const RegressionForest forest = RegressionForest::Train(StepData(500, 4), options);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  constexpr size_t kStride = 5, kCount = 700;  // 3 features read of 5
+  std::vector<float> rows(kCount * kStride);
+  for (float& v : rows) v = u(rng);
+  std::vector<float> batch(kCount, -1.f);
+  forest.PredictBatch(rows.data(), kStride, kCount, batch.data());
+  int between = 0;
+  for (size_t i = 0; i < kCount; ++i) {
+    ASSERT_EQ(batch[i], forest.Predict(rows.data() + i * kStride)) << "row " << i;
+    between += batch[i] > 0.05f && batch[i] < 0.95f;
+  }
+  EXPECT_LT(between, static_cast<int>(kCount));  // the step is found, not a constant
+  forest.PredictBatch(rows.data(), kStride, 0, batch.data());  // no rows: nothing read or written
+}
+
 TEST(RegressionForest, LeavesRespectMinNodeSize) {
   ForestOptions options;
   options.num_trees = 1;
