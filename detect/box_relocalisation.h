@@ -32,15 +32,16 @@
 // take in a strip of the wall base or background above. So each moved box
 // also gets its bottom side moved in by each of `bottom_shares` of its
 // height and its top side by each of `top_shares`, scored and listed as the
-// side moves are; the forests, which see the geometry of the box's lower
-// part (above or below the floor), tell which one fits. On the five
-// validation renders (issue 14 note, session 19) the bottom moved in by a
-// quarter and a half and the top by a quarter raised the obstacles with a
-// box of IoU >= 0.7 in the first 1000 rows from 690 to 698 of 848 (the
-// small ones on the 640x360 render from 29.6% to 40.7%); the left and right
-// sides moved in the same way lost as many as they found (other boxes
-// pushed past row 1000), a count of 100 boxes found no more than 50, and
-// listing the share moves at their full score no more than at rank_weight.
+// side moves are, and the forests' scores rank them against their parent
+// (the AGR forest sees whether a box's edge points stand above the floor or
+// lie below it, in the reflection). On the five validation renders (issue
+// 14 note, session 19) the bottom moved in by a quarter and a half and the
+// top by a quarter raised the obstacles with a box of IoU >= 0.7 in the
+// first 1000 rows from 690 to 698 of 848 (the small ones on the 640x360
+// render from 29.6% to 40.7%). Moving the left and right sides in too, and
+// every side out, found one more but lost small ones on two renders; 100
+// boxes instead of 50 one more, at twice the cost; listing the share moves
+// at their full score instead of rank_weight times it one fewer.
 
 #include <string>
 #include <vector>
@@ -78,9 +79,9 @@ std::vector<cv::Rect> ShareMoves(const cv::Rect& box, const std::vector<float>& 
 // The boxes to score: the side moves and share moves of the first
 // `options.count` boxes of `scored` (in decreasing score) that are proposals
 // (not the caller's extra boxes, not moves themselves), each once, and none
-// whose working box is in
-// `scored` already. `parent[i]` is the index in `scored` of the box the i-th
-// move came from (its first, when several give it).
+// whose working box is in `scored` already. `parent[i]` is the index in
+// `scored` of the box the i-th move came from (its first, when several give
+// it).
 std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& scored, cv::Size image_size,
                                                const RelocalisationOptions& options, std::vector<size_t>* parent);
 

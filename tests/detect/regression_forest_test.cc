@@ -95,12 +95,15 @@ TEST(RegressionForest, PredictBatchEqualsPredictToTheBit) {
   for (float& v : rows) v = u(rng);
   std::vector<float> batch(kCount, -1.f);
   forest.PredictBatch(rows.data(), kStride, kCount, batch.data());
-  int between = 0;
+  int low = 0, high = 0;
   for (size_t i = 0; i < kCount; ++i) {
     ASSERT_EQ(batch[i], forest.Predict(rows.data() + i * kStride)) << "row " << i;
-    between += batch[i] > 0.05f && batch[i] < 0.95f;
+    low += batch[i] < 0.1f;
+    high += batch[i] > 0.9f;
   }
-  EXPECT_LT(between, static_cast<int>(kCount));  // the step is found, not a constant
+  // The step is found on both sides (about half the rows each), not a constant.
+  EXPECT_GT(low, 250);
+  EXPECT_GT(high, 250);
   forest.PredictBatch(rows.data(), kStride, 0, batch.data());  // no rows: nothing read or written
 }
 
