@@ -335,9 +335,16 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
                                                      calibration_.has_ground ? &calibration_.ground : nullptr,
                                                      a.has_pair, f);
   const BoxDescriber& describer = *a.describer;
-  std::vector<std::pair<BoxProposal, int>> boxes;  // (box, extra index)
-  for (const BoxProposal& p : proposals) boxes.push_back({p, -1});
-  for (const auto& [p, full] : far_floor) boxes.push_back({p, -1});
+  // What to describe: each box with its extra index (-1: a proposal) and,
+  // for the far floor's boxes, their finer sides in full-image pixels.
+  struct ToDescribe {
+    BoxProposal proposal;
+    int extra_index = -1;
+    std::optional<cv::Rect2f> full_box;
+  };
+  std::vector<ToDescribe> boxes;
+  for (const BoxProposal& p : proposals) boxes.push_back({p, -1, std::nullopt});
+  for (const auto& [p, full] : far_floor) boxes.push_back({p, -1, full});
   if (extra_work_boxes) {
     for (size_t k = 0; k < extra_work_boxes->size(); ++k) {
       BoxProposal extra{cv::Rect2f((*extra_work_boxes)[k]), 0.f};
@@ -349,18 +356,15 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
           extra.objectness = p.objectness;
         }
       }
-      boxes.push_back({extra, static_cast<int>(k)});
+      boxes.push_back({extra, static_cast<int>(k), std::nullopt});
     }
   }
   std::vector<ScoredBox> all(boxes.size());
   tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
-    const auto& [p, extra_index] = boxes[i];
-    all[i] = describer.Describe(p.box, p.objectness);
-    all[i].extra_index = extra_index;
-    // The far floor's boxes come right after the proposals and keep their finer sides.
-    if (i >= proposals.size() && i - proposals.size() < far_floor.size() && all[i].work_box.area() > 0) {
-      all[i].box = far_floor[i - proposals.size()].second;
-    }
+    const ToDescribe& d = boxes[i];
+    all[i] = describer.Describe(d.proposal.box, d.proposal.objectness);
+    all[i].extra_index = d.extra_index;
+    if (d.full_box && all[i].work_box.area() > 0) all[i].box = *d.full_box;
   });
   a.boxes.reserve(all.size());
   for (ScoredBox& b : all) {
@@ -399,7 +403,7 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
       const size_t dims = forest.feature_indices.size();
       ORG_CHECK(dims <= static_cast<size_t>(kNumBoxFeatures))
           << "a forest reads " << dims << " features, more than the " << kNumBoxFeatures << " a box has";
-      constexpr size_t kBlock = 256;
+      constexpr size_t kBlock = RegressionForest::kBatchBlock;
       tbb::parallel_for(size_t(0), (indices.size() + kBlock - 1) / kBlock, [&](size_t block) {
         const size_t begin = block * kBlock, count = std::min(kBlock, indices.size() - begin);
         float x[kBlock * kNumBoxFeatures] = {};

@@ -235,10 +235,9 @@ float RegressionForest::Predict(const float* features) const {
 
 void RegressionForest::PredictBatch(const float* features, size_t stride, size_t n, float* out) const {
   ORG_CHECK(!trees_.empty()) << "predicting with an empty forest";
-  constexpr size_t kBlock = 256;  // samples walking a tree together
-  double sum[kBlock];
-  for (size_t begin = 0; begin < n; begin += kBlock) {
-    const size_t count = std::min(kBlock, n - begin);
+  double sum[kBatchBlock];
+  for (size_t begin = 0; begin < n; begin += kBatchBlock) {
+    const size_t count = std::min(kBatchBlock, n - begin);
     std::fill(sum, sum + count, 0.0);
     for (const Tree& tree : trees_) {
       for (size_t i = 0; i < count; ++i) sum[i] += PredictTree(tree, features + (begin + i) * stride);

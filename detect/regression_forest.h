@@ -69,6 +69,9 @@ class RegressionForest {
   // order), computed tree by tree over the batch, so that a tree's nodes
   // (~100 KB for 20 000 samples) stay in cache while the batch walks it
   // instead of every sample fetching all the trees' nodes (several MB).
+  // Samples that walk a tree together in PredictBatch (callers filling
+  // blocks of rows for it take the same size).
+  static constexpr size_t kBatchBlock = 256;
   void PredictBatch(const float* features, size_t stride, size_t n, float* out) const;
   bool empty() const { return trees_.empty(); }
   int num_features() const { return num_features_; }
