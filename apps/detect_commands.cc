@@ -349,6 +349,13 @@ void AddDetectCommand(CLI::App& root) {
                   "boxes for a consumer matching at IoU 0.7 (detect/box_relocalisation.h; 0 = off; < 0 =\n"
                   "the detector's default, 50)")
       ->capture_default_str();
+  cmd->add_option("--trims", o.trims,
+                  "Edge trims: this many best boxes are also cut to their edges (each side moved in past\n"
+                  "the rows or columns whose edge mass is under a quarter of the box's largest: a margin\n"
+                  "of bare floor or faint texture around a thin obstacle), scored and listed as the\n"
+                  "relocalised boxes are (detect/box_relocalisation.h; 0 = off; < 0 = the detector's\n"
+                  "default, 200)")
+      ->capture_default_str();
   AddProposalNmsOption(cmd, &o.proposal_nms);
   AddFarFloorOptions(cmd, &o.far_floor);
   cmd->callback([args] {

@@ -1,5 +1,6 @@
 #include "detect/box_relocalisation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_set>
 #include <utility>
@@ -20,6 +21,14 @@ struct RectHash {
 bool RelocalisationOptions::Check(std::string* why) const {
   if (count < 0) {
     *why = "relocalisation count must be >= 0 (0 = off), got " + std::to_string(count);
+    return false;
+  }
+  if (trim_count < 0) {
+    *why = "edge trim count must be >= 0 (0 = off), got " + std::to_string(trim_count);
+    return false;
+  }
+  if (!(trim_threshold > 0.f && trim_threshold < 1.f)) {
+    *why = "edge trim threshold must lie in (0, 1), got " + std::to_string(trim_threshold);
     return false;
   }
   if (step_px < 1) {
@@ -75,8 +84,33 @@ std::vector<cv::Rect> ShareMoves(const cv::Rect& box, const std::vector<float>& 
   return moves;
 }
 
+std::optional<cv::Rect> EdgeTrim(const cv::Rect& box, const cv::Mat& edge_integral, float threshold) {
+  const cv::Rect image(0, 0, edge_integral.cols - 1, edge_integral.rows - 1);
+  const cv::Rect b = box & image;
+  if (b.width < 2 || b.height < 2) return std::nullopt;
+  auto at = [&](int y, int x) { return edge_integral.at<double>(y, x); };
+  const int x0 = b.x, y0 = b.y, x1 = b.x + b.width, y1 = b.y + b.height;
+  std::vector<double> rows(b.height), cols(b.width);
+  for (int y = y0; y < y1; ++y) rows[y - y0] = at(y + 1, x1) - at(y + 1, x0) - at(y, x1) + at(y, x0);
+  for (int x = x0; x < x1; ++x) cols[x - x0] = at(y1, x + 1) - at(y0, x + 1) - at(y1, x) + at(y0, x);
+  // [first, last] of the entries of at least `threshold` times the largest.
+  auto span = [threshold](const std::vector<double>& mass) {
+    const double least = threshold * *std::max_element(mass.begin(), mass.end());
+    int first = 0, last = static_cast<int>(mass.size()) - 1;
+    while (first < last && mass[first] < least) ++first;
+    while (last > first && mass[last] < least) --last;
+    return std::pair{first, last};
+  };
+  const auto [top, bottom] = span(rows);
+  const auto [left, right] = span(cols);
+  const cv::Rect trim(cv::Point(x0 + left, y0 + top), cv::Point(x0 + right + 1, y0 + bottom + 1));
+  if (trim.width < 2 || trim.height < 2 || trim == box) return std::nullopt;
+  return trim;
+}
+
 std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& scored, cv::Size image_size,
-                                               const RelocalisationOptions& options, std::vector<size_t>* parent) {
+                                               const RelocalisationOptions& options, std::vector<size_t>* parent,
+                                               const cv::Mat* edge_integral) {
   std::unordered_set<cv::Rect, RectHash> seen;
   for (const ScoredBox& b : scored) seen.insert(b.work_box);
   std::vector<cv::Rect> out;
@@ -91,6 +125,18 @@ std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& sco
     for (const cv::Rect& m : box_moves) {
       if (!seen.insert(m).second) continue;
       out.push_back(m);
+      parent->push_back(i);
+    }
+  }
+  if (edge_integral != nullptr && !edge_integral->empty()) {
+    int trimmed = 0;
+    for (size_t i = 0; i < scored.size() && trimmed < options.trim_count; ++i) {
+      const ScoredBox& b = scored[i];
+      if (b.extra_index >= 0 || b.relocalised || b.work_box.area() <= 0) continue;
+      ++trimmed;
+      const std::optional<cv::Rect> m = EdgeTrim(b.work_box, *edge_integral, options.trim_threshold);
+      if (!m || !seen.insert(*m).second) continue;
+      out.push_back(*m);
       parent->push_back(i);
     }
   }

@@ -1,7 +1,7 @@
 #pragma once
 
-// Relocalisation: side and share moves of the best-scored boxes, scored after
-// the pool.
+// Relocalisation: side moves, share moves and edge trims of the best-scored
+// boxes, scored after the pool.
 //
 // EdgeBoxes puts a box's sides on the working pixels whose edges it scores,
 // so every proposal lies on the working grid (3 px at 1920x1080 seen at 640)
@@ -42,7 +42,26 @@
 // every side out, found one more but lost small ones on two renders; 100
 // boxes instead of 50 one more, at twice the cost; listing the share moves
 // at their full score instead of rank_weight times it one fewer.
+//
+// Edge trims. EdgeBoxes' boxes are tightened to the extent of the edge
+// groups they hold (box_proposals.h), whatever their strength, so a thin obstacle's
+// box keeps a margin of floor texture, grout or a reflection's rim above
+// and below it (a cable's best box 1.3-2 times its height on the
+// validation renders). So the best `trim_count` boxes are also cut to
+// their edges (EdgeTrim): with m(y) the working edge strength summed along
+// row y of the box, its top and bottom sides move in past the rows of
+// m(y) < trim_threshold * max_y m(y), its left and right sides likewise by
+// the columns' sums. The trim is scored and listed as a move. On the five
+// validation renders (issue 14 note, session 20) trims of the 200 best
+// boxes at a quarter raised the obstacles with a box of IoU >= 0.7 in the
+// first 1000 rows from 698 to 704 of 848 (the small ones on the first
+// 1920x1080 render from 43.8% to 50.0%, none lost elsewhere); thresholds
+// of 0.08 / 0.15 / 0.35 / 0.5 found 698 / 701 / 702 / 700 (on 100 or 300
+// boxes); 100 boxes 703, 300 704; a second trim of the top and bottom sides
+// alone found the same obstacles, and with it 300 boxes lost small ones on
+// the 1280x720 render (pushed past row 1000).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,6 +79,10 @@ struct RelocalisationOptions {
   // top side likewise (each in (0, 1); empty = none).
   std::vector<float> bottom_shares = {0.25f, 0.5f};
   std::vector<float> top_shares = {0.25f};
+  // Edge trims (EdgeTrim): of the best `trim_count` boxes (0 = none), cut at
+  // this share of the largest row's (column's) edge mass, in (0, 1).
+  int trim_count = 200;
+  float trim_threshold = 0.25f;
   bool Check(std::string* why) const;
 };
 
@@ -76,13 +99,24 @@ std::vector<cv::Rect> SideMoves(const cv::Rect& box, cv::Size image_size, int st
 std::vector<cv::Rect> ShareMoves(const cv::Rect& box, const std::vector<float>& bottom_shares,
                                  const std::vector<float>& top_shares);
 
+// The edge trim of `box` (working pixels), read from `edge_integral`, the
+// integral image (CV_64F, one row and column more than the image) of the
+// working edge strength: each side moved in past the rows (columns) whose
+// edge mass along the box is under `threshold` times the box's largest row
+// (column) mass. None when that leaves `box` as it is or under 2 px wide or
+// high, or when `box` lies outside the image.
+std::optional<cv::Rect> EdgeTrim(const cv::Rect& box, const cv::Mat& edge_integral, float threshold);
+
 // The boxes to score: the side moves and share moves of the first
 // `options.count` boxes of `scored` (in decreasing score) that are proposals
-// (not the caller's extra boxes, not moves themselves), each once, and none
-// whose working box is in `scored` already. `parent[i]` is the index in
+// (not the caller's extra boxes, not moves themselves), then the edge trims
+// of the first `options.trim_count` (with `edge_integral`, the working edge
+// strength's integral image; none without it), each once, and none whose
+// working box is in `scored` already. `parent[i]` is the index in
 // `scored` of the box the i-th move came from (its first, when several give
 // it).
 std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& scored, cv::Size image_size,
-                                               const RelocalisationOptions& options, std::vector<size_t>* parent);
+                                               const RelocalisationOptions& options, std::vector<size_t>* parent,
+                                               const cv::Mat* edge_integral = nullptr);
 
 }  // namespace org::detect

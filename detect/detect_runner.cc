@@ -184,6 +184,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   options.map.ApplyTo(&detector_options.map);
   detector_options.variant = ScoringVariantFromString(options.variant);
   if (options.relocalise >= 0) detector_options.relocalisation.count = options.relocalise;
+  if (options.trims >= 0) detector_options.relocalisation.trim_count = options.trims;
   if (options.proposal_nms > 0) detector_options.proposals.beta = options.proposal_nms;
   options.far_floor.ApplyTo(&detector_options.far_floor);
   ProposalRankingOptions ranking;

@@ -473,10 +473,13 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
 }
 
 std::vector<ScoredBox> Detector::Relocalise(const FrameAnalysis& analysis, const std::vector<ScoredBox>& scored) const {
-  if (options_.relocalisation.count == 0 || !analysis.scorer || !analysis.describer) return {};
+  const RelocalisationOptions& reloc = options_.relocalisation;
+  if ((reloc.count == 0 && reloc.trim_count == 0) || !analysis.scorer || !analysis.describer) return {};
   std::vector<size_t> parent;
+  cv::Mat edge_integral;  // the edge trims' row and column sums
+  if (reloc.trim_count > 0) cv::integral(analysis.edges.strength, edge_integral, CV_64F);
   const std::vector<cv::Rect> candidates =
-      RelocalisationCandidates(scored, analysis.work_size, options_.relocalisation, &parent);
+      RelocalisationCandidates(scored, analysis.work_size, reloc, &parent, &edge_integral);
   std::vector<cv::Rect2f> boxes(candidates.begin(), candidates.end());
   const std::vector<float> objectness = analysis.scorer->Score(boxes);
   std::vector<ScoredBox> moves(boxes.size());

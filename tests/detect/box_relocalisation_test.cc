@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 namespace org::detect {
 namespace {
@@ -123,6 +124,63 @@ TEST(RelocalisationCandidates, AddTheShareMovesOfEachMovedBox) {
   EXPECT_EQ(moves[10], cv::Rect(10, 20, 40, 30));
 }
 
+// An outline (edge strength 1) with faint texture dots (0.05, every third
+// pixel of every third row) everywhere: the integral image of that edge map.
+cv::Mat OutlineIntegral(const cv::Rect& outline, cv::Size size) {
+  cv::Mat strength(size, CV_32F, cv::Scalar(0));
+  for (int y = 0; y < size.height; y += 3) {
+    for (int x = 0; x < size.width; x += 3) strength.at<float>(y, x) = 0.05f;
+  }
+  cv::rectangle(strength, outline.tl(), outline.br() - cv::Point(1, 1), cv::Scalar(1.f), 1);
+  cv::Mat integral;
+  cv::integral(strength, integral, CV_64F);
+  return integral;
+}
+
+// A box with margins of texture around the outline is cut to the outline:
+// the texture's rows hold at most 0.65 of the outline's top row's 20, its
+// columns 0.5 of the outline's side's 10.35, both under a quarter.
+TEST(EdgeTrim, CutsTheFaintMarginsToTheOutline) {
+  const cv::Rect outline(30, 20, 20, 10);
+  const cv::Mat integral = OutlineIntegral(outline, cv::Size(100, 60));
+  EXPECT_EQ(EdgeTrim(cv::Rect(20, 10, 40, 30), integral, 0.25f), outline);
+  // A threshold under the texture's share stops at the texture's first and
+  // last dots instead.
+  EXPECT_EQ(EdgeTrim(cv::Rect(20, 10, 40, 30), integral, 0.01f), cv::Rect(21, 12, 37, 28));
+  // A box on the outline already, or one whose first and last rows and
+  // columns hold dots of a texture alike everywhere: nothing to cut.
+  EXPECT_FALSE(EdgeTrim(outline, integral, 0.25f).has_value());
+  EXPECT_FALSE(EdgeTrim(cv::Rect(60, 33, 28, 25), integral, 0.25f).has_value());
+  // Outside the image: none.
+  EXPECT_FALSE(EdgeTrim(cv::Rect(200, 10, 40, 30), integral, 0.25f).has_value());
+}
+
+// With the edge map's integral the best `trim_count` boxes also get their
+// trims, with them as their parents, each once.
+TEST(RelocalisationCandidates, AddTheEdgeTrimsOfTheBestBoxes) {
+  const cv::Rect outline(30, 20, 20, 10);
+  const cv::Mat integral = OutlineIntegral(outline, cv::Size(100, 60));
+  const std::vector<ScoredBox> scored = {Box(20, 10, 40, 30, 0.9f), Box(26, 16, 28, 18, 0.8f),
+                                         Box(55, 5, 40, 50, 0.7f)};
+  RelocalisationOptions options;
+  options.count = 0;  // no side or share moves
+  options.trim_count = 1;
+  std::vector<size_t> parent;
+  std::vector<cv::Rect> moves = RelocalisationCandidates(scored, cv::Size(100, 60), options, &parent, &integral);
+  ASSERT_EQ(moves.size(), 1u);
+  EXPECT_EQ(moves[0], outline);
+  EXPECT_EQ(parent[0], 0u);
+  // The second box trims to the outline too (scored once); the third, on
+  // texture alone, to its first and last rows and columns of dots.
+  options.trim_count = 3;
+  moves = RelocalisationCandidates(scored, cv::Size(100, 60), options, &parent, &integral);
+  ASSERT_EQ(moves.size(), 2u);
+  EXPECT_EQ(moves[1], cv::Rect(57, 6, 37, 49));
+  EXPECT_EQ(parent[1], 2u);
+  // Without the integral, no trims.
+  EXPECT_TRUE(RelocalisationCandidates(scored, cv::Size(100, 60), options, &parent).empty());
+}
+
 TEST(RelocalisationOptions, Check) {
   RelocalisationOptions o;
   std::string why;
@@ -137,6 +195,16 @@ TEST(RelocalisationOptions, Check) {
   o = RelocalisationOptions();
   o.count = -1;
   EXPECT_FALSE(o.Check(&why));
+  o = RelocalisationOptions();
+  o.trim_count = -1;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("trim count"), std::string::npos) << why;
+  for (float bad : {0.f, 1.f}) {
+    o = RelocalisationOptions();
+    o.trim_threshold = bad;
+    EXPECT_FALSE(o.Check(&why)) << bad;
+    EXPECT_NE(why.find("trim threshold"), std::string::npos) << why;
+  }
   for (float bad : {0.f, 1.f, -0.25f}) {
     o = RelocalisationOptions();
     o.bottom_shares = {0.25f, bad};

@@ -303,11 +303,8 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
 }
 
 
-// Boxes get their floor position from the calibration's ground plane (lower
-// in the image: nearer); a model that reads it refuses a calibration
-// without one, a model of the paper's features does not.
-// Relocalisation: the side moves of the best boxes are scored like the
-// pool's boxes (the describer gives a pool box its own features back, a
+// Relocalisation: the side and share moves and edge trims of the best boxes
+// are scored like the pool's boxes (the describer gives a pool box its own features back, a
 // move's objectness is the scorer's) and listed among the boxes, in
 // decreasing score, but the map, mask and instances are the pool's alone.
 TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
@@ -316,9 +313,12 @@ TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
   options.working_width = 320;
   options.variant = ScoringVariant::kAR;
   const ObstacleModel model = ModelReading({kFeatureCentreX, kFeatureCentreY});
-  DetectorOptions off_options = options;
+  DetectorOptions off_options = options, trim_options = options;
   off_options.relocalisation.count = 0;
-  const Detector with(options, seq.calibration, model), off(off_options, seq.calibration, model);
+  off_options.relocalisation.trim_count = 0;
+  trim_options.relocalisation.count = 0;  // the edge trims alone
+  const Detector with(options, seq.calibration, model), off(off_options, seq.calibration, model),
+      trims(trim_options, seq.calibration, model);
   const FrameContext s = with.Prepare(seq.images[0], seq.odom_from_base[0]);
   const FrameContext t = with.Prepare(seq.images[2], seq.odom_from_base[2]);
   const FrameAnalysis analysis = with.Analyze(t, &s);
@@ -343,9 +343,14 @@ TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
     move_boxes.push_back(cv::Rect2f(r.boxes[i].work_box));
   }
   // Eight side moves and three share moves of each of the 50 best boxes,
-  // less those in the pool.
+  // and the edge trims of the 200 best, less those in the pool or given
+  // twice.
+  const FrameResult r_trims = trims.Score(analysis, ScoringVariant::kAR);
+  const size_t trim_moves = r_trims.boxes.size() - r_off.boxes.size();
+  EXPECT_GT(trim_moves, 0u);
+  EXPECT_LE(trim_moves, 200u);
   EXPECT_GT(moves, 11u * 40u);
-  EXPECT_LE(moves, 11u * 50u);
+  EXPECT_LE(moves, 11u * 50u + trim_moves);
   EXPECT_EQ(r.boxes.size(), r_off.boxes.size() + moves);
   const std::vector<float> objectness = analysis.scorer->Score(move_boxes);
   size_t j = 0;
@@ -359,8 +364,12 @@ TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
   EXPECT_EQ(cv::norm(r.probability, r_off.probability, cv::NORM_INF), 0.0);
   EXPECT_EQ(r.instances.size(), r_off.instances.size());
   for (const ScoredBox& b : r_off.boxes) EXPECT_FALSE(b.relocalised);
+  EXPECT_EQ(cv::norm(r_trims.probability, r_off.probability, cv::NORM_INF), 0.0);
 }
 
+// Boxes get their floor position from the calibration's ground plane (lower
+// in the image: nearer); a model that reads it refuses a calibration
+// without one, a model of the paper's features does not.
 TEST(Detector, FloorPositionComesFromTheGroundPlane) {
   sim::SimSequenceSpec spec;
   spec.frames = 1;
