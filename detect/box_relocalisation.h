@@ -44,22 +44,22 @@
 // at their full score instead of rank_weight times it one fewer.
 //
 // Edge trims. EdgeBoxes' boxes are tightened to the extent of the edge
-// groups they hold (box_proposals.h), whatever their strength, so a thin obstacle's
-// box keeps a margin of floor texture, grout or a reflection's rim above
-// and below it (a cable's best box 1.3-2 times its height on the
-// validation renders). So the best `trim_count` boxes are also cut to
-// their edges (EdgeTrim): with m(y) the working edge strength summed along
-// row y of the box, its top and bottom sides move in past the rows of
-// m(y) < trim_threshold * max_y m(y), its left and right sides likewise by
-// the columns' sums. The trim is scored and listed as a move. On the five
-// validation renders (issue 14 note, session 20) trims of the 200 best
-// boxes at a quarter raised the obstacles with a box of IoU >= 0.7 in the
-// first 1000 rows from 698 to 704 of 848 (the small ones on the first
-// 1920x1080 render from 43.8% to 50.0%, none lost elsewhere); thresholds
-// of 0.08 / 0.15 / 0.35 / 0.5 found 698 / 701 / 702 / 700 (on 100 or 300
-// boxes); 100 boxes 703, 300 704; a second trim of the top and bottom sides
-// alone found the same obstacles, and with it 300 boxes lost small ones on
-// the 1280x720 render (pushed past row 1000).
+// groups they hold (box_proposals.h), whatever those groups' strength, so
+// a thin obstacle's box keeps a margin of floor texture, grout or a
+// reflection's rim above and below it (a cable's best box 1.3-2 times its
+// height on the validation renders). So the best `trim_count` boxes are
+// also cut to their edges (EdgeTrim): with m(y) the working edge strength
+// summed along row y of the box, its top and bottom sides move in past the
+// rows of m(y) < trim_threshold * max_y m(y), its left and right sides
+// likewise by the columns' sums. The trim is scored and listed as a move.
+// On the five validation renders (issue 14 note, session 20) trims of the
+// 200 best boxes at a quarter raised the obstacles with a box of IoU >= 0.7
+// in the first 1000 rows from 698 to 704 of 848 (seven found, among them
+// cables of 187 x 7 and 112 x 18 px at 1080p; one pushed past row 1000).
+// With a second trim of the top and bottom sides alone, thresholds of 0.08
+// / 0.15 / 0.35 / 0.5 found 698 / 701 / 702 / 700 (on 300 / 300 / 100 /
+// 100 boxes), and 300 boxes lost small ones on the 1280x720 render; without
+// it 100 boxes found 703, 300 the same 704.
 
 #include <optional>
 #include <string>
