@@ -153,6 +153,36 @@ TEST_F(EdgeTrainingE2E, TrainEdgesThenAnObstacleModelOnThemThenDetect) {
     EXPECT_GT(boxes[0].size(), boxes[1].size()) << entry.path();
   }
   EXPECT_EQ(csv_files, 6u);
+  // --relocalise 0 --trims 0 lists the pool alone (as many rows as the
+  // EdgeBoxes order); --relocalise 0 alone keeps the edge trims, rows beyond
+  // the pool.
+  auto rows_of = [](const std::filesystem::path& csv) {
+    const std::string text = ReadTextFile(csv);
+    return std::count(text.begin(), text.end(), '\n');
+  };
+  for (const auto& [flags, name] : {std::pair{" --relocalise 0 --trims 0", "det-pool"},
+                                    std::pair{" --relocalise 0", "det-trims"}}) {
+    const auto out_dir = dir_->path() / name;
+    ASSERT_EQ(org::testing::RunCommand(binary + " detect " + data.string() + " --model " +
+                                           (moved / "m.orgmodel").string() + " -o " + out_dir.string() +
+                                           " --no-images --proposals" + flags,
+                                       &out),
+              0)
+        << out;
+    size_t equal = 0, more = 0;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(dir_->path() / "det-eb")) {
+      if (!entry.path().filename().string().ends_with("_proposals.csv")) continue;
+      const auto pool = rows_of(entry.path());
+      const auto rows = rows_of(out_dir / std::filesystem::relative(entry.path(), dir_->path() / "det-eb"));
+      equal += rows == pool;
+      more += rows > pool;
+    }
+    if (std::string(name) == "det-pool") {
+      EXPECT_EQ(equal, 6u) << flags;
+    } else {
+      EXPECT_GT(more, 0u) << flags;
+    }
+  }
   // org eval proposals scores those CSVs against the labels.
   ASSERT_EQ(org::testing::RunCommand(binary + " eval proposals " + data.string() + " --split '' --proposals " +
                                          (dir_->path() / "det").string() + " --json " +
