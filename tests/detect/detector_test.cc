@@ -304,9 +304,10 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
 
 
 // Relocalisation: the side and share moves and edge trims of the best boxes
-// are scored like the pool's boxes (the describer gives a pool box its own features back, a
-// move's objectness is the scorer's) and listed among the boxes, in
-// decreasing score, but the map, mask and instances are the pool's alone.
+// are scored like the pool's boxes (the describer gives a pool box its own
+// features back, a move's objectness is the scorer's) and listed among the
+// boxes, in decreasing score, but the map, mask and instances are the
+// pool's alone.
 TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
   const sim::SimSequence seq = BoxAhead(0.6);
   DetectorOptions options;
