@@ -347,7 +347,7 @@ void AddDetectCommand(CLI::App& root) {
                   "reaching into the obstacle's reflection or shadow) of this many best boxes are scored\n"
                   "too and listed among the proposals, not painted into the map: they hedge EdgeBoxes'\n"
                   "boxes for a consumer matching at IoU 0.7 (detect/box_relocalisation.h; 0 = off; < 0 =\n"
-                  "the detector's default, 50)")
+                  "the detector's default, 50; the edge trims have their own count, --trims)")
       ->capture_default_str();
   cmd->add_option("--trims", o.trims,
                   "Edge trims: this many best boxes are also cut to their edges (each side moved in past\n"
