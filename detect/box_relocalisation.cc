@@ -115,30 +115,31 @@ std::vector<cv::Rect> RelocalisationCandidates(const std::vector<ScoredBox>& sco
   for (const ScoredBox& b : scored) seen.insert(b.work_box);
   std::vector<cv::Rect> out;
   parent->clear();
-  int moved = 0;
-  for (size_t i = 0; i < scored.size() && moved < options.count; ++i) {
-    const ScoredBox& b = scored[i];
-    if (b.extra_index >= 0 || b.relocalised || b.work_box.area() <= 0) continue;
-    ++moved;
-    std::vector<cv::Rect> box_moves = SideMoves(b.work_box, image_size, options.step_px);
-    for (const cv::Rect& m : ShareMoves(b.work_box, options.bottom_shares, options.top_shares)) box_moves.push_back(m);
-    for (const cv::Rect& m : box_moves) {
-      if (!seen.insert(m).second) continue;
-      out.push_back(m);
-      parent->push_back(i);
-    }
-  }
-  if (edge_integral != nullptr && !edge_integral->empty()) {
-    int trimmed = 0;
-    for (size_t i = 0; i < scored.size() && trimmed < options.trim_count; ++i) {
+  auto add = [&](const cv::Rect& m, size_t i) {
+    if (!seen.insert(m).second) return;
+    out.push_back(m);
+    parent->push_back(i);
+  };
+  // Calls move(i) for the first `limit` proposals of `scored` that are not
+  // the caller's extra boxes or moves themselves.
+  auto for_best = [&](int limit, const auto& move) {
+    int taken = 0;
+    for (size_t i = 0; i < scored.size() && taken < limit; ++i) {
       const ScoredBox& b = scored[i];
       if (b.extra_index >= 0 || b.relocalised || b.work_box.area() <= 0) continue;
-      ++trimmed;
-      const std::optional<cv::Rect> m = EdgeTrim(b.work_box, *edge_integral, options.trim_threshold);
-      if (!m || !seen.insert(*m).second) continue;
-      out.push_back(*m);
-      parent->push_back(i);
+      ++taken;
+      move(i);
     }
+  };
+  for_best(options.count, [&](size_t i) {
+    const cv::Rect& box = scored[i].work_box;
+    for (const cv::Rect& m : SideMoves(box, image_size, options.step_px)) add(m, i);
+    for (const cv::Rect& m : ShareMoves(box, options.bottom_shares, options.top_shares)) add(m, i);
+  });
+  if (edge_integral != nullptr && !edge_integral->empty()) {
+    for_best(options.trim_count, [&](size_t i) {
+      if (const auto m = EdgeTrim(scored[i].work_box, *edge_integral, options.trim_threshold)) add(*m, i);
+    });
   }
   return out;
 }
