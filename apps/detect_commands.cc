@@ -379,15 +379,18 @@ void AddBenchCommand(CLI::App& root) {
     float proposal_nms = -1;
     detect::FarFloorOverrides far_floor;
     int tracker_points = -1, tracker_window = -1, tracker_iterations = -1;
+    bool sequential = false;
     detect::MapOverrides map;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cmd = root.add_subcommand(
       "bench",
       "Time the detector on one frame pair: per-stage milliseconds (median of --repeats runs after\n"
-      "a warm-up), the total, and the peak resident memory. The pair is the first frame with a\n"
-      "partner of the first sequence of --root, or, without --root, two frames rendered by the\n"
-      "simulator at --width x --height (default 1920x1080).");
+      "a warm-up), the total, and the peak resident memory. The proposals and the far-floor\n"
+      "proposals run beside the tracking, parallax and plane sweep, as in detection, so their times\n"
+      "overlap and the total is less than the sum (--sequential: one after the other). The pair is\n"
+      "the first frame with a partner of the first sequence of --root, or, without --root, two\n"
+      "frames rendered by the simulator at --width x --height (default 1920x1080).");
   cmd->add_option("--model", args->model, "Trained model (*.orgmodel)")->capture_default_str();
   cmd->add_option("--root", args->root, "Take the pair from this dataset root")->check(CLI::ExistingDirectory);
   cmd->add_option("--width", args->width, "Rendered width (px)")->capture_default_str();
@@ -410,6 +413,10 @@ void AddBenchCommand(CLI::App& root) {
   cmd->add_option("--tracker-iterations", args->tracker_iterations,
                   "LK iterations per pyramid level (-1 = the default)")
       ->capture_default_str();
+  cmd->add_flag("--sequential", args->sequential,
+               "Run the appearance branch (proposals, far-floor proposals) and then the geometry branch\n"
+               "(tracking, parallax, plane sweep), not both at once as detection does: each stage's time is\n"
+               "then its own, and the total their sum (detect/detector.h DetectorOptions::concurrent_branches)");
   AddMapOptions(cmd, &args->map);
   cmd->callback([args] {
     const detect::ObstacleModel model = detect::ObstacleModel::Load(args->model);
@@ -422,6 +429,7 @@ void AddBenchCommand(CLI::App& root) {
     if (args->tracker_points >= 0) options.tracker.max_points = args->tracker_points;
     if (args->tracker_window >= 0) options.tracker.window = args->tracker_window;
     if (args->tracker_iterations >= 0) options.tracker.max_iterations = args->tracker_iterations;
+    options.concurrent_branches = !args->sequential;
     std::string why;
     if (!args->map.Check(&why)) throw UsageError("bench: " + why);
     args->map.ApplyTo(&options.map);

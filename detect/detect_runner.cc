@@ -268,6 +268,10 @@ void BenchResult::Print(std::ostream& out) const {
     out << "  " << std::left << std::setw(28) << stage.label << std::right << std::fixed << std::setprecision(1)
         << std::setw(9) << median.*stage.field << "\n";
   }
+  if (concurrent_branches) {
+    out << "(proposals and far-floor proposals ran beside tracking, parallax and plane sweep: their times\n"
+           " overlap, and the total is the wall time; --sequential runs them one after the other)\n";
+  }
   out << "peak memory (ru_maxrss): " << std::setprecision(1) << peak_rss_mb << " MB\n";
   out.unsetf(std::ios::floatfield);
 }
@@ -279,6 +283,7 @@ BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const R
   BenchResult result;
   result.repeats = repeats;
   result.image_size = bgr_t.size();
+  result.concurrent_branches = detector.options().concurrent_branches;
   const FrameContext previous = detector.Prepare(bgr_s, odom_from_base_s);
   std::vector<std::vector<double>> stages(kTimedStages.size());
   for (int k = 0; k <= repeats; ++k) {

@@ -92,6 +92,7 @@ struct BenchResult {
   cv::Size image_size;
   cv::Size work_size;
   size_t proposals = 0, edge_points = 0;
+  bool concurrent_branches = true;  // DetectorOptions::concurrent_branches: the stage times overlap
   void Print(std::ostream& out) const;
 };
 BenchResult RunBenchImpl(const Detector& detector, const cv::Mat& bgr_s, const Rigid3& odom_from_base_s,

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "core/error.h"
 #include "core/ground_homography.h"
@@ -209,6 +210,105 @@ FrameContext Detector::Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base)
   return context;
 }
 
+// The appearance branch: EdgeBoxes' pool on the working edges, and the far
+// floor's boxes (full-image pixels, with their working-pixel copies scored
+// by the working edges). Writes a->scorer and the two stages' timings.
+void Detector::ProposeBoxes(const FrameContext& current, const ProposalOptions& proposal_options,
+                            FrameAnalysis* a, std::vector<BoxProposal>* proposals,
+                            std::vector<FarFloorBox>* far_floor) const {
+  auto t = Clock::now();
+  a->scorer = std::make_shared<const EdgeBoxScorer>(a->edges, proposal_options);
+  const EdgeBoxScorer& scorer = *a->scorer;
+  *proposals = scorer.Propose();
+  a->timings.proposals = MillisecondsSince(t);
+  if (current.far_floor.empty()) return;
+  t = Clock::now();
+  const double f = static_cast<double>(a->work_size.width) / a->full_size.width;
+  const FarFloorBand& band = current.far_floor;
+  const EdgeMap band_edges = options_.far_floor.edges == FarFloorEdges::kGuided
+                                 ? GuidedFarFloorEdges(band, a->edges, f)
+                                 : edge_detector_->Detect(band.bgr);
+  const double frame_area =
+      (a->full_size.width / band.full_from_band_x) * (a->full_size.height / band.full_from_band_y);
+  const ProposalOptions search = FarFloorSearchOptions(proposal_options, options_.far_floor, band.bgr.size(), frame_area);
+  for (const cv::Rect2f& full : ProposeOnFarFloor(band, band_edges, search)) {
+    const cv::Rect2f work(static_cast<float>(full.x * f), static_cast<float>(full.y * f),
+                          static_cast<float>(full.width * f), static_cast<float>(full.height * f));
+    far_floor->push_back({{work, scorer.Score(work)}, full});
+  }
+  a->timings.far_floor = MillisecondsSince(t);
+}
+
+// The geometry branch of a paired frame: the step's homographies (odometry
+// or external), LK tracks of the edge points, the yaw refinement, parallax
+// and the plane sweep. Writes a->homography, rotation_homography, gamma,
+// yaw, parallax, below_floor_evidence and the stages' timings; reads the
+// edge points only.
+void Detector::AnalyzeGeometry(const FrameContext& current, const FrameContext& previous,
+                               const Eigen::Matrix3d* external_homography, FrameAnalysis* a) const {
+  const double f = static_cast<double>(a->work_size.width) / a->full_size.width;
+  const CameraModel camera = WorkingCamera(a->full_size);
+  auto t = Clock::now();
+  if (options_.homography_source == HomographySource::kExternal) {
+    ORG_CHECK(external_homography != nullptr) << "HomographySource::kExternal needs a homography per pair";
+    const Eigen::Matrix3d S = PixelScaling(f);
+    a->homography = S * *external_homography * S.inverse();
+    a->rotation_homography = Eigen::Matrix3d::Identity();  // unknown: the parallax ratio reads the whole floor motion
+  } else {
+    const StepHomographies predicted = PredictStepHomographies(
+        camera.K(), current.odom_from_base, previous.odom_from_base, calibration_.base_from_camera,
+        calibration_.ground);
+    a->homography = predicted.H;
+    a->rotation_homography = predicted.H_inf;
+  }
+  a->gamma = TravelDirection(current.odom_from_base, previous.odom_from_base);
+  const std::vector<size_t> keep = SubsampleIndices(a->edge_points.size(), options_.tracker.max_points);
+  std::vector<cv::Point2f> points;
+  points.reserve(keep.size());
+  for (size_t i : keep) points.push_back(a->edge_points[i].pixel);
+  // Edge points are in working pixels; tracking may run finer and gives them back in working pixels.
+  std::vector<cv::Point2f> starts;
+  if (options_.tracker.start_at_floor_prediction && calibration_.has_ground) {
+    starts = FloorPredictions(points, camera, a->homography, calibration_.ground, a->work_size);
+  }
+  const std::vector<TrackedPoint> tracks = TrackPointsAtScale(current.tracking, previous.tracking, points,
+                                                              a->work_size, options_.tracker,
+                                                              starts.empty() ? nullptr : &starts);
+  a->timings.tracking = MillisecondsSince(t);
+  t = Clock::now();
+  if (options_.homography_source == HomographySource::kOdometry && options_.yaw_refinement.enabled) {
+    a->yaw = RefineStepYaw(tracks, camera, current.odom_from_base, previous.odom_from_base,
+                           calibration_.base_from_camera, calibration_.ground, options_.yaw_refinement);
+    if (a->yaw.applied) {
+      const StepHomographies refined = PredictStepHomographies(
+          camera.K(), current.odom_from_base, previous.odom_from_base, calibration_.base_from_camera,
+          calibration_.ground, a->yaw.correction);
+      a->homography = refined.H;
+      a->rotation_homography = refined.H_inf;
+    }
+  }
+  ParallaxOptions parallax_options = options_.parallax;
+  if (options_.homography_source == HomographySource::kExternal) {
+    parallax_options.max_epipolar_residual = 0;  // no rotation known: v is not the epipolar direction
+  }
+  a->parallax = ComputeParallax(tracks, camera, a->homography, a->gamma, a->rotation_homography, parallax_options);
+  a->timings.parallax = MillisecondsSince(t);
+  if (options_.map.plane_sweep.enabled && options_.homography_source == HomographySource::kOdometry &&
+      calibration_.has_ground) {
+    t = Clock::now();
+    std::vector<PlaneHomography> planes;
+    for (double h : options_.map.plane_sweep.heights) {
+      GroundPlane plane = calibration_.ground;
+      plane.distance -= h;  // n . X + d - h = 0: h above the floor
+      planes.push_back({h, PredictStepHomographies(camera.K(), current.odom_from_base, previous.odom_from_base,
+                                                   calibration_.base_from_camera, plane, a->yaw.correction)
+                               .H});
+    }
+    a->below_floor_evidence = BelowFloorEvidence(current.gray, previous.gray, planes, camera, options_.map.plane_sweep);
+    a->timings.plane_sweep = MillisecondsSince(t);
+  }
+}
+
 FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext* previous,
                                 const Eigen::Matrix3d* external_homography,
                                 const std::vector<cv::Rect>* extra_work_boxes) const {
@@ -225,109 +325,39 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   t = Clock::now();
   a.edge_points = SelectEdgePoints(a.edges, options_.points);
   a.timings.edge_points = MillisecondsSince(t);
-  t = Clock::now();
   // Greedy NMS keeps boxes in score order, so stopping it at max_proposals
   // gives the same boxes as keeping max_boxes and truncating (and is faster).
   ProposalOptions proposal_options = options_.proposals;
   if (options_.max_proposals > 0) {
     proposal_options.max_boxes = std::min(proposal_options.max_boxes, options_.max_proposals);
   }
-  a.scorer = std::make_shared<const EdgeBoxScorer>(a.edges, proposal_options);
-  const EdgeBoxScorer& scorer = *a.scorer;
-  std::vector<BoxProposal> proposals = scorer.Propose();
-  a.timings.proposals = MillisecondsSince(t);
-  // The far floor's boxes: full-image pixels (their finer sides), and the
-  // same in working pixels with the working edges' objectness.
-  std::vector<std::pair<BoxProposal, cv::Rect2f>> far_floor;
-  if (!current.far_floor.empty()) {
-    t = Clock::now();
-    const FarFloorBand& band = current.far_floor;
-    const EdgeMap band_edges = options_.far_floor.edges == FarFloorEdges::kGuided
-                                   ? GuidedFarFloorEdges(band, a.edges, f)
-                                   : edge_detector_->Detect(band.bgr);
-    const double frame_area =
-        (a.full_size.width / band.full_from_band_x) * (a.full_size.height / band.full_from_band_y);
-    const ProposalOptions search = FarFloorSearchOptions(proposal_options, options_.far_floor, band.bgr.size(), frame_area);
-    for (const cv::Rect2f& full : ProposeOnFarFloor(band, band_edges, search)) {
-      const cv::Rect2f work(static_cast<float>(full.x * f), static_cast<float>(full.y * f),
-                            static_cast<float>(full.width * f), static_cast<float>(full.height * f));
-      far_floor.push_back({{work, scorer.Score(work)}, full});
-    }
-    a.timings.far_floor = MillisecondsSince(t);
-  }
-
-  const CameraModel camera = WorkingCamera(a.full_size);
-  a.has_pair = previous != nullptr;
-  if (a.has_pair) {
+  if (previous != nullptr) {
     ORG_CHECK(previous->bgr.size() == current.bgr.size()) << "paired frames differ in size";
+  }
+  a.has_pair = previous != nullptr;
+  // The two branches touch disjoint members of `a` (see each), so they may
+  // run at the same time (DetectorOptions::concurrent_branches).
+  std::vector<BoxProposal> proposals;
+  std::vector<FarFloorBox> far_floor;
+  const auto appearance = [&] { ProposeBoxes(current, proposal_options, &a, &proposals, &far_floor); };
+  const auto geometry = [&] {
+    if (previous != nullptr) AnalyzeGeometry(current, *previous, external_homography, &a);
+  };
+  if (options_.concurrent_branches && previous != nullptr) {
+    tbb::parallel_invoke(appearance, geometry);
+  } else {
+    appearance();
+    geometry();
+  }
+  const EdgeBoxScorer& scorer = *a.scorer;
+  const CameraModel camera = WorkingCamera(a.full_size);
+  if (a.has_pair && options_.geometry_proposals.enabled && calibration_.has_ground) {
     t = Clock::now();
-    if (options_.homography_source == HomographySource::kExternal) {
-      ORG_CHECK(external_homography != nullptr) << "HomographySource::kExternal needs a homography per pair";
-      const Eigen::Matrix3d S = PixelScaling(f);
-      a.homography = S * *external_homography * S.inverse();
-      a.rotation_homography = Eigen::Matrix3d::Identity();  // unknown: the parallax ratio reads the whole floor motion
-    } else {
-      const StepHomographies predicted = PredictStepHomographies(
-          camera.K(), current.odom_from_base, previous->odom_from_base, calibration_.base_from_camera,
-          calibration_.ground);
-      a.homography = predicted.H;
-      a.rotation_homography = predicted.H_inf;
+    for (const cv::Rect2f& box : ProposeFromGeometry(a.parallax, camera, calibration_.ground, a.work_size,
+                                                     options_.geometry_proposals, proposal_options)) {
+      proposals.push_back({box, scorer.Score(box)});
     }
-    a.gamma = TravelDirection(current.odom_from_base, previous->odom_from_base);
-    const std::vector<size_t> keep = SubsampleIndices(a.edge_points.size(), options_.tracker.max_points);
-    std::vector<cv::Point2f> points;
-    points.reserve(keep.size());
-    for (size_t i : keep) points.push_back(a.edge_points[i].pixel);
-    // Edge points are in working pixels; tracking may run finer and gives them back in working pixels.
-    std::vector<cv::Point2f> starts;
-    if (options_.tracker.start_at_floor_prediction && calibration_.has_ground) {
-      starts = FloorPredictions(points, camera, a.homography, calibration_.ground, a.work_size);
-    }
-    const std::vector<TrackedPoint> tracks = TrackPointsAtScale(current.tracking, previous->tracking, points,
-                                                                a.work_size, options_.tracker,
-                                                                starts.empty() ? nullptr : &starts);
-    a.timings.tracking = MillisecondsSince(t);
-    t = Clock::now();
-    if (options_.homography_source == HomographySource::kOdometry && options_.yaw_refinement.enabled) {
-      a.yaw = RefineStepYaw(tracks, camera, current.odom_from_base, previous->odom_from_base,
-                            calibration_.base_from_camera, calibration_.ground, options_.yaw_refinement);
-      if (a.yaw.applied) {
-        const StepHomographies refined = PredictStepHomographies(
-            camera.K(), current.odom_from_base, previous->odom_from_base, calibration_.base_from_camera,
-            calibration_.ground, a.yaw.correction);
-        a.homography = refined.H;
-        a.rotation_homography = refined.H_inf;
-      }
-    }
-    ParallaxOptions parallax_options = options_.parallax;
-    if (options_.homography_source == HomographySource::kExternal) {
-      parallax_options.max_epipolar_residual = 0;  // no rotation known: v is not the epipolar direction
-    }
-    a.parallax = ComputeParallax(tracks, camera, a.homography, a.gamma, a.rotation_homography, parallax_options);
-    a.timings.parallax = MillisecondsSince(t);
-    if (options_.map.plane_sweep.enabled && options_.homography_source == HomographySource::kOdometry &&
-        calibration_.has_ground) {
-      t = Clock::now();
-      std::vector<PlaneHomography> planes;
-      for (double h : options_.map.plane_sweep.heights) {
-        GroundPlane plane = calibration_.ground;
-        plane.distance -= h;  // n . X + d - h = 0: h above the floor
-        planes.push_back({h, PredictStepHomographies(camera.K(), current.odom_from_base, previous->odom_from_base,
-                                                     calibration_.base_from_camera, plane, a.yaw.correction)
-                                 .H});
-      }
-      a.below_floor_evidence =
-          BelowFloorEvidence(current.gray, previous->gray, planes, camera, options_.map.plane_sweep);
-      a.timings.plane_sweep = MillisecondsSince(t);
-    }
-    if (options_.geometry_proposals.enabled && calibration_.has_ground) {
-      t = Clock::now();
-      for (const cv::Rect2f& box : ProposeFromGeometry(a.parallax, camera, calibration_.ground, a.work_size,
-                                                       options_.geometry_proposals, proposal_options)) {
-        proposals.push_back({box, scorer.Score(box)});
-      }
-      a.timings.proposals += MillisecondsSince(t);
-    }
+    a.timings.proposals += MillisecondsSince(t);
   }
 
   t = Clock::now();

@@ -135,6 +135,14 @@ struct DetectorOptions {
   InstanceOptions instances;          // mask threshold, minimum area
   ScoringVariant variant = ScoringVariant::kAGRPlusAR;
   HomographySource homography_source = HomographySource::kOdometry;
+  // The appearance branch (proposals, far-floor proposals) and the geometry
+  // branch (tracking, parallax, plane sweep) of a paired frame run at the
+  // same time: they depend on the edges alone, and each leaves cores idle
+  // in its serial parts (EdgeBoxes' grouping and NMS, the tracker's
+  // set-up). The results are the same either way; false runs them one
+  // after the other, so that each stage's time is its own (org bench
+  // --sequential).
+  bool concurrent_branches = true;
   bool Check(std::string* why) const;
   // Defaults with what the model records of its training (widths, pairing
   // distance, edges, proposal and tracker settings), and the reverse: the
@@ -242,6 +250,14 @@ class Detector {
                       bool quiet = false) const;
 
  private:
+  // A far-floor box: working pixels with the working edges' objectness, and its finer full-image sides.
+  using FarFloorBox = std::pair<BoxProposal, cv::Rect2f>;
+  // Analyze's two branches (detector.cc says which members of `a` each writes).
+  void ProposeBoxes(const FrameContext& current, const ProposalOptions& proposal_options, FrameAnalysis* a,
+                    std::vector<BoxProposal>* proposals, std::vector<FarFloorBox>* far_floor) const;
+  void AnalyzeGeometry(const FrameContext& current, const FrameContext& previous,
+                       const Eigen::Matrix3d* external_homography, FrameAnalysis* a) const;
+
   DetectorOptions options_;
   CalibrationBundle calibration_;
   ObstacleModel model_;

@@ -303,6 +303,63 @@ TEST(DetectorOptions, RecordInAndFromModelRoundTrip) {
 }
 
 
+// Analyze runs its appearance branch (proposals, far-floor proposals) and
+// its geometry branch (tracking, parallax, plane sweep) at the same time
+// (DetectorOptions::concurrent_branches); the result is the one of running
+// them one after the other, to the bit, geometry proposals and the scores'
+// map included. An error in a branch reaches the caller.
+TEST(Detector, ConcurrentBranchesGiveTheSequentialResult) {
+  sim::SimSequenceSpec spec;
+  spec.width = 1280;
+  spec.height = 720;
+  spec.frames = 3;
+  spec.step = 0.06;
+  spec.obstacles = {sim::ObstacleType::kBox, sim::ObstacleType::kWallet};
+  spec.obstacle_distance = 1.5;
+  spec.reflection_strength = 0.6;
+  const sim::SimSequence seq = sim::RenderSimSequence(spec);
+  DetectorOptions options;
+  options.working_width = 640;
+  options.variant = ScoringVariant::kAR;
+  options.geometry_proposals.enabled = true;
+  ASSERT_TRUE(options.concurrent_branches);
+  const ObstacleModel model = ModelReading({kFeatureCentreX, kFeatureCentreY});
+  DetectorOptions sequential_options = options;
+  sequential_options.concurrent_branches = false;
+  const Detector concurrent(options, seq.calibration, model), sequential(sequential_options, seq.calibration, model);
+  const FrameContext s = concurrent.Prepare(seq.images[0], seq.odom_from_base[0]);
+  const FrameContext t = concurrent.Prepare(seq.images[2], seq.odom_from_base[2]);
+  ASSERT_FALSE(t.far_floor.empty());
+  const FrameAnalysis a = concurrent.Analyze(t, &s), b = sequential.Analyze(t, &s);
+  ASSERT_TRUE(a.has_pair);
+  EXPECT_GT(a.timings.tracking, 0.0);
+  EXPECT_GT(a.timings.far_floor, 0.0);
+  EXPECT_EQ(a.homography, b.homography);
+  EXPECT_EQ(a.yaw.correction, b.yaw.correction);
+  ASSERT_GT(a.parallax.size(), 100u);
+  ASSERT_EQ(a.parallax.size(), b.parallax.size());
+  for (size_t i = 0; i < a.parallax.size(); ++i) {
+    EXPECT_EQ(a.parallax[i].x, b.parallax[i].x);
+    EXPECT_EQ(a.parallax[i].ratio, b.parallax[i].ratio);
+  }
+  EXPECT_EQ(cv::norm(a.below_floor_evidence, b.below_floor_evidence, cv::NORM_INF), 0.0);
+  ASSERT_GT(a.boxes.size(), 100u);
+  ASSERT_EQ(a.boxes.size(), b.boxes.size());
+  for (size_t i = 0; i < a.boxes.size(); ++i) {
+    EXPECT_EQ(a.boxes[i].box, b.boxes[i].box);
+    EXPECT_EQ(a.boxes[i].objectness, b.boxes[i].objectness);
+    for (int k = 0; k < kNumBoxFeatures; ++k) EXPECT_EQ(a.boxes[i].features[k], b.boxes[i].features[k]);
+  }
+  const FrameResult ra = concurrent.Score(a, ScoringVariant::kAR), rb = sequential.Score(b, ScoringVariant::kAR);
+  ASSERT_EQ(ra.boxes.size(), rb.boxes.size());
+  EXPECT_EQ(cv::norm(ra.probability, rb.probability, cv::NORM_INF), 0.0);
+  // The geometry branch throws (an external homography source without one)
+  // while the appearance branch runs.
+  options.homography_source = HomographySource::kExternal;
+  const Detector external(options, seq.calibration, model);
+  EXPECT_THROW(external.Analyze(t, &s), Error);
+}
+
 // Relocalisation: the side and share moves and edge trims of the best boxes
 // are scored like the pool's boxes (the describer gives a pool box its own
 // features back, a move's objectness is the scorer's) and listed among the
