@@ -213,9 +213,9 @@ FrameContext Detector::Prepare(const cv::Mat& bgr, const Rigid3& odom_from_base)
 // The appearance branch: EdgeBoxes' pool on the working edges, and the far
 // floor's boxes (full-image pixels, with their working-pixel copies scored
 // by the working edges). Writes a->scorer and the two stages' timings.
-void Detector::ProposeBoxes(const FrameContext& current, const ProposalOptions& proposal_options,
-                            FrameAnalysis* a, std::vector<BoxProposal>* proposals,
-                            std::vector<FarFloorBox>* far_floor) const {
+void Detector::AnalyzeAppearance(const FrameContext& current, const ProposalOptions& proposal_options,
+                                 FrameAnalysis* a, std::vector<BoxProposal>* proposals,
+                                 std::vector<FarFloorBox>* far_floor) const {
   auto t = Clock::now();
   a->scorer = std::make_shared<const EdgeBoxScorer>(a->edges, proposal_options);
   const EdgeBoxScorer& scorer = *a->scorer;
@@ -339,7 +339,7 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   // run at the same time (DetectorOptions::concurrent_branches).
   std::vector<BoxProposal> proposals;
   std::vector<FarFloorBox> far_floor;
-  const auto appearance = [&] { ProposeBoxes(current, proposal_options, &a, &proposals, &far_floor); };
+  const auto appearance = [&] { AnalyzeAppearance(current, proposal_options, &a, &proposals, &far_floor); };
   const auto geometry = [&] {
     if (previous != nullptr) AnalyzeGeometry(current, *previous, external_homography, &a);
   };

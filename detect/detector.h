@@ -137,10 +137,11 @@ struct DetectorOptions {
   HomographySource homography_source = HomographySource::kOdometry;
   // The appearance branch (proposals, far-floor proposals) and the geometry
   // branch (tracking, parallax, plane sweep) of a paired frame run at the
-  // same time: they depend on the edges alone, and each leaves cores idle
-  // in its serial parts (EdgeBoxes' grouping and NMS, the tracker's
-  // set-up). The results are the same either way; false runs them one
-  // after the other, so that each stage's time is its own (org bench
+  // same time: both depend on the edges alone, and each leaves a core idle
+  // part of the time (one core against two, org bench: proposals 46.8
+  // against 33.4 ms, far-floor proposals 15.8 against 13.0, plane sweep
+  // 14.2 against 9.6). The results are the same either way; false runs them
+  // one after the other, so that each stage's time is its own (org bench
   // --sequential).
   bool concurrent_branches = true;
   bool Check(std::string* why) const;
@@ -253,8 +254,8 @@ class Detector {
   // A far-floor box: working pixels with the working edges' objectness, and its finer full-image sides.
   using FarFloorBox = std::pair<BoxProposal, cv::Rect2f>;
   // Analyze's two branches (detector.cc says which members of `a` each writes).
-  void ProposeBoxes(const FrameContext& current, const ProposalOptions& proposal_options, FrameAnalysis* a,
-                    std::vector<BoxProposal>* proposals, std::vector<FarFloorBox>* far_floor) const;
+  void AnalyzeAppearance(const FrameContext& current, const ProposalOptions& proposal_options, FrameAnalysis* a,
+                         std::vector<BoxProposal>* proposals, std::vector<FarFloorBox>* far_floor) const;
   void AnalyzeGeometry(const FrameContext& current, const FrameContext& previous,
                        const Eigen::Matrix3d* external_homography, FrameAnalysis* a) const;
 
