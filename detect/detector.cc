@@ -30,6 +30,9 @@ Eigen::Matrix3d PixelScaling(double f) {
   return S;
 }
 
+// Working pixels per full-image pixel of an analysed frame.
+double WorkFromFull(const FrameAnalysis& a) { return static_cast<double>(a.work_size.width) / a.full_size.width; }
+
 }  // namespace
 
 std::string ScoringVariantToString(ScoringVariant v) {
@@ -223,7 +226,7 @@ void Detector::AnalyzeAppearance(const FrameContext& current, const ProposalOpti
   a->timings.proposals = MillisecondsSince(t);
   if (current.far_floor.empty()) return;
   t = Clock::now();
-  const double f = static_cast<double>(a->work_size.width) / a->full_size.width;
+  const double f = WorkFromFull(*a);
   const FarFloorBand& band = current.far_floor;
   const EdgeMap band_edges = options_.far_floor.edges == FarFloorEdges::kGuided
                                  ? GuidedFarFloorEdges(band, a->edges, f)
@@ -245,13 +248,12 @@ void Detector::AnalyzeAppearance(const FrameContext& current, const ProposalOpti
 // yaw, parallax, below_floor_evidence and the stages' timings; reads the
 // edge points only.
 void Detector::AnalyzeGeometry(const FrameContext& current, const FrameContext& previous,
-                               const Eigen::Matrix3d* external_homography, FrameAnalysis* a) const {
-  const double f = static_cast<double>(a->work_size.width) / a->full_size.width;
-  const CameraModel camera = WorkingCamera(a->full_size);
+                               const Eigen::Matrix3d* external_homography, const CameraModel& camera,
+                               FrameAnalysis* a) const {
   auto t = Clock::now();
   if (options_.homography_source == HomographySource::kExternal) {
     ORG_CHECK(external_homography != nullptr) << "HomographySource::kExternal needs a homography per pair";
-    const Eigen::Matrix3d S = PixelScaling(f);
+    const Eigen::Matrix3d S = PixelScaling(WorkFromFull(*a));
     a->homography = S * *external_homography * S.inverse();
     a->rotation_homography = Eigen::Matrix3d::Identity();  // unknown: the parallax ratio reads the whole floor motion
   } else {
@@ -317,7 +319,8 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   a.full_size = current.full_size;
   a.work_size = current.bgr.size();
   a.bgr = current.bgr;
-  const double f = static_cast<double>(a.work_size.width) / a.full_size.width;
+  const double f = WorkFromFull(a);
+  const CameraModel camera = WorkingCamera(a.full_size);
 
   auto t = Clock::now();
   a.edges = edge_detector_->Detect(current.bgr);
@@ -340,17 +343,18 @@ FrameAnalysis Detector::Analyze(const FrameContext& current, const FrameContext*
   std::vector<BoxProposal> proposals;
   std::vector<FarFloorBox> far_floor;
   const auto appearance = [&] { AnalyzeAppearance(current, proposal_options, &a, &proposals, &far_floor); };
-  const auto geometry = [&] {
-    if (previous != nullptr) AnalyzeGeometry(current, *previous, external_homography, &a);
-  };
-  if (options_.concurrent_branches && previous != nullptr) {
-    tbb::parallel_invoke(appearance, geometry);
-  } else {
+  if (previous == nullptr) {
     appearance();
-    geometry();
+  } else {
+    const auto geometry = [&] { AnalyzeGeometry(current, *previous, external_homography, camera, &a); };
+    if (options_.concurrent_branches) {
+      tbb::parallel_invoke(appearance, geometry);
+    } else {
+      appearance();
+      geometry();
+    }
   }
   const EdgeBoxScorer& scorer = *a.scorer;
-  const CameraModel camera = WorkingCamera(a.full_size);
   if (a.has_pair && options_.geometry_proposals.enabled && calibration_.has_ground) {
     t = Clock::now();
     for (const cv::Rect2f& box : ProposeFromGeometry(a.parallax, camera, calibration_.ground, a.work_size,

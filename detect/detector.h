@@ -257,7 +257,8 @@ class Detector {
   void AnalyzeAppearance(const FrameContext& current, const ProposalOptions& proposal_options, FrameAnalysis* a,
                          std::vector<BoxProposal>* proposals, std::vector<FarFloorBox>* far_floor) const;
   void AnalyzeGeometry(const FrameContext& current, const FrameContext& previous,
-                       const Eigen::Matrix3d* external_homography, FrameAnalysis* a) const;
+                       const Eigen::Matrix3d* external_homography, const CameraModel& camera,
+                       FrameAnalysis* a) const;
 
   DetectorOptions options_;
   CalibrationBundle calibration_;
