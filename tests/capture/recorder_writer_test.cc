@@ -3,6 +3,7 @@
 #include "capture/frame_writer.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -57,9 +58,22 @@ TEST(FrameWriter, FullQueueDropsAndCountsNeverBlocks) {
   o.queue_capacity = 2;
   o.png.zlib_level = 9;
   FrameWriter writer(paths, o);
+  // The jobs are built before the loop and share one noise image, so that a
+  // push costs a reference count while an encode of 1280x960 noise at zlib 9
+  // costs tens of ms: one encoder and two queue slots cannot keep up with 40
+  // pushes on any machine, however fast (a uniform 640x480 image built in the
+  // loop could: CI once accepted all 40).
+  cv::Mat noise(960, 1280, CV_8UC3);
+  cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(256));
+  std::vector<FrameJob> jobs;
+  for (int i = 0; i < 40; ++i) {
+    jobs.push_back(Job(i, 1, 1));
+    jobs.back().bgr = noise;
+  }
   int accepted = 0;
-  for (int i = 0; i < 40; ++i) accepted += writer.TryPush(Job(i, 640, 480));
+  for (FrameJob& job : jobs) accepted += writer.TryPush(std::move(job));
   writer.Finish();
+  EXPECT_GE(accepted, o.queue_capacity);
   const FrameWriterCounters c = writer.counters();
   EXPECT_LT(accepted, 40);
   EXPECT_EQ(c.pushed, static_cast<uint64_t>(accepted));
