@@ -160,7 +160,7 @@ struct FrameContext {
   TrackingImage tracking;       // at the tracking size (TrackingSize)
   Rigid3 odom_from_base;
   cv::Size full_size;           // the input image's size
-  FarFloorBand far_floor;       // the far floor at a finer scale (empty: off, no ground plane, no finer look)
+  FarFloorBand far_floor;       // the far floor at a finer scale, if the input has one (empty: off, no ground plane)
 };
 
 // Which forest scored a box (kAGR: the variant's geometry forest).

@@ -104,7 +104,6 @@ FarFloorBand CutFarFloorBand(const cv::Mat& full_bgr, cv::Size work_size, cv::Ra
   const double full_from_work = static_cast<double>(full_bgr.cols) / work_size.width;
   // The band's width: scale times the working width, at most the input's.
   const int width = std::min(full_bgr.cols, static_cast<int>(std::lround(options.scale * work_size.width)));
-  if (width <= work_size.width) return band;  // no finer look to be had
   const double band_from_full = static_cast<double>(width) / full_bgr.cols;
   const int context_full = static_cast<int>(std::ceil(options.context_px / band_from_full));
   const int y0 = std::max(0, static_cast<int>(std::floor(rows.start * full_from_work)) - context_full);

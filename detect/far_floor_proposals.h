@@ -18,7 +18,13 @@
 //     cut to the image;
 //   - that band of the full-size input, with context_px more rows on each
 //     side, is resized to `scale` times the working resolution (no more
-//     than the input's own: a 640 px input has no finer look);
+//     than the input's own: a 640 px input has no finer look, and its band
+//     is cut at the working scale, where the search below still looks for
+//     the boxes under the frame's least area, 600 px at 1080p: on the
+//     640x360 validation render, top 1000 at box IoU 0.7 found 80.8% of the
+//     obstacles (40.7% of the small ones) without it, 83.1% (55.6%) with
+//     it; upsampling the band to 1.75 times instead gave 82.8% (51.9%),
+//     issue 14 note, session 22);
 //   - its edges (FarFloorEdges): by default the band's own grey-level
 //     gradient maxima where the frame's learned working edges are, with
 //     their strengths (GuidedFarFloorEdges): the learned edges say which
@@ -108,9 +114,9 @@ struct FarFloorBand {
 };
 
 // The band of `full_bgr` for working rows `rows` of a `work_size` image;
-// empty when `rows` is, or when the band would not be finer than the
-// input (scale * working width > the input's width is capped at it, and a
-// cap at the working width itself leaves nothing to gain).
+// empty when `rows` is. Its width is scale * the working width, capped at
+// the input's: an input of the working width gives a band at the working
+// scale (its rows of the input as they are).
 FarFloorBand CutFarFloorBand(const cv::Mat& full_bgr, cv::Size work_size, cv::Range rows,
                              const FarFloorOptions& options);
 

@@ -116,6 +116,7 @@ TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
   const sim::SimSequence seq = BoxAhead(0.6);
   DetectorOptions options;
   options.working_width = 320;
+  options.far_floor.enabled = false;  // its boxes come after the proposals: the extra ones below are the geometry's
   const Detector plain(options, seq.calibration, ObstacleModel());
   options.geometry_proposals.enabled = true;
   const Detector with(options, seq.calibration, ObstacleModel());
@@ -136,8 +137,8 @@ TEST(Detector, GeometryProposalsAddBoxesOnTheObstacle) {
 // Far-floor proposals: on a 1280x720 frame, twice the working width, with a ground
 // plane, the band's boxes come after the edge boxes, keep their finer sides
 // in full-image pixels (off the working grid of 2 px), lie in the band's
-// rows, and one fits the wallet 2.5 m ahead (IoU > 0.5); without a ground plane or a
-// finer look there are none.
+// rows, and one fits the wallet 2.5 m ahead (IoU > 0.5); without a ground plane
+// there are none, and at a working width of the input's the band is at the working scale.
 TEST(Detector, FarFloorBoxesComeWithTheirFinerSides) {
   sim::SimSequenceSpec spec;
   spec.width = 1280;
@@ -192,7 +193,10 @@ TEST(Detector, FarFloorBoxesComeWithTheirFinerSides) {
   EXPECT_TRUE(blind.Prepare(seq.images[0], seq.odom_from_base[0]).far_floor.empty());
   options.working_width = 1280;
   const Detector full(options, seq.calibration, ObstacleModel());
-  EXPECT_TRUE(full.Prepare(seq.images[0], seq.odom_from_base[0]).far_floor.empty()) << "no finer look at 1280";
+  const FarFloorBand same = full.Prepare(seq.images[0], seq.odom_from_base[0]).far_floor;
+  ASSERT_FALSE(same.empty()) << "no finer look at 1280, but the band is searched at the working scale";
+  EXPECT_EQ(same.bgr.cols, 1280);
+  EXPECT_DOUBLE_EQ(same.full_from_band_x, 1.0);
 }
 
 // The plane sweep's evidence is computed for paired frames when the map

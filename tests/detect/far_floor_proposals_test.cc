@@ -119,10 +119,17 @@ TEST(CutFarFloorBand, CutsTheRowsAtTheScaleWithContextAndMapsBack) {
   // Rows at the image's border are marked as such.
   const FarFloorBand low = CutFarFloorBand(s.image, cv::Size(640, 360), cv::Range(300, 360), options);
   EXPECT_TRUE(low.bottom_is_border);
-  // No finer look: an input of the working width, or no rows.
+  // An input of the working width has no finer look: its band is its own
+  // rows (8 px of context), as they are.
   cv::Mat small;
   cv::resize(s.image, small, cv::Size(640, 360), 0, 0, cv::INTER_AREA);
-  EXPECT_TRUE(CutFarFloorBand(small, cv::Size(640, 360), cv::Range(160, 200), options).empty());
+  const FarFloorBand same = CutFarFloorBand(small, cv::Size(640, 360), cv::Range(160, 200), options);
+  ASSERT_FALSE(same.empty());
+  EXPECT_EQ(same.full_rows, cv::Rect(0, 152, 640, 56));
+  EXPECT_DOUBLE_EQ(same.full_from_band_x, 1.0);
+  EXPECT_DOUBLE_EQ(same.full_from_band_y, 1.0);
+  EXPECT_EQ(cv::norm(same.bgr, small(same.full_rows), cv::NORM_INF), 0.0);
+  // No rows, no band.
   EXPECT_TRUE(CutFarFloorBand(s.image, cv::Size(640, 360), cv::Range(0, 0), options).empty());
   // A 1280-wide input at scale 3: capped at the input's width.
   cv::Mat mid;
