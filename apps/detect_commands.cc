@@ -356,6 +356,12 @@ void AddDetectCommand(CLI::App& root) {
                   "relocalised boxes are (detect/box_relocalisation.h; 0 = off; < 0 = the detector's\n"
                   "default, 200)")
       ->capture_default_str();
+  cmd->add_option("--thin-boxes", o.thin_boxes,
+                  "Thin boxes: a second search on the working edges for boxes 6 to 12 times wider than tall\n"
+                  "(a cable on the floor; the pool's boxes stop at 6), keeping this many; those not listed\n"
+                  "already are scored by the forests and listed among the proposals at their score, not\n"
+                  "painted into the map (detect/thin_boxes.h; 0 = off; < 0 = the detector's default, 200)")
+      ->capture_default_str();
   AddProposalNmsOption(cmd, &o.proposal_nms);
   AddFarFloorOptions(cmd, &o.far_floor);
   cmd->callback([args] {

@@ -276,7 +276,7 @@ int main(int argc, char** argv) {
     if (gradient) RunVariant("gradient", *detect::CreateEdgeDetector({}), frames, proposal_options, pictures());
     for (const std::string& m : models) {
       RunVariant("structured forest " + m + (opencv ? " (OpenCV)" : ""),
-                 detect::StructuredEdgeDetector(m, {opencv, gain, fragments}), frames, proposal_options, pictures());
+                 detect::StructuredEdgeDetector(m, {opencv, gain, fragments, {}}), frames, proposal_options, pictures());
     }
     if (!picture_path.empty()) {
       std::vector<cv::Mat> rows;

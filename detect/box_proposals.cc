@@ -37,6 +37,10 @@ bool ProposalOptions::Check(std::string* why) const {
   if (!(edge_merge_thr > 0.f)) out << "proposals.edge_merge_thr must be > 0, got " << edge_merge_thr << "; ";
   if (!(cluster_min_mag >= 0.f)) out << "proposals.cluster_min_mag must be >= 0, got " << cluster_min_mag << "; ";
   if (!(max_aspect_ratio >= 1.f)) out << "proposals.max_aspect_ratio must be >= 1, got " << max_aspect_ratio << "; ";
+  if (!(min_aspect_ratio >= 1.f && min_aspect_ratio <= max_aspect_ratio)) {
+    out << "proposals.min_aspect_ratio must be in [1, max_aspect_ratio (" << max_aspect_ratio << ")], got "
+        << min_aspect_ratio << "; ";
+  }
   if (!(min_box_area_1080p >= 1.f)) out << "proposals.min_box_area_1080p must be >= 1, got " << min_box_area_1080p << "; ";
   if (!(max_box_area_1080p == 0.f || max_box_area_1080p >= min_box_area_1080p)) {
     out << "proposals.max_box_area_1080p must be 0 (no limit) or >= min_box_area_1080p (" << min_box_area_1080p
@@ -75,8 +79,9 @@ ProposalOptions LargeBoxSearchOptions(const ProposalOptions& options, cv::Size i
 
 bool WithinSizeLimits(float width, float height, const ProposalOptions& options, float min_area, float max_area) {
   const float area = width * height;
-  return area >= min_area && area <= max_area &&
-         std::max(width / height, height / width) <= options.max_aspect_ratio;
+  const float aspect = std::max(width / height, height / width);
+  return area >= min_area && area <= max_area && aspect <= options.max_aspect_ratio &&
+         aspect >= options.min_aspect_ratio && (!options.wide_only || width >= height);
 }
 
 namespace {
@@ -521,6 +526,10 @@ std::vector<WindowTask> WindowGrid(const ProposalOptions& o, int rows, int cols,
     if (size * size > max_window_area) break;
     for (int a = 0; a <= 2 * ar_radius; ++a) {
       const float ar = std::pow(ar_step, static_cast<float>(a - ar_radius));
+      // The window's aspect is ar^2; below min_aspect_ratio by more than
+      // half a step of the grid's (ar_step^2) it is not searched.
+      if (std::max(ar, 1.f / ar) * std::sqrt(ar_step) < std::sqrt(o.min_aspect_ratio)) continue;
+      if (o.wide_only && ar < 1.f) continue;
       const int bh = static_cast<int>(size / ar), bw = static_cast<int>(size * ar);
       const int kr = std::max(2, static_cast<int>(bh * step_ratio));
       const int kc = std::max(2, static_cast<int>(bw * step_ratio));

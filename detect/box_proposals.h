@@ -33,6 +33,11 @@ struct ProposalOptions {
   float edge_merge_thr = 0.5f;
   float cluster_min_mag = 0.5f;
   float max_aspect_ratio = 6.f;
+  // The least aspect ratio (the longer side over the shorter) of a box; the
+  // windows searched reach below it by half a step of the grid's, which a
+  // refinement can cross. 1 = every box (the thin-box search's: thin_boxes.h).
+  float min_aspect_ratio = 1.f;
+  bool wide_only = false;  // only boxes at least as wide as tall (and windows wider than tall)
   float min_box_area_1080p = 600.f;  // px at 1920x1080, scaled by the image area
   // At most this area (px at 1920x1080, scaled likewise; 0 = no limit):
   // windows larger than it by more than a refinement can shrink them are not
@@ -214,12 +219,13 @@ class EdgeBoxScorer {
   struct State;    // implementation detail
   struct Scratch;  // implementation detail
 
- private:
   // One search (screening, refinement, NMS, tightening) with `o`'s window
-  // sizes and box count: Propose() runs it with the options, then for the
-  // large boxes.
-  std::vector<BoxProposal> Search(const ProposalOptions& o, ProposalStats* stats) const;
+  // grid, size limits and box count, on the edge groups built with the
+  // scorer's own options: Propose() runs it with those, then for the large
+  // boxes; the thin-box search (thin_boxes.h) with its own.
+  std::vector<BoxProposal> Search(const ProposalOptions& o, ProposalStats* stats = nullptr) const;
 
+ private:
   ProposalOptions options_;
   std::shared_ptr<State> state_;
 };

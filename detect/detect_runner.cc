@@ -30,7 +30,7 @@ struct TimedStage {
   const char* label;
   double StageTimings::*field;
 };
-constexpr std::array<TimedStage, 14> kTimedStages = {{
+constexpr std::array<TimedStage, 15> kTimedStages = {{
     {"prepare", "prepare (resize, pyramid)", &StageTimings::prepare},
     {"edges", "edges", &StageTimings::edges},
     {"edge_points", "edge points", &StageTimings::edge_points},
@@ -42,6 +42,7 @@ constexpr std::array<TimedStage, 14> kTimedStages = {{
     {"features", "features", &StageTimings::features},
     {"scoring", "scoring (forests)", &StageTimings::scoring},
     {"relocalisation", "relocalisation", &StageTimings::relocalisation},
+    {"thin_boxes", "thin boxes", &StageTimings::thin_boxes},
     {"map", "map", &StageTimings::map},
     {"instances", "instances", &StageTimings::instances},
     {"total", "total", &StageTimings::total},
@@ -185,6 +186,7 @@ DetectRunSummary RunDetectImpl(const std::vector<std::filesystem::path>& inputs,
   detector_options.variant = ScoringVariantFromString(options.variant);
   if (options.relocalise >= 0) detector_options.relocalisation.count = options.relocalise;
   if (options.trims >= 0) detector_options.relocalisation.trim_count = options.trims;
+  if (options.thin_boxes >= 0) detector_options.thin_boxes.count = options.thin_boxes;
   if (options.proposal_nms > 0) detector_options.proposals.beta = options.proposal_nms;
   options.far_floor.ApplyTo(&detector_options.far_floor);
   ProposalRankingOptions ranking;

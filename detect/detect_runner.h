@@ -48,6 +48,7 @@ struct DetectRunOptions {
   ProposalOrder proposal_order = ProposalOrder::kFused;
   int relocalise = -1;                // best boxes side-moved (< 0: the detector's default; 0 = off)
   int trims = -1;                     // best boxes edge-trimmed (< 0: the detector's default; 0 = off)
+  int thin_boxes = -1;                // thin boxes kept (< 0: the detector's default; 0 = off)
   float proposal_nms = -1;            // ProposalOptions::beta (<= 0: detection's, DetectionProposalOptions)
   FarFloorOverrides far_floor;        // the far-floor proposals' options (empty / < 0: the detector's)
   int max_frames = 0;                 // per sequence, 0 = all

@@ -90,7 +90,7 @@ bool DetectorOptions::Check(std::string* why) const {
   if (!(confidence_threshold >= 0)) return fail("confidence_threshold (tau_gc) must be >= 0");
   return edges.Check(why) && points.Check(why) && proposals.Check(why) && far_floor.Check(why) && pairing.Check(why) &&
          tracker.Check(why) && yaw_refinement.Check(why) && parallax.Check(why) && geometry_proposals.Check(why) &&
-         map.Check(why) && instances.Check(why) && relocalisation.Check(why);
+         map.Check(why) && instances.Check(why) && relocalisation.Check(why) && thin_boxes.Check(why);
 }
 
 DetectorOptions DetectorOptions::FromModel(const ObstacleModel& model) {
@@ -459,6 +459,10 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   std::vector<ScoredBox> moves = Relocalise(analysis, r.boxes);
   score_boxes(&moves);
   r.timings.relocalisation = MillisecondsSince(t);
+  t = Clock::now();
+  std::vector<ScoredBox> thin = ThinBoxes(analysis, r.boxes, moves);
+  score_boxes(&thin);
+  r.timings.thin_boxes = MillisecondsSince(t);
 
   t = Clock::now();
   std::vector<MapBox> map_boxes;
@@ -495,13 +499,19 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   r.instances = ExtractInstances(r.mask, r.probability, calibration_, options_.instances);
   r.timings.instances = MillisecondsSince(t);
 
-  // The moves join the boxes (in decreasing score) after the map was made of the pool's.
-  std::vector<ScoredBox> merged;
-  merged.reserve(r.boxes.size() + moves.size());
-  std::merge(std::make_move_iterator(r.boxes.begin()), std::make_move_iterator(r.boxes.end()),
-             std::make_move_iterator(moves.begin()), std::make_move_iterator(moves.end()), std::back_inserter(merged),
-             [](const ScoredBox& x, const ScoredBox& y) { return x.score > y.score; });
-  r.boxes = std::move(merged);
+  // The moves and the thin boxes join the boxes (in decreasing score) after
+  // the map was made of the pool's.
+  const auto by_score = [](const ScoredBox& x, const ScoredBox& y) { return x.score > y.score; };
+  const auto merge_into_boxes = [&](std::vector<ScoredBox>* more) {
+    std::vector<ScoredBox> merged;
+    merged.reserve(r.boxes.size() + more->size());
+    std::merge(std::make_move_iterator(r.boxes.begin()), std::make_move_iterator(r.boxes.end()),
+               std::make_move_iterator(more->begin()), std::make_move_iterator(more->end()),
+               std::back_inserter(merged), by_score);
+    r.boxes = std::move(merged);
+  };
+  merge_into_boxes(&moves);
+  merge_into_boxes(&thin);
   r.timings.total = analysis.timings.total + MillisecondsSince(start);
   return r;
 }
@@ -522,6 +532,27 @@ std::vector<ScoredBox> Detector::Relocalise(const FrameAnalysis& analysis, const
     moves[i].relocalised = true;
   });
   return moves;
+}
+
+std::vector<ScoredBox> Detector::ThinBoxes(const FrameAnalysis& analysis, const std::vector<ScoredBox>& scored,
+                                           const std::vector<ScoredBox>& moves) const {
+  if (options_.thin_boxes.count == 0 || !analysis.scorer || !analysis.describer) return {};
+  std::vector<cv::Rect2f> listed;
+  listed.reserve(scored.size() + moves.size());
+  for (const ScoredBox& b : scored) listed.emplace_back(b.work_box);
+  for (const ScoredBox& b : moves) listed.emplace_back(b.work_box);
+  std::vector<cv::Rect2f> boxes;
+  for (const BoxProposal& p : ProposeThinBoxes(*analysis.scorer, options_.proposals, options_.thin_boxes, listed)) {
+    boxes.push_back(p.box);
+  }
+  // The search's objectness is its window's before tightening; the features
+  // take the box's own, as the moves' do.
+  const std::vector<float> objectness = analysis.scorer->Score(boxes);
+  std::vector<ScoredBox> thin(boxes.size());
+  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
+    thin[i] = analysis.describer->Describe(boxes[i], objectness[i]);
+  });
+  return thin;
 }
 
 FrameResult Detector::Process(const FrameContext& current, const FrameContext* previous,

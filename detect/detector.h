@@ -15,7 +15,8 @@
 //   confidence >= tau_gc, else AR; the model's tau_gc, 0 for models trained
 //   since session 11; then the side moves of the 50 best boxes, scored the
 //   same way and listed among the boxes but never painted: relocalisation,
-//   box_relocalisation.h) --> weight-decayed probability map (boxes
+//   box_relocalisation.h; and so are the thin boxes, thin_boxes.h) -->
+//   weight-decayed probability map (boxes
 //   > 0.25, NMS 0.7, top 50) --> mask (map > threshold) --> obstacle
 //   instances (8-connected) with their floor footprint in the base frame.
 //
@@ -55,6 +56,7 @@
 #include "detect/box_features.h"
 #include "detect/box_proposals.h"
 #include "detect/box_relocalisation.h"
+#include "detect/thin_boxes.h"
 #include "detect/edge_map.h"
 #include "detect/edge_points.h"
 #include "detect/far_floor_proposals.h"
@@ -132,6 +134,7 @@ struct DetectorOptions {
   double confidence_threshold = 0.1;  // tau_gc: below it AR scores the box (the authors'; org train's 0)
   MapOptions map;                     // score > 0.25, NMS 0.7, top 50 (tau_b)
   RelocalisationOptions relocalisation;  // side moves of the 50 best boxes, scored after the pool
+  ThinBoxOptions thin_boxes;             // wide boxes beyond the pool's aspect ratios, listed after the map
   InstanceOptions instances;          // mask threshold, minimum area
   ScoringVariant variant = ScoringVariant::kAGRPlusAR;
   HomographySource homography_source = HomographySource::kOdometry;
@@ -167,7 +170,8 @@ struct FrameContext {
 // Stage timings of one frame (ms).
 struct StageTimings {
   double prepare = 0, edges = 0, edge_points = 0, proposals = 0, far_floor = 0, tracking = 0, parallax = 0,
-         plane_sweep = 0, features = 0, scoring = 0, relocalisation = 0, map = 0, instances = 0, total = 0;
+         plane_sweep = 0, features = 0, scoring = 0, relocalisation = 0, thin_boxes = 0, map = 0, instances = 0,
+         total = 0;
 };
 
 // Everything before scoring: reusable by several scoring variants.
@@ -240,6 +244,11 @@ class Detector {
   // the side moves of the best of `scored` (in decreasing score), described,
   // not yet scored; none when options().relocalisation.count is 0.
   std::vector<ScoredBox> Relocalise(const FrameAnalysis& analysis, const std::vector<ScoredBox>& scored) const;
+  // The thin boxes of an analysed frame (detect/thin_boxes.h) that neither
+  // `scored` nor `moves` holds already, described, not yet scored; none when
+  // options().thin_boxes.count is 0.
+  std::vector<ScoredBox> ThinBoxes(const FrameAnalysis& analysis, const std::vector<ScoredBox>& scored,
+                                   const std::vector<ScoredBox>& moves) const;
   // Analyze + Score with options().variant.
   FrameResult Process(const FrameContext& current, const FrameContext* previous,
                       const Eigen::Matrix3d* external_homography = nullptr) const;

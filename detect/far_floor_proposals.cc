@@ -28,6 +28,7 @@ bool FarFloorOptions::Check(std::string* why) const {
   if (edges != FarFloorEdges::kDetector && edges != FarFloorEdges::kGuided) out << "far_floor.edges is not a FarFloorEdges; ";
   if (!(alpha > 0.f && alpha < 1.f)) out << "far_floor.alpha must be in (0, 1), got " << alpha << "; ";
   if (max_boxes < 1) out << "far_floor.max_boxes must be >= 1, got " << max_boxes << "; ";
+  if (mirror_splits < 0) out << "far_floor.mirror_splits must be >= 0, got " << mirror_splits << "; ";
   if (why) *why = out.str();
   return out.str().empty();
 }
@@ -177,7 +178,7 @@ ProposalOptions FarFloorSearchOptions(const ProposalOptions& base, const FarFloo
   o.alpha = options.alpha;
   o.refine_top = options.max_boxes;
   o.large_boxes = 0;
-  o.mirror_splits = 0;
+  o.mirror_splits = options.mirror_splits;
   return o;
 }
 

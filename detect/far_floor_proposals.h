@@ -82,6 +82,14 @@ struct FarFloorOptions {
   // of the kept boxes finishing their sides (validation renders, issue 14
   // note, session 18).
   float alpha = 0.55f;
+  // The upper halves of this many of the band's best boxes are proposed too
+  // (ProposalOptions::mirror_splits, mirror_splits.h): a far cable and its
+  // reflection are one thin blob, twice the cable's height. All 300 (100
+  // found as many): on the validation renders, top 1000 at box IoU 0.7,
+  // val-1080c 79.8% of the obstacles (57.9% of the small ones) -> 80.9%
+  // (63.2%), val-640 83.1% (55.6%) -> 83.9% (59.3%), the other three
+  // unchanged, none lost (issue 14 note, session 22). 0 = off.
+  int mirror_splits = 300;
   bool Check(std::string* why) const;
 };
 

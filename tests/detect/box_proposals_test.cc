@@ -256,7 +256,9 @@ TEST(EdgeBoxTightening, ObjectsCutByTheBorderKeepTheirBoxToIt) {
       EXPECT_EQ(best.x, 0.f) << object << " best " << best;
       EXPECT_EQ(short_of_it[i].x, 1.f) << object << " without: " << short_of_it[i];
     }
-    if (object.br().x == image.cols) EXPECT_EQ(best.br().x, image.cols) << object << " best " << best;
+    if (object.br().x == image.cols) {
+      EXPECT_EQ(best.br().x, image.cols) << object << " best " << best;
+    }
     if (object.br().y == image.rows) {
       EXPECT_EQ(best.br().y, image.rows) << object << " best " << best;
       EXPECT_EQ(short_of_it[i].br().y, image.rows - 1) << object << " without: " << short_of_it[i];

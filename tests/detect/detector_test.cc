@@ -1,6 +1,8 @@
 #include "detect/detector.h"
 
 #include <algorithm>
+#include <map>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -374,6 +376,7 @@ TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
   DetectorOptions options;
   options.working_width = 320;
   options.variant = ScoringVariant::kAR;
+  options.thin_boxes.count = 0;  // ThinBoxesAreScoredButNotPainted
   const ObstacleModel model = ModelReading({kFeatureCentreX, kFeatureCentreY});
   DetectorOptions off_options = options, trim_options = options;
   off_options.relocalisation.count = 0;
@@ -427,6 +430,55 @@ TEST(Detector, RelocalisedBoxesAreScoredButNotPainted) {
   EXPECT_EQ(r.instances.size(), r_off.instances.size());
   for (const ScoredBox& b : r_off.boxes) EXPECT_FALSE(b.relocalised);
   EXPECT_EQ(cv::norm(r_trims.probability, r_off.probability, cv::NORM_INF), 0.0);
+}
+
+// The thin boxes (thin_boxes.h) are scored and listed among the boxes, in
+// decreasing score, each 6 to 12 times wider than tall and none a copy of a
+// listed box, but the map, mask and instances are the pool's alone.
+TEST(Detector, ThinBoxesAreScoredButNotPainted) {
+  const sim::SimSequence seq = BoxAhead(0.6);
+  DetectorOptions options;
+  options.working_width = 320;
+  options.variant = ScoringVariant::kAR;
+  const ObstacleModel model = ModelReading({kFeatureCentreX, kFeatureCentreY});
+  DetectorOptions off_options = options;
+  off_options.thin_boxes.count = 0;
+  const Detector with(options, seq.calibration, model), off(off_options, seq.calibration, model);
+  const FrameContext s = with.Prepare(seq.images[0], seq.odom_from_base[0]);
+  const FrameContext t = with.Prepare(seq.images[2], seq.odom_from_base[2]);
+  const FrameAnalysis analysis = with.Analyze(t, &s);
+  const FrameResult r = with.Score(analysis, ScoringVariant::kAR);
+  const FrameResult r_off = off.Score(analysis, ScoringVariant::kAR);
+  ASSERT_GT(r.boxes.size(), r_off.boxes.size());
+  EXPECT_LE(r.boxes.size(), r_off.boxes.size() + static_cast<size_t>(options.thin_boxes.count));
+  EXPECT_GT(r.timings.thin_boxes, 0.0);
+  // The boxes of r_off, each once in r; the others are the thin ones.
+  std::map<std::pair<int, int>, std::vector<cv::Rect>> by_corner;
+  for (const ScoredBox& b : r_off.boxes) by_corner[{b.work_box.x, b.work_box.y}].push_back(b.work_box);
+  size_t thin = 0;
+  for (size_t i = 0; i < r.boxes.size(); ++i) {
+    const ScoredBox& b = r.boxes[i];
+    if (i > 0) {
+      EXPECT_GE(r.boxes[i - 1].score, b.score);
+    }
+    auto& same = by_corner[{b.work_box.x, b.work_box.y}];
+    const auto found = std::find(same.begin(), same.end(), b.work_box);
+    if (found != same.end()) {
+      same.erase(found);
+      continue;
+    }
+    ++thin;
+    EXPECT_FALSE(b.relocalised);
+    EXPECT_GE(b.work_box.width, 6 * b.work_box.height - 1) << b.work_box;  // the box is tightened to whole pixels
+    EXPECT_LE(b.work_box.width, 12 * b.work_box.height + 1) << b.work_box;
+    double overlap = 0;
+    for (const ScoredBox& o : r_off.boxes) overlap = std::max(overlap, BoxIoU(cv::Rect2f(b.work_box), cv::Rect2f(o.work_box)));
+    EXPECT_LT(overlap, options.proposals.beta + 0.05) << b.work_box;  // whole pixels again
+  }
+  EXPECT_EQ(thin, r.boxes.size() - r_off.boxes.size());
+  ASSERT_EQ(r.map_boxes.size(), r_off.map_boxes.size());
+  EXPECT_EQ(cv::norm(r.probability, r_off.probability, cv::NORM_INF), 0.0);
+  EXPECT_EQ(r.instances.size(), r_off.instances.size());
 }
 
 // Boxes get their floor position from the calibration's ground plane (lower

@@ -151,8 +151,54 @@ TEST(FarFloorSearchOptions, ScaleTheAreasToTheFrameAndKeepTheBoxCount) {
   EXPECT_NEAR(MinBoxArea(o, band), 200 * 4.0 / 9.0, 1e-2);
   EXPECT_NEAR(MaxBoxArea(o, band), 3000 * 4.0 / 9.0, 1e-1);
   EXPECT_EQ(o.max_boxes, 123);
-  EXPECT_EQ(o.mirror_splits, 0);
+  EXPECT_EQ(o.mirror_splits, options.mirror_splits);
   EXPECT_EQ(o.large_boxes, 0);
+  options.mirror_splits = 0;
+  EXPECT_EQ(FarFloorSearchOptions(ProposalOptions(), options, band, frame_area).mirror_splits, 0);
+}
+
+TEST(FarFloorOptions, CheckNamesTheField) {
+  FarFloorOptions options;
+  std::string why;
+  EXPECT_TRUE(options.Check(&why)) << why;
+  options.mirror_splits = -1;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("far_floor.mirror_splits"), std::string::npos) << why;
+  options = FarFloorOptions();
+  options.far_distance = options.near_distance;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("far_floor.far_distance"), std::string::npos) << why;
+  options = FarFloorOptions();
+  options.scale = 1;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("far_floor.scale"), std::string::npos) << why;
+}
+
+// A far cable and its mirror image on a glossy floor are one blob with no
+// edge between them: the band's boxes fit the blob, and only its upper
+// half (the mirror splits) fits the cable.
+TEST(ProposeOnFarFloor, UpperHalvesFitAnObstacleJoinedToItsReflection) {
+  cv::Mat image(1080, 1920, CV_8UC3);
+  cv::RNG rng(5);
+  rng.fill(image, cv::RNG::NORMAL, cv::Scalar(150, 150, 150), cv::Scalar(4, 4, 4));
+  const cv::Rect cable(700, 530, 60, 12);  // aspect 5, within the search's 6
+  cv::rectangle(image, cv::Rect(cable.x, cable.y, cable.width, 2 * cable.height), cv::Scalar(40, 50, 60), cv::FILLED);
+  FarFloorOptions options = AtScaleTwo();
+  const FarFloorBand band = CutFarFloorBand(image, cv::Size(640, 360), cv::Range(160, 200), options);
+  const EdgeMap edges = CreateEdgeDetector({})->Detect(band.bgr);
+  const double frame_area = 1280.0 * 720.0;
+  const auto best_iou = [&](const FarFloorOptions& o) {
+    float best = 0;
+    for (const cv::Rect2f& b :
+         ProposeOnFarFloor(band, edges, FarFloorSearchOptions(DetectionProposalOptions(), o, band.bgr.size(), frame_area))) {
+      best = std::max(best, IoU(b, cv::Rect2f(cable)));
+    }
+    return best;
+  };
+  ASSERT_GT(options.mirror_splits, 0);
+  EXPECT_GT(best_iou(options), 0.8f);
+  options.mirror_splits = 0;
+  EXPECT_LT(best_iou(options), 0.7f);
 }
 
 // The point of the stage: boxes of small objects with their sides to a
