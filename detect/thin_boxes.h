@@ -25,7 +25,7 @@
 // box IoU 0.7: 713 -> 719 of 848 obstacles (of aspect > 6: 11 -> 18 of 35,
 // cables of 102 x 13 to 249 x 31 px at 1080p), one pushed past row 1000;
 // about 4 ms per frame. Windows of both orientations on the frame's grid
-// (alpha 0.65) found 2 more at 12 ms.
+// (alpha 0.65) found 2 more at 10 ms.
 
 #include <string>
 #include <vector>

@@ -8,14 +8,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detect/edge_map.h"
+#include "detect/probability_map.h"
 
 namespace org::detect {
 namespace {
-
-float IoU(const cv::Rect2f& a, const cv::Rect2f& b) {
-  const float inter = (a & b).area();
-  return inter / (a.area() + b.area() - inter);
-}
 
 // A dark bar ten times wider than tall (a cable) on a mildly textured floor.
 struct Bar {
@@ -31,9 +27,9 @@ Bar BarOnAFloor() {
   return s;
 }
 
-float BestIoU(const std::vector<BoxProposal>& boxes, const cv::Rect& object) {
-  float best = 0;
-  for (const BoxProposal& p : boxes) best = std::max(best, IoU(p.box, cv::Rect2f(object)));
+double BestIoU(const std::vector<BoxProposal>& boxes, const cv::Rect& object) {
+  double best = 0;
+  for (const BoxProposal& p : boxes) best = std::max(best, BoxIoU(p.box, cv::Rect2f(object)));
   return best;
 }
 
@@ -42,12 +38,12 @@ TEST(ThinBoxes, FitABarThePoolsAspectRatiosCannot) {
   const EdgeMap edges = CreateEdgeDetector({})->Detect(s.image);
   const ProposalOptions base;  // boxes up to 6 times wider than tall
   const EdgeBoxScorer scorer(edges, base);
-  EXPECT_LT(BestIoU(scorer.Propose(), s.bar), 0.7f);
+  EXPECT_LT(BestIoU(scorer.Propose(), s.bar), 0.7);
   const ThinBoxOptions options;
   const std::vector<BoxProposal> thin = ProposeThinBoxes(scorer, base, options, {});
   ASSERT_FALSE(thin.empty());
   EXPECT_LE(thin.size(), static_cast<size_t>(options.count));
-  EXPECT_GT(BestIoU(thin, s.bar), 0.75f);  // a pixel out above and below, as EdgeBoxes has it
+  EXPECT_GT(BestIoU(thin, s.bar), 0.75);  // a pixel out above and below, as EdgeBoxes has it
   for (size_t i = 0; i < thin.size(); ++i) {
     const cv::Rect2f& b = thin[i].box;
     EXPECT_GE(b.width / b.height, options.min_aspect_ratio) << b;
