@@ -21,8 +21,8 @@ void AddFarFloorOptions(CLI::App* cmd, detect::FarFloorOverrides* o) {
                       " m ahead\nis cut from the full-size input at " + num(d.scale) + " times the working scale and EdgeBoxes searches "
                       "it for small\nboxes, which are scored with the others and keep their finer sides: a far "
                       "wallet is 10 x 6\nworking px; needs a ground plane; an input no wider than the working width "
-                      "has no finer scale,\nand its band is searched at the working scale for the boxes "
-                      "smaller than the frame's search\nlooks for) or 'off'. Empty = on (detect/far_floor_proposals.h)")
+                      "has no finer scale,\nand its band is searched at the working scale, for small boxes only) "
+                      "or 'off'.\nEmpty = on (detect/far_floor_proposals.h)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--far-floor-edges", o->edges,
                   "The band's edges: 'guided' (its grey-level gradient maxima where the learned working edges\n"

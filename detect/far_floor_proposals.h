@@ -19,9 +19,10 @@
 //   - that band of the full-size input, with context_px more rows on each
 //     side, is resized to `scale` times the working resolution (no more
 //     than the input's own: a 640 px input has no finer look, and its band
-//     is cut at the working scale, where the search below still looks for
-//     the boxes under the frame's least area, 600 px at 1080p: on the
-//     640x360 validation render, top 1000 at box IoU 0.7 found 80.8% of the
+//     is cut at the working scale, where the search below still pays: its
+//     300 boxes are all small ones (150-5000 px at 1080p), sided on the
+//     band's own gradient maxima, where the frame's 3000 cover every size
+//     from 600 px on the learned edges: on the 640x360 validation render, top 1000 at box IoU 0.7 found 80.8% of the
 //     obstacles (40.7% of the small ones) without it, 83.1% (55.6%) with
 //     it; upsampling the band to 1.75 times instead gave 82.8% (51.9%),
 //     issue 14 note, session 22);
