@@ -33,6 +33,16 @@ Eigen::Matrix3d PixelScaling(double f) {
 // Working pixels per full-image pixel of an analysed frame.
 double WorkFromFull(const FrameAnalysis& a) { return static_cast<double>(a.work_size.width) / a.full_size.width; }
 
+// Boxes found after the pool (working pixels), described with the working
+// scorer's objectness of each, not yet scored.
+std::vector<ScoredBox> DescribeWithObjectness(const FrameAnalysis& a, const std::vector<cv::Rect2f>& boxes) {
+  const std::vector<float> objectness = a.scorer->Score(boxes);
+  std::vector<ScoredBox> described(boxes.size());
+  tbb::parallel_for(size_t(0), boxes.size(),
+                    [&](size_t i) { described[i] = a.describer->Describe(boxes[i], objectness[i]); });
+  return described;
+}
+
 }  // namespace
 
 std::string ScoringVariantToString(ScoringVariant v) {
@@ -499,19 +509,19 @@ FrameResult Detector::Score(const FrameAnalysis& analysis, ScoringVariant varian
   r.instances = ExtractInstances(r.mask, r.probability, calibration_, options_.instances);
   r.timings.instances = MillisecondsSince(t);
 
-  // The moves and the thin boxes join the boxes (in decreasing score) after
-  // the map was made of the pool's.
+  // The moves and the thin boxes (in decreasing score, a move before a thin
+  // box of the same) join the boxes after the map was made of the pool's.
   const auto by_score = [](const ScoredBox& x, const ScoredBox& y) { return x.score > y.score; };
-  const auto merge_into_boxes = [&](std::vector<ScoredBox>* more) {
-    std::vector<ScoredBox> merged;
-    merged.reserve(r.boxes.size() + more->size());
-    std::merge(std::make_move_iterator(r.boxes.begin()), std::make_move_iterator(r.boxes.end()),
-               std::make_move_iterator(more->begin()), std::make_move_iterator(more->end()),
-               std::back_inserter(merged), by_score);
-    r.boxes = std::move(merged);
-  };
-  merge_into_boxes(&moves);
-  merge_into_boxes(&thin);
+  std::vector<ScoredBox> after = std::move(moves);
+  const auto thin_begin = after.insert(after.end(), std::make_move_iterator(thin.begin()),
+                                       std::make_move_iterator(thin.end()));
+  std::inplace_merge(after.begin(), thin_begin, after.end(), by_score);
+  std::vector<ScoredBox> merged;
+  merged.reserve(r.boxes.size() + after.size());
+  std::merge(std::make_move_iterator(r.boxes.begin()), std::make_move_iterator(r.boxes.end()),
+             std::make_move_iterator(after.begin()), std::make_move_iterator(after.end()), std::back_inserter(merged),
+             by_score);
+  r.boxes = std::move(merged);
   r.timings.total = analysis.timings.total + MillisecondsSince(start);
   return r;
 }
@@ -524,13 +534,9 @@ std::vector<ScoredBox> Detector::Relocalise(const FrameAnalysis& analysis, const
   if (reloc.trim_count > 0) cv::integral(analysis.edges.strength, edge_integral, CV_64F);
   const std::vector<cv::Rect> candidates =
       RelocalisationCandidates(scored, analysis.work_size, reloc, &parent, &edge_integral);
-  std::vector<cv::Rect2f> boxes(candidates.begin(), candidates.end());
-  const std::vector<float> objectness = analysis.scorer->Score(boxes);
-  std::vector<ScoredBox> moves(boxes.size());
-  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
-    moves[i] = analysis.describer->Describe(boxes[i], objectness[i]);
-    moves[i].relocalised = true;
-  });
+  std::vector<ScoredBox> moves =
+      DescribeWithObjectness(analysis, std::vector<cv::Rect2f>(candidates.begin(), candidates.end()));
+  for (ScoredBox& m : moves) m.relocalised = true;
   return moves;
 }
 
@@ -547,12 +553,7 @@ std::vector<ScoredBox> Detector::ThinBoxes(const FrameAnalysis& analysis, const 
   }
   // The search's objectness is its window's before tightening; the features
   // take the box's own, as the moves' do.
-  const std::vector<float> objectness = analysis.scorer->Score(boxes);
-  std::vector<ScoredBox> thin(boxes.size());
-  tbb::parallel_for(size_t(0), boxes.size(), [&](size_t i) {
-    thin[i] = analysis.describer->Describe(boxes[i], objectness[i]);
-  });
-  return thin;
+  return DescribeWithObjectness(analysis, boxes);
 }
 
 FrameResult Detector::Process(const FrameContext& current, const FrameContext* previous,

@@ -56,18 +56,18 @@
 #include "detect/box_features.h"
 #include "detect/box_proposals.h"
 #include "detect/box_relocalisation.h"
-#include "detect/thin_boxes.h"
 #include "detect/edge_map.h"
 #include "detect/edge_points.h"
 #include "detect/far_floor_proposals.h"
 #include "detect/frame_pairing.h"
-#include "detect/obstacle_model.h"
-#include "detect/obstacle_instances.h"
-#include "detect/parallax.h"
 #include "detect/geometry_proposals.h"
-#include "detect/yaw_refinement.h"
+#include "detect/obstacle_instances.h"
+#include "detect/obstacle_model.h"
+#include "detect/parallax.h"
 #include "detect/point_tracker.h"
 #include "detect/probability_map.h"
+#include "detect/thin_boxes.h"
+#include "detect/yaw_refinement.h"
 
 namespace org::detect {
 

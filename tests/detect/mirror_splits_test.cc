@@ -8,6 +8,7 @@
 
 #include "detect/edge_map.h"
 #include "detect/probability_map.h"
+#include "tests/support/best_iou.h"
 
 namespace org::detect {
 namespace {
@@ -26,11 +27,7 @@ cv::Mat ObstacleOnMirror() {
   return image;
 }
 
-double BestIoU(const std::vector<BoxProposal>& proposals, const cv::Rect& object) {
-  double best = 0;
-  for (const BoxProposal& p : proposals) best = std::max(best, BoxIoU(p.box, cv::Rect2f(object)));
-  return best;
-}
+using org::testing::BestIoU;
 
 TEST(MirrorSplits, ProposeTheObstacleAboveItsReflection) {
   const EdgeMap edges = CreateEdgeDetector({})->Detect(ObstacleOnMirror());

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detect/edge_map.h"
-#include "detect/probability_map.h"
+#include "tests/support/best_iou.h"
 
 namespace org::detect {
 namespace {
@@ -27,11 +27,7 @@ Bar BarOnAFloor() {
   return s;
 }
 
-double BestIoU(const std::vector<BoxProposal>& boxes, const cv::Rect& object) {
-  double best = 0;
-  for (const BoxProposal& p : boxes) best = std::max(best, BoxIoU(p.box, cv::Rect2f(object)));
-  return best;
-}
+using org::testing::BestIoU;
 
 TEST(ThinBoxes, FitABarThePoolsAspectRatiosCannot) {
   const Bar s = BarOnAFloor();
